@@ -1,0 +1,36 @@
+"""bumpsurf: Bump-Surface path planning and TTC collision avoidance for car-like robots.
+
+A Rust core (the compiled module ``bumpsurf_rs._bumpsurf_rs``) with this thin typed
+Python shell. The method is Xidias (2021), "A Decision Algorithm for Motion Planning of
+Car-Like Robots in Dynamic Environments", Cybernetics and Systems.
+"""
+
+from bumpsurf_rs._bumpsurf_rs import (
+    ArgumentError,
+    BSplineCurve,
+    BSplineSurface,
+    BumpSurface,
+    BumpsurfError,
+    FileError,
+    InternalError,
+    Scenario,
+    ScenarioError,
+    World,
+    __version__,
+    scenario_schema,
+)
+
+__all__ = [
+    "ArgumentError",
+    "BSplineCurve",
+    "BSplineSurface",
+    "BumpSurface",
+    "BumpsurfError",
+    "FileError",
+    "InternalError",
+    "Scenario",
+    "ScenarioError",
+    "World",
+    "__version__",
+    "scenario_schema",
+]

@@ -1,0 +1,107 @@
+"""Typed views of the scenario file's sections (what ``Scenario`` getters return).
+
+These are ``TypedDict`` declarations only: no behaviour lives here.
+"""
+
+from typing import Literal, TypedDict
+
+__all__ = [
+    "DecisionDict",
+    "MovingObstacleDict",
+    "PlannerDict",
+    "PoseDict",
+    "RobotDict",
+    "ScenarioDict",
+    "SimDict",
+    "StaticObstacleDict",
+    "WorldDict",
+]
+
+
+class WorldDict(TypedDict):
+    xmin: float
+    ymin: float
+    xmax: float
+    ymax: float
+
+
+class RobotDict(TypedDict):
+    length: float
+    width: float
+    wheelbase: float
+    rear_overhang: float
+    max_steer: float
+    speed: float
+    max_speed: float
+    max_accel: float
+    max_decel: float
+    sensor_range: float
+
+
+class PoseDict(TypedDict):
+    x: float
+    y: float
+    theta: float
+
+
+class StaticObstacleDict(TypedDict):
+    polygon: list[list[float]]
+
+
+class MovingObstacleDict(TypedDict):
+    x: float
+    y: float
+    theta: float
+    speed: float
+    t0: float
+    length: float | None
+    width: float | None
+    rear_overhang: float | None
+
+
+class PlannerDict(TypedDict):
+    population: int
+    generations: int
+    crossover_rate: float
+    mutation_rate: float
+    control_points: int
+    samples: int | None
+    grid: int
+    d_safe: float
+    seed: int
+    threads: int
+    fill_narrow_passages: bool
+    init: Literal["random", "seeded"]
+    elitism: int
+    stall_generations: int | None
+    time_limit: float | None
+
+
+class DecisionDict(TypedDict):
+    ttc_warning: float
+    ttc_critical: float
+    delta: float
+    mode: Literal["paper", "path_aware"]
+    safety_margin: float
+    detour_control_points: int
+    detour_population: int
+    detour_generations: int
+
+
+class SimDict(TypedDict):
+    dt: float
+    t_max: float | None
+
+
+class ScenarioDict(TypedDict, total=False):
+    name: str
+    description: str
+    world: WorldDict
+    robot: RobotDict
+    start: PoseDict
+    goal: PoseDict
+    static_obstacles: list[StaticObstacleDict]
+    moving_obstacles: list[MovingObstacleDict]
+    planner: PlannerDict
+    decision: DecisionDict
+    sim: SimDict

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Formatting, lints and type checks (run by CI after the tests).
+set -euo pipefail
+. "$(dirname "${BASH_SOURCE[0]}")/env.sh"
+cargo fmt --check
+cargo clippy --all-targets -- -D warnings
+cargo clippy --all-targets --features python -- -D warnings
+ruff check python tests examples
+ruff format --check python tests examples
+python -m mypy --strict python/bumpsurf_rs tests/python examples
+python -m mypy.stubtest bumpsurf_rs --allowlist stubtest-allowlist.txt

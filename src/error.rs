@@ -1,0 +1,63 @@
+//! The one error type of the library.
+//!
+//! Every fallible public function returns [`Result`]. Variants say *what kind* of input was
+//! wrong, and carry the field path (`robot.width`) or argument name, so that the Python
+//! bindings and the CLI can report them without guessing.
+
+use std::fmt::Display;
+
+/// Everything that can go wrong in bumpsurf.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A scenario field has a value the method cannot use. `path` is the field path in
+    /// the scenario file (`robot.width`, `static_obstacles[2].polygon[0]`).
+    #[error("{path}: {message}")]
+    Scenario {
+        /// Dotted field path in the scenario, with `[i]` for list items.
+        path: String,
+        /// What is wrong, ending with the offending value (`must be > 0, got -1`).
+        message: String,
+    },
+    /// A function argument (not a scenario field) is unusable: wrong shape, out of range.
+    #[error("{name}: {message}")]
+    Argument {
+        /// The argument's name as the caller sees it.
+        name: String,
+        /// What is wrong, with the offending value.
+        message: String,
+    },
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The operating system's error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The caller asked the computation to stop (Ctrl-C in Python, a progress callback).
+    #[error("interrupted")]
+    Interrupted,
+}
+
+impl Error {
+    /// A scenario-field error: `path: message`.
+    pub fn scenario(path: impl Into<String>, message: impl Display) -> Self {
+        Error::Scenario {
+            path: path.into(),
+            message: message.to_string(),
+        }
+    }
+
+    /// An argument error: `name: message`.
+    pub fn argument(name: impl Into<String>, message: impl Display) -> Self {
+        Error::Argument {
+            name: name.into(),
+            message: message.to_string(),
+        }
+    }
+}
+
+/// The library's result type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,399 @@
+//! The real-coded genetic algorithm of the paper (Static/GA, eq. 7).
+//!
+//! A generation: score every chromosome (in parallel on a dedicated pool of at most two
+//! threads), turn the scores into fitnesses, keep the `elitism` best unchanged, and fill
+//! the rest by roulette-wheel reproduction, one-point crossover and mutation.
+//!
+//! Constraint handling: a feasible chromosome's fitness is `1 / cost` (cost = length on
+//! the Bump-Surface); an infeasible one's is scaled so that it lies below every feasible
+//! fitness of its generation, whatever their values, and orders the infeasible ones by
+//! their penalised cost. Every infeasible candidate therefore ranks below every feasible
+//! one.
+//!
+//! Determinism: all random draws come from one ChaCha8 generator seeded by `seed`, in the
+//! calling thread; scoring is a pure function of the chromosome, so the result is
+//! bit-identical with one thread or two.
+
+pub mod operators;
+
+use std::ops::ControlFlow;
+use std::time::{Duration, Instant};
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+use crate::{Error, Result};
+
+/// The most worker threads the genetic algorithm uses.
+pub const MAX_THREADS: usize = 2;
+
+/// Settings of one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaConfig {
+    /// Chromosomes per generation.
+    pub population: usize,
+    /// Generations at most.
+    pub generations: usize,
+    /// Probability that a selected pair is crossed.
+    pub crossover_rate: f64,
+    /// Probability that one gene mutates.
+    pub mutation_rate: f64,
+    /// Best chromosomes copied unchanged into the next generation.
+    pub elitism: usize,
+    /// Seed of the random generator.
+    pub seed: u64,
+    /// Worker threads, capped at [`MAX_THREADS`].
+    pub threads: usize,
+    /// Stop when the best cost has not improved for this many generations.
+    pub stall_generations: Option<usize>,
+    /// Stop when this much wall-clock time has passed.
+    pub time_limit: Option<Duration>,
+}
+
+/// The score of one chromosome: smaller cost is better, feasible beats infeasible.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Score {
+    /// Whether the constraints hold.
+    pub feasible: bool,
+    /// The objective when feasible, the penalised objective when not. Positive.
+    pub cost: f64,
+}
+
+impl Score {
+    /// Whether `self` is strictly better than `other`.
+    pub fn better_than(&self, other: &Score) -> bool {
+        (self.feasible, -self.cost) > (other.feasible, -other.cost)
+    }
+}
+
+/// What the genetic algorithm optimises.
+pub trait Problem: Sync {
+    /// Per-thread buffers.
+    type Scratch: Default + Send;
+    /// Lower bound of every gene.
+    fn lower(&self) -> &[f64];
+    /// Upper bound of every gene.
+    fn upper(&self) -> &[f64];
+    /// First gene of every group (crossover cuts only there).
+    fn groups(&self) -> &[usize];
+    /// Scores a chromosome.
+    fn score(&self, genes: &[f64], scratch: &mut Self::Scratch) -> Score;
+}
+
+/// What one generation looked like.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GenerationStats {
+    /// 0 for the initial population.
+    pub generation: usize,
+    /// Fitness of the best chromosome.
+    pub best_fitness: f64,
+    /// Mean fitness of the population.
+    pub mean_fitness: f64,
+    /// Cost of the best chromosome.
+    pub best_cost: f64,
+    /// Whether the best chromosome is feasible.
+    pub best_feasible: bool,
+    /// How many chromosomes are feasible.
+    pub feasible: usize,
+}
+
+/// Why the search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// All generations ran.
+    Generations,
+    /// The best cost stalled for `stall_generations`.
+    Stalled,
+    /// The time limit passed.
+    TimeLimit,
+}
+
+/// The result of a run.
+#[derive(Debug, Clone)]
+pub struct GaOutcome {
+    /// The best chromosome found.
+    pub best: Vec<f64>,
+    /// Its score.
+    pub best_score: Score,
+    /// One entry per generation, the initial population first.
+    pub history: Vec<GenerationStats>,
+    /// Why it ended.
+    pub stop: StopReason,
+    /// Chromosomes scored.
+    pub evaluations: usize,
+}
+
+/// Runs the genetic algorithm. `initial` chromosomes (clamped to the bounds) start the
+/// population; the rest is drawn uniformly within the bounds. `observer` sees every
+/// generation and may stop the run ([`Error::Interrupted`]).
+pub fn run<P: Problem>(
+    problem: &P,
+    config: &GaConfig,
+    initial: Vec<Vec<f64>>,
+    observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+) -> Result<GaOutcome> {
+    let started = Instant::now();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(config.threads.clamp(1, MAX_THREADS))
+        .thread_name(|i| format!("bumpsurf-ga-{i}"))
+        .build()
+        .map_err(|e| Error::argument("threads", e))?;
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let (lower, upper) = (problem.lower(), problem.upper());
+
+    let mut population: Vec<Vec<f64>> = initial
+        .into_iter()
+        .take(config.population)
+        .map(|g| clamp_to(g, lower, upper))
+        .collect();
+    while population.len() < config.population {
+        population.push(random_chromosome(lower, upper, &mut rng));
+    }
+
+    let score_all = |population: &[Vec<f64>]| -> Vec<Score> {
+        pool.install(|| {
+            population
+                .par_iter()
+                .map_init(P::Scratch::default, |scratch, genes| problem.score(genes, scratch))
+                .collect()
+        })
+    };
+
+    let mut scores = score_all(&population);
+    let mut evaluations = population.len();
+    let mut history = Vec::with_capacity(config.generations + 1);
+    let (mut best, mut best_score) = best_of(&population, &scores);
+    let mut since_improvement = 0;
+    let mut stop = StopReason::Generations;
+
+    for generation in 0..=config.generations {
+        let fitness = fitnesses(&scores);
+        let stats = statistics(generation, &fitness, &scores);
+        history.push(stats);
+        if observer(&stats).is_break() {
+            return Err(Error::Interrupted);
+        }
+        if generation == config.generations {
+            break;
+        }
+        if config.stall_generations.is_some_and(|n| since_improvement >= n) {
+            stop = StopReason::Stalled;
+            break;
+        }
+        if config.time_limit.is_some_and(|t| started.elapsed() >= t) {
+            stop = StopReason::TimeLimit;
+            break;
+        }
+
+        let progress = generation as f64 / config.generations as f64;
+        population = next_generation(problem, config, &population, &fitness, progress, &mut rng);
+        scores = score_all(&population);
+        evaluations += population.len();
+        let (candidate, candidate_score) = best_of(&population, &scores);
+        if candidate_score.better_than(&best_score) {
+            best = candidate;
+            best_score = candidate_score;
+            since_improvement = 0;
+        } else {
+            since_improvement += 1;
+        }
+    }
+    Ok(GaOutcome {
+        best,
+        best_score,
+        history,
+        stop,
+        evaluations,
+    })
+}
+
+fn clamp_to(mut genes: Vec<f64>, lower: &[f64], upper: &[f64]) -> Vec<f64> {
+    for (g, (&lo, &hi)) in genes.iter_mut().zip(lower.iter().zip(upper)) {
+        *g = g.clamp(lo, hi);
+    }
+    genes
+}
+
+fn random_chromosome(lower: &[f64], upper: &[f64], rng: &mut impl Rng) -> Vec<f64> {
+    lower
+        .iter()
+        .zip(upper)
+        .map(|(&lo, &hi)| lo + (hi - lo) * rng.random::<f64>())
+        .collect()
+}
+
+fn best_of(population: &[Vec<f64>], scores: &[Score]) -> (Vec<f64>, Score) {
+    let mut best = 0;
+    for (i, s) in scores.iter().enumerate() {
+        if s.better_than(&scores[best]) {
+            best = i;
+        }
+    }
+    (population[best].clone(), scores[best])
+}
+
+/// Fitness for reproduction: `1 / cost` when feasible; when infeasible
+/// `c / cost` with `c` chosen so that the best infeasible fitness is half the worst
+/// feasible one (or `c = 1` when none is feasible).
+fn fitnesses(scores: &[Score]) -> Vec<f64> {
+    let worst_feasible = scores
+        .iter()
+        .filter(|s| s.feasible)
+        .map(|s| 1.0 / s.cost)
+        .fold(f64::INFINITY, f64::min);
+    let best_infeasible_cost = scores
+        .iter()
+        .filter(|s| !s.feasible)
+        .map(|s| s.cost)
+        .fold(f64::INFINITY, f64::min);
+    let c = if worst_feasible.is_finite() {
+        0.5 * worst_feasible * best_infeasible_cost
+    } else {
+        1.0
+    };
+    scores
+        .iter()
+        .map(|s| if s.feasible { 1.0 / s.cost } else { c / s.cost })
+        .collect()
+}
+
+fn statistics(generation: usize, fitness: &[f64], scores: &[Score]) -> GenerationStats {
+    let (i, _) = fitness
+        .iter()
+        .enumerate()
+        .fold((0, f64::MIN), |(bi, bf), (i, &f)| if f > bf { (i, f) } else { (bi, bf) });
+    GenerationStats {
+        generation,
+        best_fitness: fitness[i],
+        mean_fitness: fitness.iter().sum::<f64>() / fitness.len() as f64,
+        best_cost: scores[i].cost,
+        best_feasible: scores[i].feasible,
+        feasible: scores.iter().filter(|s| s.feasible).count(),
+    }
+}
+
+fn next_generation<P: Problem>(
+    problem: &P,
+    config: &GaConfig,
+    population: &[Vec<f64>],
+    fitness: &[f64],
+    progress: f64,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Vec<f64>> {
+    let mut order: Vec<usize> = (0..population.len()).collect();
+    order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]));
+    let mut next: Vec<Vec<f64>> = order[..config.elitism.min(population.len())]
+        .iter()
+        .map(|&i| population[i].clone())
+        .collect();
+    let cumulative: Vec<f64> = fitness
+        .iter()
+        .scan(0.0, |sum, &f| {
+            *sum += f;
+            Some(*sum)
+        })
+        .collect();
+    while next.len() < config.population {
+        let a = &population[operators::roulette(&cumulative, rng)];
+        let b = &population[operators::roulette(&cumulative, rng)];
+        let (mut c, mut d) = if rng.random::<f64>() < config.crossover_rate {
+            operators::one_point_crossover(a, b, problem.groups(), rng)
+        } else {
+            (a.clone(), b.clone())
+        };
+        for child in [&mut c, &mut d] {
+            operators::mutate(
+                child,
+                problem.lower(),
+                problem.upper(),
+                config.mutation_rate,
+                progress,
+                rng,
+            );
+        }
+        next.push(c);
+        if next.len() < config.population {
+            next.push(d);
+        }
+    }
+    next
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Minimise the distance to a point, feasible only on one side of a line.
+    struct Sphere;
+    impl Problem for Sphere {
+        type Scratch = ();
+        fn lower(&self) -> &[f64] {
+            &[-1.0, -1.0, -1.0]
+        }
+        fn upper(&self) -> &[f64] {
+            &[1.0, 1.0, 1.0]
+        }
+        fn groups(&self) -> &[usize] {
+            &[0, 1, 2]
+        }
+        fn score(&self, g: &[f64], _: &mut ()) -> Score {
+            let d = (g[0] - 0.3).powi(2) + (g[1] + 0.2).powi(2) + (g[2] - 0.5).powi(2);
+            Score {
+                feasible: g[0] > 0.0,
+                cost: 1.0 + d,
+            }
+        }
+    }
+
+    fn config(threads: usize) -> GaConfig {
+        GaConfig {
+            population: 60,
+            generations: 80,
+            crossover_rate: 0.75,
+            mutation_rate: 0.05,
+            elitism: 2,
+            seed: 9,
+            threads,
+            stall_generations: None,
+            time_limit: None,
+        }
+    }
+
+    #[test]
+    fn converges_and_is_bit_identical_across_thread_counts() {
+        let mut keep_going = |_: &GenerationStats| ControlFlow::Continue(());
+        let one = run(&Sphere, &config(1), vec![], &mut keep_going).unwrap();
+        let two = run(&Sphere, &config(2), vec![], &mut keep_going).unwrap();
+        assert_eq!(one.best, two.best);
+        assert_eq!(one.history, two.history);
+        assert!(one.best_score.feasible);
+        assert!(one.best_score.cost < 1.01, "{:?}", one.best_score);
+        assert_eq!(one.history.len(), 81);
+        assert_eq!(one.evaluations, 60 * 81);
+    }
+
+    #[test]
+    fn infeasible_fitness_is_below_every_feasible_one() {
+        let scores = [
+            Score { feasible: true, cost: 100.0 },
+            Score { feasible: false, cost: 1.0 },
+            Score { feasible: true, cost: 2.0 },
+        ];
+        let f = fitnesses(&scores);
+        assert!(f[1] < f[0] && f[0] < f[2]);
+    }
+
+    #[test]
+    fn observer_can_interrupt() {
+        let mut stop_at_3 = |s: &GenerationStats| {
+            if s.generation == 3 {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        };
+        let r = run(&Sphere, &config(1), vec![], &mut stop_at_3);
+        assert!(matches!(r, Err(Error::Interrupted)));
+    }
+}

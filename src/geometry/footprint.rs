@@ -1,0 +1,132 @@
+//! The robot's rectangle at a pose (ALGORITHM.md section 0).
+//!
+//! The reference point of a pose is the middle of the rear axle; the rectangle spans
+//! `[-rear_overhang, length - rear_overhang]` along the heading and `[-width/2, width/2]`
+//! across it. Moving obstacles share the shape (Assumption 4) unless a scenario says
+//! otherwise, so this type describes them too.
+
+use parry2d_f64::na::{Isometry2, Point2, Vector2};
+use parry2d_f64::shape::Cuboid;
+
+/// A pose in the plane: the reference point and the heading (radians, CCW from +x).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose2 {
+    /// x of the reference point.
+    pub x: f64,
+    /// y of the reference point.
+    pub y: f64,
+    /// Heading, radians counter-clockwise from +x.
+    pub theta: f64,
+}
+
+impl Pose2 {
+    /// A pose from its three numbers.
+    pub const fn new(x: f64, y: f64, theta: f64) -> Self {
+        Pose2 { x, y, theta }
+    }
+
+    /// The reference point.
+    pub fn position(&self) -> Point2<f64> {
+        Point2::new(self.x, self.y)
+    }
+
+    /// The unit vector along the heading.
+    pub fn heading(&self) -> Vector2<f64> {
+        Vector2::new(self.theta.cos(), self.theta.sin())
+    }
+}
+
+/// A rectangle of `length × width` whose reference point sits `rear_overhang` in front of
+/// its rear edge, on the centre line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Footprint {
+    /// Extent along the heading.
+    pub length: f64,
+    /// Extent across the heading.
+    pub width: f64,
+    /// Distance from the rear edge to the reference point (the rear axle).
+    pub rear_overhang: f64,
+}
+
+impl Footprint {
+    /// A footprint from its three sizes (validated by the scenario, not here).
+    pub const fn new(length: f64, width: f64, rear_overhang: f64) -> Self {
+        Footprint {
+            length,
+            width,
+            rear_overhang,
+        }
+    }
+
+    /// Distance from the reference point to the rectangle's centre, along the heading.
+    pub fn center_offset(&self) -> f64 {
+        0.5 * self.length - self.rear_overhang
+    }
+
+    /// The rectangle as a parry cuboid centred on its own origin.
+    pub fn cuboid(&self) -> Cuboid {
+        Cuboid::new(Vector2::new(0.5 * self.length, 0.5 * self.width))
+    }
+
+    /// Where the cuboid of [`Footprint::cuboid`] sits for a robot at `pose`.
+    pub fn isometry(&self, pose: &Pose2) -> Isometry2<f64> {
+        let c = pose.position() + pose.heading() * self.center_offset();
+        Isometry2::new(c.coords, pose.theta)
+    }
+
+    /// The rectangle's centre for a robot at `pose`.
+    pub fn center(&self, pose: &Pose2) -> Point2<f64> {
+        pose.position() + pose.heading() * self.center_offset()
+    }
+
+    /// Half the diagonal: every point of the rectangle is this close to its centre.
+    pub fn circumradius(&self) -> f64 {
+        0.5 * self.length.hypot(self.width)
+    }
+
+    /// The four corners, counter-clockwise from the rear right.
+    pub fn corners(&self, pose: &Pose2) -> [Point2<f64>; 4] {
+        let t = pose.heading();
+        let n = Vector2::new(-t.y, t.x);
+        let p = pose.position();
+        let rear = -self.rear_overhang;
+        let front = self.length - self.rear_overhang;
+        let half = 0.5 * self.width;
+        [
+            p + t * rear - n * half,
+            p + t * front - n * half,
+            p + t * front + n * half,
+            p + t * rear + n * half,
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn corners_span_the_documented_rectangle() {
+        let fp = Footprint::new(0.5, 0.25, 0.075);
+        let c = fp.corners(&Pose2::new(1.0, 2.0, 0.0));
+        assert!((c[0] - Point2::new(0.925, 1.875)).norm() < 1e-15);
+        assert!((c[2] - Point2::new(1.425, 2.125)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn isometry_places_the_cuboid_on_the_corners() {
+        let fp = Footprint::new(0.5, 0.25, 0.075);
+        let pose = Pose2::new(-1.0, 0.5, 0.7);
+        let iso = fp.isometry(&pose);
+        let he = fp.cuboid().half_extents;
+        let local = [
+            Point2::new(-he.x, -he.y),
+            Point2::new(he.x, -he.y),
+            Point2::new(he.x, he.y),
+            Point2::new(-he.x, he.y),
+        ];
+        for (l, c) in local.iter().zip(fp.corners(&pose)) {
+            assert!((iso * l - c).norm() < 1e-14);
+        }
+    }
+}

@@ -1,0 +1,35 @@
+//! # bumpsurf
+//!
+//! Motion planning for a car-like robot among static and moving obstacles, after
+//! E. K. Xidias, "A Decision Algorithm for Motion Planning of Car-Like Robots in Dynamic
+//! Environments", *Cybernetics and Systems* (2021), doi:10.1080/01969722.2021.1909844.
+//!
+//! The method has two stages, and the modules follow the data through them:
+//!
+//! 1. **Global path, static world.** A [`scenario`] is validated, turned into a
+//!    [`world`] (normalisation, virtual obstacles in narrow passages, the Bump-Surface, a
+//!    (2,2)-degree [`spline`] surface), and a quadratic B-spline [`path`] is searched for by a
+//!    real-coded genetic algorithm ([`ga`]) that minimises its length on the surface under a
+//!    curvature bound and a clearance bound ([`geometry`]: oriented-rectangle distances).
+//! 2. **Dynamic phase.** The robot drives that path; on sensing a moving obstacle, the
+//!    [`decision`] algorithm (closing speed, collision area, TTC, probability of collision)
+//!    picks an action that the [`local`] planner carries out (speed change, GA detour,
+//!    emergency brake) inside the fixed-step [`sim`]ulation.
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod ga;
+pub mod geometry;
+pub mod path;
+pub mod planner;
+pub mod scenario;
+pub mod spline;
+pub mod world;
+
+#[cfg(feature = "python")]
+mod python;
+
+pub use error::{Error, Result};
+
+/// Points and vectors: the nalgebra that parry re-exports, so there is one math library.
+pub use parry2d_f64::na;

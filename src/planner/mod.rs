@@ -1,0 +1,410 @@
+//! `plan()`: the paper's global path (ALGORITHM.md section 3). A [`World`], a path
+//! [`PathEncoding`] and [`PathEvaluator`], and the [`ga`](crate::ga) together give a
+//! [`PlanResult`] whose [`PlanStatus`] always says what the path is worth.
+
+pub mod seeding;
+
+use std::ops::ControlFlow;
+use std::time::{Duration, Instant};
+
+use parry2d_f64::na::Point2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde_json::{json, Value};
+
+use crate::ga::{self, GaConfig, GenerationStats, Problem, Score, StopReason, MAX_THREADS};
+use crate::geometry::Pose2;
+use crate::path::{Evaluation, PathEncoding, PathEvaluator, PathLimits, PathSamples, Scratch};
+use crate::scenario::{InitKind, Scenario};
+use crate::world::World;
+use crate::Result;
+
+/// What a plan is worth, after OMPL's `PlannerStatus`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlanStatus {
+    /// A feasible path: every constraint holds.
+    Exact,
+    /// No feasible path was found; the best infeasible one is returned with its violations.
+    Approximate,
+    /// The start pose violates the clearance bound (e.g. it lies in a virtual obstacle).
+    InvalidStart,
+    /// The goal pose violates the clearance bound.
+    InvalidGoal,
+    /// The time limit ended the search; the best path so far is returned (feasible or not).
+    Timeout,
+}
+
+impl PlanStatus {
+    /// The status's name in results and files.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            PlanStatus::Exact => "exact",
+            PlanStatus::Approximate => "approximate",
+            PlanStatus::InvalidStart => "invalid_start",
+            PlanStatus::InvalidGoal => "invalid_goal",
+            PlanStatus::Timeout => "timeout",
+        }
+    }
+}
+
+/// One planning query in a world: between two poses, with the GA's settings.
+#[derive(Debug, Clone)]
+pub struct PlanRequest {
+    /// Start pose (world units).
+    pub start: Pose2,
+    /// Goal pose (world units).
+    pub goal: Pose2,
+    /// Control points `K` of the path (≥ 3).
+    pub control_points: usize,
+    /// Curvature and clearance bounds.
+    pub limits: PathLimits,
+    /// Fixed sample count, or automatic.
+    pub samples: Option<usize>,
+    /// How the first population is made.
+    pub init: InitKind,
+    /// The genetic algorithm's settings.
+    pub ga: GaConfig,
+}
+
+impl PlanRequest {
+    /// The global planning query of a scenario.
+    pub fn from_scenario(scenario: &Scenario) -> Self {
+        let p = &scenario.planner;
+        let r = &scenario.robot;
+        PlanRequest {
+            start: Pose2::new(scenario.start.x, scenario.start.y, scenario.start.theta),
+            goal: Pose2::new(scenario.goal.x, scenario.goal.y, scenario.goal.theta),
+            control_points: p.control_points,
+            limits: PathLimits {
+                max_curvature: r.max_steer.tan() / r.wheelbase,
+                d_safe: p.d_safe,
+            },
+            samples: p.samples,
+            init: p.init,
+            ga: GaConfig {
+                population: p.population,
+                generations: p.generations,
+                crossover_rate: p.crossover_rate,
+                mutation_rate: p.mutation_rate,
+                elitism: p.elitism,
+                seed: p.seed,
+                threads: p.threads,
+                stall_generations: p.stall_generations,
+                time_limit: p.time_limit.map(Duration::from_secs_f64),
+            },
+        }
+    }
+}
+
+/// The outcome of a planning query.
+#[derive(Debug, Clone)]
+pub struct PlanResult {
+    /// What the path is worth.
+    pub status: PlanStatus,
+    /// Why, in words, when the status is not `Exact`.
+    pub reason: Option<String>,
+    /// The control polygon (world units); empty for an invalid start or goal.
+    pub control_points: Vec<Point2<f64>>,
+    /// The path's figures; `None` for an invalid start or goal.
+    pub evaluation: Option<Evaluation>,
+    /// The per-sample figures (empty without a path).
+    pub samples: PathSamples,
+    /// Per generation, the initial population first.
+    pub history: Vec<GenerationStats>,
+    /// Chromosomes scored.
+    pub evaluations: usize,
+    /// Wall-clock time of the query.
+    pub elapsed_s: f64,
+    /// The seed used.
+    pub seed: u64,
+    /// Worker threads used.
+    pub threads: usize,
+    /// The bounds the path was held to.
+    pub limits: PathLimits,
+    /// Things the caller should know (a capped thread count, say).
+    pub warnings: Vec<String>,
+}
+
+impl PlanResult {
+    /// Whether the path meets every constraint.
+    pub fn feasible(&self) -> bool {
+        self.evaluation.is_some_and(|e| e.feasible)
+    }
+
+    /// Generations run after the initial population.
+    pub fn generations(&self) -> usize {
+        self.history.len().saturating_sub(1)
+    }
+
+    /// The result as JSON (arrays as nested lists, missing figures as `null`).
+    pub fn to_value(&self) -> Value {
+        let e = self.evaluation.as_ref();
+        let s = &self.samples;
+        json!({
+            "status": self.status.as_str(),
+            "feasible": self.feasible(),
+            "reason": self.reason,
+            "length": e.map(|e| e.length),
+            "surface_length": e.map(|e| e.surface_length),
+            "max_curvature": e.map(|e| e.max_curvature),
+            "max_curvature_discrete": e.map(|e| e.max_curvature_discrete),
+            "min_clearance": e.map(|e| e.min_clearance),
+            "violations": e.map(|e| json!({
+                "curvature_excess": e.curvature_excess,
+                "clearance_shortfall": e.clearance_shortfall,
+                "clearance_samples": e.clearance_violations,
+            })),
+            "curvature_limit": self.limits.max_curvature,
+            "d_safe": self.limits.d_safe,
+            "samples": e.map(|e| e.samples),
+            "sample_spacing": e.map(|e| e.sample_spacing),
+            "control_points": self.control_points.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
+            "poses": s.poses.iter().map(|p| [p.x, p.y, p.theta]).collect::<Vec<_>>(),
+            "curvature": s.curvature,
+            "clearance": s.clearance,
+            "history": self.history.iter().map(|h| h.best_fitness).collect::<Vec<_>>(),
+            "mean_fitness": self.history.iter().map(|h| h.mean_fitness).collect::<Vec<_>>(),
+            "feasible_count": self.history.iter().map(|h| h.feasible).collect::<Vec<_>>(),
+            "generations": self.generations(),
+            "evaluations": self.evaluations,
+            "elapsed_s": self.elapsed_s,
+            "seed": self.seed,
+            "threads": self.threads,
+            "warnings": self.warnings,
+        })
+    }
+}
+
+/// The GA's view of a planning query.
+struct PathProblem<'w> {
+    encoding: PathEncoding,
+    evaluator: PathEvaluator<'w>,
+    /// Clearance shortfalls are measured in units of this distance.
+    d_ref: f64,
+}
+
+/// Per-thread buffers of [`PathProblem`].
+#[derive(Default)]
+struct PathScratch {
+    polygon: Vec<Point2<f64>>,
+    eval: Scratch,
+}
+
+impl PathProblem<'_> {
+    fn control_points(&self, genes: &[f64], out: &mut Vec<Point2<f64>>) {
+        self.encoding.decode_into(genes, out);
+        let n = self.evaluator.world().normalization();
+        for p in out.iter_mut() {
+            *p = n.to_world(p);
+        }
+    }
+}
+
+impl Problem for PathProblem<'_> {
+    type Scratch = PathScratch;
+
+    fn lower(&self) -> &[f64] {
+        self.encoding.lower()
+    }
+
+    fn upper(&self) -> &[f64] {
+        self.encoding.upper()
+    }
+
+    fn groups(&self) -> &[usize] {
+        self.encoding.groups()
+    }
+
+    fn score(&self, genes: &[f64], scratch: &mut PathScratch) -> Score {
+        self.control_points(genes, &mut scratch.polygon);
+        match self.evaluator.evaluate_fast(&scratch.polygon, &mut scratch.eval) {
+            Ok((e, _)) if e.feasible => Score {
+                feasible: true,
+                cost: e.surface_length,
+            },
+            Ok((e, mean_shortfall)) => Score {
+                feasible: false,
+                cost: e.penalised_length(mean_shortfall, self.d_ref),
+            },
+            // Genes are finite and clamped, so the spline always builds; should it not,
+            // the candidate is simply the worst.
+            Err(_) => Score {
+                feasible: false,
+                cost: f64::MAX,
+            },
+        }
+    }
+}
+
+/// Plans the global path of a scenario.
+pub fn plan(scenario: &Scenario) -> Result<PlanResult> {
+    plan_with_observer(scenario, &mut |_| ControlFlow::Continue(()))
+}
+
+/// [`plan`] with an observer that sees every generation and may interrupt.
+pub fn plan_with_observer(
+    scenario: &Scenario,
+    observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+) -> Result<PlanResult> {
+    let started = Instant::now();
+    let world = World::new(scenario)?;
+    let mut result = plan_in(&world, &PlanRequest::from_scenario(scenario), observer)?;
+    result.elapsed_s = started.elapsed().as_secs_f64();
+    Ok(result)
+}
+
+/// Plans between two poses in an already built world (the global path, or a local
+/// detour in a world with extra obstacles).
+pub fn plan_in(
+    world: &World,
+    request: &PlanRequest,
+    observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+) -> Result<PlanResult> {
+    let started = Instant::now();
+    let mut warnings = Vec::new();
+    if request.ga.threads > MAX_THREADS {
+        warnings.push(format!(
+            "planner.threads = {} capped at {MAX_THREADS}",
+            request.ga.threads
+        ));
+    }
+    let threads = request.ga.threads.clamp(1, MAX_THREADS);
+    let empty = |status: PlanStatus, reason: String| PlanResult {
+        status,
+        reason: Some(reason),
+        control_points: Vec::new(),
+        evaluation: None,
+        samples: PathSamples::default(),
+        history: Vec::new(),
+        evaluations: 0,
+        elapsed_s: started.elapsed().as_secs_f64(),
+        seed: request.ga.seed,
+        threads,
+        limits: request.limits,
+        warnings: warnings.clone(),
+    };
+    let d_safe = request.limits.d_safe;
+    for (status, name, pose) in [
+        (PlanStatus::InvalidStart, "start", &request.start),
+        (PlanStatus::InvalidGoal, "goal", &request.goal),
+    ] {
+        let clearance = world.clearance(pose, true);
+        if clearance < d_safe {
+            let inside_virtual = world.clearance(pose, false) >= d_safe;
+            let why = if inside_virtual {
+                "lies in a virtual obstacle closing a passage narrower than twice the robot's width (planner.fill_narrow_passages = false keeps such passages open)"
+            } else {
+                "is closer to an obstacle or the border than d_safe"
+            };
+            return Ok(empty(
+                status,
+                format!("{name}: the robot's rectangle {why}; clearance {clearance}, d_safe {d_safe}"),
+            ));
+        }
+    }
+
+    let n = world.normalization();
+    let (start_unit, goal_unit) = (n.to_unit(&request.start.position()), n.to_unit(&request.goal.position()));
+    let unit_start = Pose2::new(start_unit.x, start_unit.y, request.start.theta);
+    let unit_goal = Pose2::new(goal_unit.x, goal_unit.y, request.goal.theta);
+    let span = (goal_unit - start_unit).norm().max(world.footprint().length / n.scale);
+    let encoding = PathEncoding::new(
+        &unit_start,
+        &unit_goal,
+        request.control_points,
+        &n.unit_bounds(world.bounds()),
+        (0.01 * span, span),
+    );
+    let fp = world.footprint();
+    let problem = PathProblem {
+        encoding,
+        evaluator: PathEvaluator::new(world, request.limits, request.samples),
+        d_ref: d_safe.max(0.1 * fp.width),
+    };
+    let initial = match request.init {
+        InitKind::Random => Vec::new(),
+        InitKind::Seeded => seeded_population(world, request, &problem.encoding),
+    };
+    let mut ga_config = request.ga.clone();
+    ga_config.threads = threads;
+    let outcome = ga::run(&problem, &ga_config, initial, observer)?;
+
+    let mut control_points = Vec::new();
+    problem.control_points(&outcome.best, &mut control_points);
+    let (evaluation, samples) = problem.evaluator.evaluate(&control_points)?;
+    let (status, reason) = match (outcome.stop, evaluation.feasible) {
+        (StopReason::TimeLimit, feasible) => (
+            PlanStatus::Timeout,
+            Some(format!(
+                "the time limit ended the search after {} generations; the best path so far is {}",
+                outcome.history.len() - 1,
+                if feasible { "feasible" } else { "infeasible" }
+            )),
+        ),
+        (_, true) => (PlanStatus::Exact, None),
+        (_, false) => (PlanStatus::Approximate, Some(violation_text(&evaluation, &request.limits))),
+    };
+    Ok(PlanResult {
+        status,
+        reason,
+        control_points,
+        evaluation: Some(evaluation),
+        samples,
+        history: outcome.history,
+        evaluations: outcome.evaluations,
+        elapsed_s: started.elapsed().as_secs_f64(),
+        seed: request.ga.seed,
+        threads,
+        limits: request.limits,
+        warnings,
+    })
+}
+
+fn violation_text(e: &Evaluation, limits: &PathLimits) -> String {
+    let mut parts = Vec::new();
+    if e.curvature_excess > 0.0 {
+        parts.push(format!(
+            "curvature {:.4} exceeds the limit {:.4}",
+            e.max_curvature, limits.max_curvature
+        ));
+    }
+    if e.clearance_violations > 0 {
+        parts.push(format!(
+            "{} of {} samples are closer than d_safe = {} (clearance down to {:.4})",
+            e.clearance_violations, e.samples, limits.d_safe, e.min_clearance
+        ));
+    }
+    format!("no feasible path found: {}", parts.join("; "))
+}
+
+/// A quarter of the population around the A* route's control polygon, jittered; the
+/// rest is left to the random draw. Without a route, nothing is seeded.
+fn seeded_population(world: &World, request: &PlanRequest, encoding: &PathEncoding) -> Vec<Vec<f64>> {
+    let Some(route) = seeding::coarse_route(
+        world,
+        request.start.position(),
+        request.goal.position(),
+        request.limits.d_safe,
+    ) else {
+        return Vec::new();
+    };
+    let k = request.control_points;
+    let n = world.normalization();
+    let mut polygon = vec![request.start.position()];
+    polygon.extend(seeding::spread_along(&route, k - 2));
+    polygon.push(request.goal.position());
+    let unit: Vec<Point2<f64>> = polygon.iter().map(|p| n.to_unit(p)).collect();
+    let centre = encoding.encode(&unit);
+    let mut rng = ChaCha8Rng::seed_from_u64(request.ga.seed ^ 0x5EED);
+    let jitter = 0.02;
+    let mut seeds = vec![centre.clone()];
+    while seeds.len() < request.ga.population / 4 {
+        seeds.push(
+            centre
+                .iter()
+                .map(|g| g + jitter * (2.0 * rng.random::<f64>() - 1.0))
+                .collect(),
+        );
+    }
+    seeds
+}

@@ -1,0 +1,103 @@
+//! A clever start for the genetic algorithm (`planner.init = "seeded"`): a coarse route
+//! found by A* over the free nodes of the Bump-Surface's grid, turned into a control
+//! polygon. The paper starts from random chromosomes (`init = "random"`); seeding only
+//! changes where the search begins, never what counts as feasible.
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use parry2d_f64::na::Point2;
+
+use crate::world::World;
+
+/// Free-space margin a grid node needs to be on the route: half the robot's width plus
+/// the safety distance (world units).
+fn node_margin(world: &World, d_safe: f64) -> f64 {
+    0.5 * world.footprint().width + d_safe
+}
+
+/// A route of world points from `start` to `goal` through grid nodes that keep
+/// [`node_margin`] from every obstacle and the border, or `None` when the grid has none.
+pub fn coarse_route(world: &World, start: Point2<f64>, goal: Point2<f64>, d_safe: f64) -> Option<Vec<Point2<f64>>> {
+    let bump = world.bump_surface();
+    let ng = bump.ng();
+    let n = world.normalization();
+    let bounds = world.bounds();
+    let margin = node_margin(world, d_safe);
+    let nodes: Vec<Point2<f64>> = bump.net().iter().map(|p| n.to_world(&Point2::new(p.x, p.y))).collect();
+    let free: Vec<bool> = nodes
+        .iter()
+        .map(|p| {
+            bounds.inner_distance(p) >= margin
+                && world.planning_obstacles().distance_to_point(p) >= margin
+        })
+        .collect();
+    let nearest_free = |target: Point2<f64>| {
+        (0..nodes.len())
+            .filter(|&i| free[i])
+            .min_by(|&a, &b| (nodes[a] - target).norm().total_cmp(&(nodes[b] - target).norm()))
+    };
+    let (from, to) = (nearest_free(start)?, nearest_free(goal)?);
+
+    // A* on the 8-connected grid, costs in world units; f64 costs ordered by their bits
+    // (valid for non-negative floats) keep the heap deterministic.
+    let h = |i: usize| (nodes[i] - nodes[to]).norm();
+    let mut g = vec![f64::INFINITY; nodes.len()];
+    let mut parent = vec![usize::MAX; nodes.len()];
+    let mut open = BinaryHeap::new();
+    g[from] = 0.0;
+    open.push(Reverse((h(from).to_bits(), from)));
+    while let Some(Reverse((_, i))) = open.pop() {
+        if i == to {
+            break;
+        }
+        let (r, c) = ((i / ng) as isize, (i % ng) as isize);
+        for (dr, dc) in [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)] {
+            let (nr, nc) = (r + dr, c + dc);
+            if nr < 0 || nc < 0 || nr >= ng as isize || nc >= ng as isize {
+                continue;
+            }
+            let j = nr as usize * ng + nc as usize;
+            if !free[j] {
+                continue;
+            }
+            let cost = g[i] + (nodes[j] - nodes[i]).norm();
+            if cost < g[j] {
+                g[j] = cost;
+                parent[j] = i;
+                open.push(Reverse(((cost + h(j)).to_bits(), j)));
+            }
+        }
+    }
+    if !g[to].is_finite() {
+        return None;
+    }
+    let mut route = vec![goal, nodes[to]];
+    let mut i = to;
+    while i != from {
+        i = parent[i];
+        route.push(nodes[i]);
+    }
+    route.push(start);
+    route.reverse();
+    Some(route)
+}
+
+/// `count` points spread at equal arc length along the inside of a polyline (its ends
+/// excluded).
+pub fn spread_along(route: &[Point2<f64>], count: usize) -> Vec<Point2<f64>> {
+    let lengths: Vec<f64> = route.windows(2).map(|w| (w[1] - w[0]).norm()).collect();
+    let total: f64 = lengths.iter().sum();
+    (1..=count)
+        .map(|k| {
+            let mut target = total * k as f64 / (count + 1) as f64;
+            for (w, &len) in route.windows(2).zip(&lengths) {
+                if target <= len && len > 0.0 {
+                    return w[0] + (w[1] - w[0]) * (target / len);
+                }
+                target -= len;
+            }
+            *route.last().expect("a route has two points at least")
+        })
+        .collect()
+}

@@ -1,0 +1,149 @@
+//! The Python exception hierarchy, mirrored from [`crate::Error`].
+//!
+//! ```text
+//! BumpsurfError(Exception)
+//! ├── ScenarioError(BumpsurfError, ValueError)   a scenario field is wrong
+//! ├── ArgumentError(BumpsurfError, ValueError)   a function argument is wrong
+//! ├── FileError(BumpsurfError, OSError)          a file could not be read or written
+//! └── InternalError(BumpsurfError)               a bug: a Rust panic, caught at the border
+//! ```
+//! `Error::Interrupted` becomes `KeyboardInterrupt`. Classes with two bases cannot be
+//! declared with `create_exception!`, so they are made with `type(...)` when the module is
+//! first imported.
+
+use std::any::Any;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use pyo3::exceptions::{PyException, PyKeyboardInterrupt, PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyTuple, PyType};
+
+use crate::Error;
+
+pyo3::create_exception!(
+    bumpsurf_rs,
+    BumpsurfError,
+    PyException,
+    "Base class of every error bumpsurf raises."
+);
+
+static SCENARIO_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static ARGUMENT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static FILE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static INTERNAL_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+fn make_class<'py>(
+    py: Python<'py>,
+    name: &str,
+    bases: Bound<'py, PyTuple>,
+    doc: &str,
+) -> PyResult<Py<PyType>> {
+    let namespace = PyDict::new(py);
+    namespace.set_item("__module__", "bumpsurf_rs")?;
+    namespace.set_item("__doc__", doc)?;
+    let class = py
+        .import("builtins")?
+        .getattr("type")?
+        .call1((name, bases, namespace))?;
+    Ok(class.cast_into::<PyType>()?.unbind())
+}
+
+fn class<'py>(py: Python<'py>, cell: &PyOnceLock<Py<PyType>>) -> Bound<'py, PyType> {
+    cell.get(py)
+        .expect("exception classes are made when the module is imported")
+        .bind(py)
+        .clone()
+}
+
+/// Makes the exception classes and adds them to the module.
+pub fn register<'py>(m: &Bound<'py, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    let base = py.get_type::<BumpsurfError>();
+    m.add("BumpsurfError", &base)?;
+    let with = |other: Bound<'py, PyType>| PyTuple::new(py, [base.clone(), other]);
+    let classes: [(&PyOnceLock<Py<PyType>>, &str, Bound<'py, PyTuple>, &str); 4] = [
+        (
+            &SCENARIO_ERROR,
+            "ScenarioError",
+            with(py.get_type::<PyValueError>())?,
+            "A scenario field has a value the method cannot use; the message starts with the field path.",
+        ),
+        (
+            &ARGUMENT_ERROR,
+            "ArgumentError",
+            with(py.get_type::<PyValueError>())?,
+            "A function argument is unusable (wrong shape, out of range); the message starts with its name.",
+        ),
+        (
+            &FILE_ERROR,
+            "FileError",
+            with(py.get_type::<PyOSError>())?,
+            "A file could not be read or written.",
+        ),
+        (
+            &INTERNAL_ERROR,
+            "InternalError",
+            PyTuple::new(py, [base.clone()])?,
+            "A bug in bumpsurf (a Rust panic caught at the Python border); please report it.",
+        ),
+    ];
+    for (cell, name, bases, doc) in classes {
+        let made = make_class(py, name, bases, doc)?;
+        m.add(name, made.bind(py))?;
+        let _ = cell.set(py, made);
+    }
+    Ok(())
+}
+
+impl From<Error> for PyErr {
+    fn from(error: Error) -> PyErr {
+        Python::attach(|py| {
+            let message = error.to_string();
+            match error {
+                Error::Scenario { .. } => PyErr::from_type(class(py, &SCENARIO_ERROR), message),
+                Error::Argument { .. } => PyErr::from_type(class(py, &ARGUMENT_ERROR), message),
+                Error::Io { .. } => PyErr::from_type(class(py, &FILE_ERROR), message),
+                Error::Interrupted => PyKeyboardInterrupt::new_err(message),
+            }
+        })
+    }
+}
+
+/// An argument error raised from the bindings themselves.
+pub fn argument_error(name: &str, message: impl std::fmt::Display) -> PyErr {
+    Error::argument(name, message).into()
+}
+
+fn panic_message(payload: &(dyn Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string())
+}
+
+/// Runs `f`, turning a Rust panic into `InternalError` so that no `PanicException` ever
+/// reaches Python.
+pub fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(result) => result,
+        Err(payload) => Python::attach(|py| {
+            Err(PyErr::from_type(
+                class(py, &INTERNAL_ERROR),
+                format!("internal error (please report): {}", panic_message(payload.as_ref())),
+            ))
+        }),
+    }
+}
+
+/// Runs `f` with the GIL released (long work), panics caught, errors converted.
+pub fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> crate::Result<T> + Send) -> PyResult<T> {
+    match py.detach(|| catch_unwind(AssertUnwindSafe(f))) {
+        Ok(result) => result.map_err(PyErr::from),
+        Err(payload) => Err(PyErr::from_type(
+            class(py, &INTERNAL_ERROR),
+            format!("internal error (please report): {}", panic_message(payload.as_ref())),
+        )),
+    }
+}

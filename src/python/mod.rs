@@ -1,0 +1,25 @@
+//! The PyO3 module `bumpsurf_rs._bumpsurf_rs`: a thin typed shell over the library.
+//!
+//! One file per exposed type. Every entry point converts errors through [`errors`] and
+//! catches panics, and every long call releases the GIL ([`errors::detached`]).
+
+mod convert;
+mod errors;
+mod scenario;
+mod spline;
+mod world;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _bumpsurf_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    errors::register(m)?;
+    m.add_class::<scenario::PyScenario>()?;
+    m.add_function(wrap_pyfunction!(scenario::scenario_schema, m)?)?;
+    m.add_class::<world::PyWorld>()?;
+    m.add_class::<world::PyBumpSurface>()?;
+    m.add_class::<spline::PyBSplineCurve>()?;
+    m.add_class::<spline::PyBSplineSurface>()?;
+    Ok(())
+}

@@ -1,0 +1,160 @@
+//! `bumpsurf_rs.BSplineCurve` and `bumpsurf_rs.BSplineSurface`: batch evaluation of the
+//! library's clamped uniform B-splines on numpy arrays.
+
+use numpy::{PyArray1, PyArray2};
+use parry2d_f64::na::{Point2, Point3};
+use pyo3::prelude::*;
+
+use super::convert::{array1, array2, rows, values, Matrix, Vector};
+use super::errors::{argument_error, guarded};
+use crate::spline::{BSplineCurve, BSplineSurface};
+
+/// A clamped uniform B-spline curve in the plane over `s ∈ [0, 1]`.
+#[pyclass(name = "BSplineCurve", module = "bumpsurf_rs", frozen)]
+pub struct PyBSplineCurve {
+    inner: BSplineCurve,
+}
+
+#[pymethods]
+impl PyBSplineCurve {
+    #[new]
+    #[pyo3(signature = (control_points, degree = 2))]
+    fn new(control_points: Matrix<'_>, degree: usize) -> PyResult<Self> {
+        guarded(|| {
+            let points = rows("control_points", &control_points, 2)?
+                .into_iter()
+                .map(|r| Point2::new(r[0], r[1]))
+                .collect();
+            let inner = BSplineCurve::new(points, degree)
+                .map_err(|e| argument_error("control_points", e))?;
+            Ok(PyBSplineCurve { inner })
+        })
+    }
+
+    /// The degree.
+    #[getter]
+    fn degree(&self) -> usize {
+        self.inner.degree()
+    }
+
+    /// The control points, `(K, 2)`.
+    #[getter]
+    fn control_points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let flat = self.inner.control_points().iter().flat_map(|p| [p.x, p.y]).collect();
+        array2(py, flat, 2)
+    }
+
+    /// The clamped uniform knot vector, `(K + degree + 1,)`.
+    #[getter]
+    fn knots<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, self.inner.knots().to_vec())
+    }
+
+    /// Points `C(s)` for each parameter of `s`, `(N, 2)`.
+    fn evaluate<'py>(&self, py: Python<'py>, s: Vector<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let s = values("s", &s)?;
+        let flat = s.iter().flat_map(|&t| {
+            let p = self.inner.evaluate(t);
+            [p.x, p.y]
+        });
+        Ok(array2(py, flat.collect(), 2))
+    }
+
+    /// The `order`-th derivative `dᵏC/dsᵏ` at each parameter, `(N, 2)`.
+    #[pyo3(signature = (s, order = 1))]
+    fn derivative<'py>(&self, py: Python<'py>, s: Vector<'py>, order: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let s = values("s", &s)?;
+        let flat = s.iter().flat_map(|&t| {
+            let d = self.inner.derivative(t, order);
+            [d.x, d.y]
+        });
+        Ok(array2(py, flat.collect(), 2))
+    }
+
+    /// The exact curvature `|x'y'' - y'x''| / |C'|³` at each parameter, `(N,)`.
+    fn curvature<'py>(&self, py: Python<'py>, s: Vector<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let s = values("s", &s)?;
+        Ok(array1(py, s.iter().map(|&t| self.inner.curvature(t)).collect()))
+    }
+
+    /// The largest curvature over the whole curve and the parameter where it is reached.
+    fn max_curvature(&self) -> (f64, f64) {
+        self.inner.max_curvature()
+    }
+
+    /// The arc length.
+    fn length(&self) -> f64 {
+        self.inner.length()
+    }
+
+    /// `n` points on the curve, from `C(0)` to `C(1)`, joined by equal chords: `(n, 2)`.
+    fn resample<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        if n < 2 {
+            return Err(argument_error("n", format!("must be >= 2, got {n}")));
+        }
+        let r = self.inner.resample(n);
+        Ok(array2(py, r.points.iter().flat_map(|p| [p.x, p.y]).collect(), 2))
+    }
+
+    /// The parameters of the points of [`resample`](Self::resample), `(n,)`, increasing.
+    fn resample_parameters<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        if n < 2 {
+            return Err(argument_error("n", format!("must be >= 2, got {n}")));
+        }
+        Ok(array1(py, self.inner.resample(n).params))
+    }
+}
+
+/// A clamped uniform B-spline surface in space over `(u, v) ∈ [0, 1]²`.
+#[pyclass(name = "BSplineSurface", module = "bumpsurf_rs", frozen)]
+pub struct PyBSplineSurface {
+    inner: BSplineSurface,
+}
+
+#[pymethods]
+impl PyBSplineSurface {
+    /// `net` is an `(nu, nv, 3)` array of control points, `net[i, j]` the i-th along u.
+    #[new]
+    #[pyo3(signature = (net, degree_u = 2, degree_v = 2))]
+    fn new(net: &Bound<'_, PyAny>, degree_u: usize, degree_v: usize) -> PyResult<Self> {
+        guarded(|| {
+            let array: numpy::PyArrayLike3<'_, f64, numpy::AllowTypeChange> = net.extract()?;
+            let view = array.as_array();
+            let (nu, nv, c) = view.dim();
+            if c != 3 {
+                return Err(argument_error("net", format!("expected shape (nu, nv, 3), got ({nu}, {nv}, {c})")));
+            }
+            let points: Vec<Point3<f64>> = view
+                .outer_iter()
+                .flat_map(|row| {
+                    row.outer_iter()
+                        .map(|p| Point3::new(p[0], p[1], p[2]))
+                        .collect::<Vec<_>>()
+                })
+                .collect();
+            let inner = BSplineSurface::new(points, nu, nv, degree_u, degree_v)
+                .map_err(|e| argument_error("net", e))?;
+            Ok(PyBSplineSurface { inner })
+        })
+    }
+
+    /// Points `S(u, v)` for each row of an `(N, 2)` array of parameters, `(N, 3)`.
+    fn evaluate<'py>(&self, py: Python<'py>, uv: Matrix<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let uv = rows("uv", &uv, 2)?;
+        let flat = uv.iter().flat_map(|r| {
+            let p = self.inner.evaluate(r[0], r[1]);
+            [p.x, p.y, p.z]
+        });
+        Ok(array2(py, flat.collect(), 3))
+    }
+
+    /// The partial derivative `∂^(du+dv) S / ∂u^du ∂v^dv` at each parameter pair, `(N, 3)`.
+    fn derivative<'py>(&self, py: Python<'py>, uv: Matrix<'py>, du: usize, dv: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let uv = rows("uv", &uv, 2)?;
+        let flat = uv.iter().flat_map(|r| {
+            let d = self.inner.derivative(r[0], r[1], du, dv);
+            [d.x, d.y, d.z]
+        });
+        Ok(array2(py, flat.collect(), 3))
+    }
+}

@@ -1,0 +1,182 @@
+//! The scenario file: one JSON document that describes a whole planning problem.
+//!
+//! A scenario is read in two steps, and both report problems the same way, as
+//! [`Error::Scenario`] with the field path first (`robot.width`,
+//! `static_obstacles[2].polygon[0]`), so that a user can find the line to fix:
+//!
+//! 1. *Parsing* ([`Scenario::from_json`], [`Scenario::load`], [`Scenario::from_value`]):
+//!    missing keys, unknown keys (a typo must not silently fall back to a default) and
+//!    wrong types.
+//! 2. *Validation* ([`validate`]): every value the method cannot use, in file order, the
+//!    first one found.
+//!
+//! The format is documented field by field on [`Scenario`] and its section types, and
+//! for other tools as a JSON Schema by [`json_schema`].
+
+mod schema;
+mod types;
+mod validate;
+
+pub use schema::json_schema;
+pub use types::{
+    DecisionConfig, DecisionMode, InitKind, MovingObstacle, PlannerConfig, Pose, Robot, Scenario,
+    SimConfig, StaticObstacle, WorldBounds,
+};
+pub use validate::{max_grid, validate, MAX_GRID_BYTES};
+
+use parry2d_f64::na::Point2;
+
+use crate::error::{Error, Result};
+use crate::geometry::ObstacleSet;
+
+/// The path used when a problem belongs to the document as a whole (bad JSON syntax, a
+/// top-level value that is not an object, trailing text).
+const ROOT_PATH: &str = "<root>";
+
+impl Scenario {
+    /// Parses and validates a scenario from JSON text.
+    pub fn from_json(text: &str) -> Result<Scenario> {
+        let mut deserializer = serde_json::Deserializer::from_str(text);
+        let scenario = deserialize(&mut deserializer)?;
+        deserializer
+            .end()
+            .map_err(|err| Error::scenario(ROOT_PATH, err))?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Reads, parses and validates a scenario file. A file that cannot be read gives
+    /// [`Error::Io`] with the file's path; a bad scenario gives [`Error::Scenario`].
+    pub fn load(path: impl AsRef<std::path::Path>) -> Result<Scenario> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
+        Scenario::from_json(&text)
+    }
+
+    /// Parses and validates a scenario from an already-parsed JSON value, as the Python
+    /// bindings hand it over (a `dict` converted to JSON).
+    pub fn from_value(value: serde_json::Value) -> Result<Scenario> {
+        let scenario = deserialize(value)?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// The static obstacles as a geometry set (world units), their convex pieces made.
+    pub fn static_obstacle_set(&self) -> Result<ObstacleSet> {
+        let polygons = self
+            .static_obstacles
+            .iter()
+            .map(|o| o.polygon.iter().map(|&[x, y]| Point2::new(x, y)).collect())
+            .collect();
+        ObstacleSet::new(polygons).map_err(|e| {
+            Error::scenario(
+                format!("static_obstacles[{}].polygon", e.index),
+                "could not be split into convex pieces",
+            )
+        })
+    }
+
+    /// Checks every rule of [`validate`] on this scenario.
+    pub fn validate(&self) -> Result<()> {
+        validate(self)
+    }
+
+    /// The scenario as pretty-printed JSON, readable back by [`Scenario::from_json`]; every
+    /// default is written out, so the file records the settings actually used. (A
+    /// non-finite number, possible only in a scenario that fails [`validate`], is written
+    /// as `null`, as serde_json does.)
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a Scenario always serialises to JSON")
+    }
+
+    /// The scenario as a JSON value, for callers that edit it or hand it to Python.
+    pub fn to_value(&self) -> serde_json::Value {
+        serde_json::to_value(self).expect("a Scenario always serialises to JSON")
+    }
+}
+
+/// Deserializes a [`Scenario`] (without validating it) and turns serde's error into a
+/// field-path error.
+fn deserialize<'de, D>(deserializer: D) -> Result<Scenario>
+where
+    D: serde::Deserializer<'de, Error = serde_json::Error>,
+{
+    serde_path_to_error::deserialize(deserializer).map_err(|err| {
+        let path = known_path(err.path());
+        field_error(&path, err.into_inner())
+    })
+}
+
+/// serde_path_to_error's path, with `""` for the root and without the `?` it writes for a
+/// key not yet read (a syntax error inside an object), so that the path names the object.
+fn known_path(path: &serde_path_to_error::Path) -> String {
+    let text = path.to_string();
+    if text == "." {
+        return String::new();
+    }
+    let known = text.strip_suffix('?').unwrap_or(&text);
+    known.strip_suffix('.').unwrap_or(known).to_string()
+}
+
+/// Builds `Error::Scenario` from serde's error at `path` (`""` for the root). Serde names a
+/// missing key in its message, not in the path, so the key moves into the path; for an
+/// unknown key the path already ends with it, so only the expected keys stay in the
+/// message. The text position, when there is one, stays at the end.
+fn field_error(path: &str, err: serde_json::Error) -> Error {
+    let position = text_position(&err);
+    let full = err.to_string();
+    let message = full.strip_suffix(&position).unwrap_or(&full);
+    if let Some(key) = backticked_after(message, "missing field ") {
+        let message = format!("missing required field{position}");
+        return Error::scenario(child_path(path, key), message);
+    }
+    if let Some(key) = backticked_after(message, "unknown field ") {
+        let unknown = format!("unknown field `{key}`, ");
+        let expected = message.strip_prefix(&unknown).unwrap_or_default();
+        return Error::scenario(path, format!("unknown field; {expected}{position}"));
+    }
+    Error::scenario(if path.is_empty() { ROOT_PATH } else { path }, full)
+}
+
+/// Serde_json's ` at line L column C` suffix, or nothing when the error has no position
+/// (errors from a `serde_json::Value`).
+fn text_position(err: &serde_json::Error) -> String {
+    if err.line() == 0 {
+        String::new()
+    } else {
+        format!(" at line {} column {}", err.line(), err.column())
+    }
+}
+
+/// The name in backticks right after `prefix`: `missing field `world`` gives `world`.
+fn backticked_after<'a>(message: &'a str, prefix: &str) -> Option<&'a str> {
+    let rest = message.strip_prefix(prefix)?.strip_prefix('`')?;
+    rest.split_once('`').map(|(name, _)| name)
+}
+
+/// `parent.key`, or `key` alone at the root.
+fn child_path(parent: &str, key: &str) -> String {
+    if parent.is_empty() {
+        key.to_string()
+    } else {
+        format!("{parent}.{key}")
+    }
+}
+
+/// The example scenarios shipped in `scenarios/`, for the tests of this module.
+#[cfg(test)]
+pub(crate) const EXAMPLES: [(&str, &str); 4] = [
+    (
+        "paper_like",
+        include_str!("../../scenarios/paper_like.json"),
+    ),
+    ("crossing", include_str!("../../scenarios/crossing.json")),
+    ("head_on", include_str!("../../scenarios/head_on.json")),
+    (
+        "narrow_gap",
+        include_str!("../../scenarios/narrow_gap.json"),
+    ),
+];

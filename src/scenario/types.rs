@@ -1,0 +1,384 @@
+//! The scenario's data types, one struct per section of the file.
+//!
+//! The field doc comments are the reference of the file format: schemars copies them into
+//! the JSON Schema, so each one gives the meaning, the unit and the default. Defaults live
+//! in one place (the `default_*` functions and the `Default` impls) so that the Rust
+//! values, the serde defaults and the schema's `default` keywords cannot drift apart.
+
+use schemars::JsonSchema;
+use serde::{Deserialize, Serialize};
+
+/// One planning problem: the world, the robot, where it starts and must go, the obstacles,
+/// and the settings of every stage. Lengths are in world units, angles in radians
+/// (counter-clockwise from +x), times in seconds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// A short name for reports and file names. Optional; omitted when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// What the scenario shows or tests, for people reading it. Optional; omitted when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// The rectangle the robot must stay in; everything outside it counts as obstacle.
+    /// Required.
+    pub world: WorldBounds,
+    /// The car-like robot's shape, steering and speed limits. Required.
+    pub robot: Robot,
+    /// The robot's reference pose (middle of the rear axle) at time 0. Required; must lie
+    /// inside the world.
+    pub start: Pose,
+    /// The pose the robot must reach. Required; must lie inside the world.
+    pub goal: Pose,
+    /// Fixed obstacles, known before planning. Default: none.
+    #[serde(default)]
+    pub static_obstacles: Vec<StaticObstacle>,
+    /// Obstacles that drive at constant heading and speed (the paper's "fair players"),
+    /// seen only once inside the robot's sensor range. Default: none.
+    #[serde(default)]
+    pub moving_obstacles: Vec<MovingObstacle>,
+    /// Settings of the global planner (Bump-Surface and genetic algorithm). Default: the
+    /// paper's.
+    #[serde(default)]
+    pub planner: PlannerConfig,
+    /// Settings of the decision algorithm and the local planner. Default: the paper's.
+    #[serde(default)]
+    pub decision: DecisionConfig,
+    /// Settings of the fixed-step simulation. Default: `dt` 0.05 s, automatic end time.
+    #[serde(default)]
+    pub sim: SimConfig,
+}
+
+/// The axis-aligned rectangle of the world, in world units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct WorldBounds {
+    /// Left edge (world units). Required.
+    pub xmin: f64,
+    /// Bottom edge (world units). Required.
+    pub ymin: f64,
+    /// Right edge (world units); must be greater than `xmin`. Required.
+    pub xmax: f64,
+    /// Top edge (world units); must be greater than `ymin`. Required.
+    pub ymax: f64,
+}
+
+/// The car-like robot: a `length` × `width` rectangle whose reference point is the middle
+/// of the rear axle, with the kinematics of paper eq. 1 (forward only, bounded steering).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Robot {
+    /// Body length along the heading (world units, > 0). Required.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub length: f64,
+    /// Body width across the heading (world units, > 0); also sets which gaps count as
+    /// narrow passages (narrower than twice this). Required.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub width: f64,
+    /// Distance from the rear axle to the front axle (world units, > 0); with `max_steer`
+    /// it bounds the path's curvature by `tan(max_steer) / wheelbase`. Required.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub wheelbase: f64,
+    /// How far the body sticks out behind the rear axle (world units, >= 0 and < `length`).
+    /// Required.
+    #[schemars(range(min = 0.0))]
+    pub rear_overhang: f64,
+    /// Largest steering angle either way (radians, strictly between 0 and pi/2). Required.
+    #[schemars(extend("exclusiveMinimum" = 0.0, "exclusiveMaximum" = std::f64::consts::FRAC_PI_2))]
+    pub max_steer: f64,
+    /// Cruise speed along the global path (world units per second, >= 0 and <=
+    /// `max_speed`). Default 1.0, the paper's.
+    #[serde(default = "default_speed")]
+    #[schemars(range(min = 0.0))]
+    pub speed: f64,
+    /// Highest speed the local planner may command (world units per second, > 0).
+    /// Default 2.0.
+    #[serde(default = "default_max_speed")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub max_speed: f64,
+    /// Largest acceleration (world units per second², > 0). Default 1.0.
+    #[serde(default = "default_max_accel")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub max_accel: f64,
+    /// Largest braking deceleration, as a positive number (world units per second², > 0);
+    /// the emergency brake uses it. Default 2.0.
+    #[serde(default = "default_max_decel")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub max_decel: f64,
+    /// Radius of the sensed disc around the reference point (world units, > 0); a moving
+    /// obstacle is known only once inside it. Default 6.0.
+    #[serde(default = "default_sensor_range")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub sensor_range: f64,
+}
+
+fn default_speed() -> f64 {
+    1.0
+}
+
+fn default_max_speed() -> f64 {
+    2.0
+}
+
+fn default_max_accel() -> f64 {
+    1.0
+}
+
+fn default_max_decel() -> f64 {
+    2.0
+}
+
+fn default_sensor_range() -> f64 {
+    6.0
+}
+
+/// A position and heading of the robot's reference point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Pose {
+    /// x coordinate (world units). Required.
+    pub x: f64,
+    /// y coordinate (world units). Required.
+    pub y: f64,
+    /// Heading (radians, counter-clockwise from +x). Required.
+    pub theta: f64,
+}
+
+/// A fixed obstacle: one simple polygon, convex or not.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct StaticObstacle {
+    /// The vertices `[x, y]` in order, either orientation, without repeating the first at
+    /// the end (world units). At least 3, no two consecutive equal, non-zero area, and no
+    /// edge may cross or touch another except its two neighbours at their shared vertices.
+    /// Required.
+    #[schemars(length(min = 3))]
+    pub polygon: Vec<[f64; 2]>,
+}
+
+/// A moving obstacle: a rectangle driving straight at constant speed from time `t0` on
+/// (Assumption 5). Its shape is the robot's unless given, as in the paper's Assumption 4.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct MovingObstacle {
+    /// x of its reference point (middle of its rear axle) at time `t0` (world units); it may
+    /// start outside the world. Required.
+    pub x: f64,
+    /// y of its reference point at time `t0` (world units). Required.
+    pub y: f64,
+    /// Heading, which it keeps (radians, counter-clockwise from +x). Required.
+    pub theta: f64,
+    /// Speed, which it keeps (world units per second, >= 0). Required.
+    #[schemars(range(min = 0.0))]
+    pub speed: f64,
+    /// Time at which it appears at (`x`, `y`) and starts moving (seconds, >= 0); before it
+    /// the obstacle does not exist. Default 0.
+    #[serde(default)]
+    #[schemars(range(min = 0.0))]
+    pub t0: f64,
+    /// Body length (world units, > 0). Default: the robot's `length`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub length: Option<f64>,
+    /// Body width (world units, > 0). Default: the robot's `width`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub width: Option<f64>,
+    /// Body overhang behind its reference point (world units, >= 0 and < its length).
+    /// Default: the robot's `rear_overhang`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.0))]
+    pub rear_overhang: Option<f64>,
+}
+
+impl MovingObstacle {
+    /// Its body length: its own if given, else the robot's (Assumption 4).
+    pub fn length_or(&self, robot: &Robot) -> f64 {
+        self.length.unwrap_or(robot.length)
+    }
+
+    /// Its body width: its own if given, else the robot's (Assumption 4).
+    pub fn width_or(&self, robot: &Robot) -> f64 {
+        self.width.unwrap_or(robot.width)
+    }
+
+    /// Its rear overhang: its own if given, else the robot's (Assumption 4).
+    pub fn rear_overhang_or(&self, robot: &Robot) -> f64 {
+        self.rear_overhang.unwrap_or(robot.rear_overhang)
+    }
+}
+
+/// Settings of the global planner: the Bump-Surface and the genetic algorithm that searches
+/// the path (paper section 3). The defaults are the paper's parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerConfig {
+    /// Chromosomes per generation (>= 2). Default 250, the paper's.
+    #[schemars(range(min = 2))]
+    pub population: usize,
+    /// Generations to evolve (>= 1). Default 500, the paper's.
+    #[schemars(range(min = 1))]
+    pub generations: usize,
+    /// Probability that a selected pair is crossed over (in [0, 1]). Default 0.75, the
+    /// paper's.
+    #[schemars(range(min = 0.0, max = 1.0))]
+    pub crossover_rate: f64,
+    /// Probability that one gene is mutated (in [0, 1]). Default 0.004, the paper's.
+    #[schemars(range(min = 0.0, max = 1.0))]
+    pub mutation_rate: f64,
+    /// Control points of the quadratic B-spline path, start and goal included (>= 3); the
+    /// genes are the interior ones. Default 8, the paper's.
+    #[schemars(range(min = 3))]
+    pub control_points: usize,
+    /// Points the path is resampled into for evaluation (>= 3), or null to choose from the
+    /// world's size and the robot's. Default null.
+    #[schemars(range(min = 3))]
+    pub samples: Option<usize>,
+    /// Points per side of the Bump-Surface's control net (>= 4, and small enough that the
+    /// net's `grid² × 24` bytes stay within 256 MiB). Default 64.
+    #[schemars(range(min = 4))]
+    pub grid: usize,
+    /// Smallest allowed distance from the robot's body to any obstacle or the world border
+    /// (world units, >= 0). Default 0.05.
+    #[schemars(range(min = 0.0))]
+    pub d_safe: f64,
+    /// Seed of the random generator; the same seed gives the same path. Default 0.
+    pub seed: u64,
+    /// Worker threads for fitness evaluation (>= 1); the result does not depend on it.
+    /// Default 2.
+    #[schemars(range(min = 1))]
+    pub threads: usize,
+    /// Whether gaps narrower than twice the robot's width are filled with virtual obstacles
+    /// (paper section 2 A). Default true.
+    pub fill_narrow_passages: bool,
+    /// How the first generation is made. Default "random", the paper's.
+    pub init: InitKind,
+    /// Best chromosomes copied unchanged into the next generation (< `population`).
+    /// Default 2.
+    pub elitism: usize,
+    /// Stop early after this many generations without improvement (>= 1), or null to run
+    /// all `generations`. Default null.
+    #[schemars(range(min = 1))]
+    pub stall_generations: Option<usize>,
+    /// Stop early after this much wall-clock time (seconds, > 0), or null for no limit; a
+    /// limit makes the result depend on the machine's speed. Default null.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub time_limit: Option<f64>,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            population: 250,
+            generations: 500,
+            crossover_rate: 0.75,
+            mutation_rate: 0.004,
+            control_points: 8,
+            samples: None,
+            grid: 64,
+            d_safe: 0.05,
+            seed: 0,
+            threads: 2,
+            fill_narrow_passages: true,
+            init: InitKind::Random,
+            elitism: 2,
+            stall_generations: None,
+            time_limit: None,
+        }
+    }
+}
+
+/// How the genetic algorithm makes its first generation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum InitKind {
+    /// Uniformly random control points, as in the paper; the reproduction runs use this.
+    #[default]
+    Random,
+    /// Part of the population seeded with paths that already avoid the obstacles, which
+    /// converges faster than the paper's configuration.
+    Seeded,
+}
+
+/// Settings of the decision algorithm (paper section 4.1) and of the local planner's
+/// detour (section 4.2 B). The defaults are the paper's thresholds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct DecisionConfig {
+    /// Time to collision at and above which an obstacle has no effect (seconds, >
+    /// `ttc_critical`). Default 10.0, the paper's.
+    pub ttc_warning: f64,
+    /// Time to collision below which the robot brakes at once (seconds, >= 0). Default 1.0,
+    /// the paper's.
+    #[schemars(range(min = 0.0))]
+    pub ttc_critical: f64,
+    /// The robot and an obstacle are said to collide when their TTC is below this (seconds,
+    /// >= 0, paper eq. 9); larger is more conservative. Default 1.0.
+    #[schemars(range(min = 0.0))]
+    pub delta: f64,
+    /// Which future of the robot the decision uses. Default "paper".
+    pub mode: DecisionMode,
+    /// How much the collision area is grown before the speed profile is checked against
+    /// it (world units, >= 0). Default 0.1.
+    #[schemars(range(min = 0.0))]
+    pub safety_margin: f64,
+    /// Control points of a detour's B-spline, its ends included (>= 3). Default 5, the
+    /// paper's.
+    #[schemars(range(min = 3))]
+    pub detour_control_points: usize,
+    /// Chromosomes per generation of the detour's genetic algorithm (>= 2, and more than
+    /// the planner's `elitism`). Default 60.
+    #[schemars(range(min = 2))]
+    pub detour_population: usize,
+    /// Generations of the detour's genetic algorithm (>= 1). Default 80.
+    #[schemars(range(min = 1))]
+    pub detour_generations: usize,
+}
+
+impl Default for DecisionConfig {
+    fn default() -> Self {
+        DecisionConfig {
+            ttc_warning: 10.0,
+            ttc_critical: 1.0,
+            delta: 1.0,
+            mode: DecisionMode::Paper,
+            safety_margin: 0.1,
+            detour_control_points: 5,
+            detour_population: 60,
+            detour_generations: 80,
+        }
+    }
+}
+
+/// Which future of the robot the decision algorithm assumes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum DecisionMode {
+    /// The robot keeps its current heading, as in the paper.
+    #[default]
+    Paper,
+    /// The robot follows its planned path, which it knows: fewer false alarms on curves.
+    PathAware,
+}
+
+/// Settings of the fixed-step simulation of the dynamic phase.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimConfig {
+    /// Time step (seconds, > 0). Default 0.05.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub dt: f64,
+    /// When to give up if the goal is not reached (seconds, > 0), or null to derive it from
+    /// the path's length and the robot's speed. Default null.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub t_max: Option<f64>,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            dt: 0.05,
+            t_max: None,
+        }
+    }
+}

@@ -1,0 +1,138 @@
+//! The static world exactly as the planner sees it (ALGORITHM.md sections 0 and 2).
+//!
+//! A [`World`] is built from a validated [`Scenario`]: the static obstacles become parry
+//! shapes, the narrow passages are closed by virtual obstacles, the world is normalised to
+//! the unit square, and the Bump-Surface is built over it. Every query answers in world
+//! units.
+
+pub mod bump;
+pub mod narrow;
+pub mod normalize;
+
+use parry2d_f64::na::Point2;
+
+pub use bump::BumpSurface;
+pub use narrow::{BorderSide, Side, VirtualObstacle};
+pub use normalize::Normalization;
+
+use crate::geometry::{footprint_clearance, Bounds, Footprint, ObstacleSet, Pose2};
+use crate::scenario::Scenario;
+use crate::{Error, Result};
+
+/// The static world of a scenario, with everything the planner derives from it.
+#[derive(Debug, Clone)]
+pub struct World {
+    bounds: Bounds,
+    normalization: Normalization,
+    footprint: Footprint,
+    /// The scenario's obstacles.
+    real: ObstacleSet,
+    virtuals: Vec<VirtualObstacle>,
+    /// Real and virtual obstacles together: what the planner avoids.
+    planning: ObstacleSet,
+    bump: BumpSurface,
+}
+
+impl World {
+    /// Builds the world of a scenario (assumed validated, as every constructor of
+    /// [`Scenario`] does).
+    pub fn new(scenario: &Scenario) -> Result<Self> {
+        let w = &scenario.world;
+        let bounds = Bounds::new(w.xmin, w.ymin, w.xmax, w.ymax);
+        let r = &scenario.robot;
+        let footprint = Footprint::new(r.length, r.width, r.rear_overhang);
+        let real = scenario.static_obstacle_set()?;
+        let virtuals = if scenario.planner.fill_narrow_passages {
+            narrow::fill_narrow_passages(&real, &bounds, 2.0 * r.width)
+        } else {
+            Vec::new()
+        };
+        Self::assemble(bounds, footprint, real, virtuals, scenario.planner.grid)
+    }
+
+    /// The same world with more obstacles that the planner must avoid (the collision
+    /// area of a head-on encounter, for the local detour), given as convex polygons.
+    pub fn with_extra_obstacles(&self, extra: &[Vec<Point2<f64>>], grid: usize) -> Result<Self> {
+        let mut virtuals = self.virtuals.clone();
+        virtuals.extend(extra.iter().map(|polygon| VirtualObstacle {
+            polygon: polygon.clone(),
+            between: (Side::Extra, Side::Extra),
+            gap: 0.0,
+        }));
+        Self::assemble(self.bounds, self.footprint, self.real.clone(), virtuals, grid)
+    }
+
+    fn assemble(
+        bounds: Bounds,
+        footprint: Footprint,
+        real: ObstacleSet,
+        virtuals: Vec<VirtualObstacle>,
+        grid: usize,
+    ) -> Result<Self> {
+        let mut all: Vec<Vec<Point2<f64>>> = real.polygons().to_vec();
+        all.extend(virtuals.iter().map(|v| v.polygon.clone()));
+        let planning = ObstacleSet::new(all)
+            .map_err(|e| Error::argument("obstacles", e))?;
+        let normalization = Normalization::of(&bounds);
+        let bump = BumpSurface::build(grid, &normalization, &bounds, &planning)?;
+        Ok(World {
+            bounds,
+            normalization,
+            footprint,
+            real,
+            virtuals,
+            planning,
+            bump,
+        })
+    }
+
+    /// The world's rectangle, world units.
+    pub fn bounds(&self) -> &Bounds {
+        &self.bounds
+    }
+
+    /// The map to and from the unit square.
+    pub fn normalization(&self) -> &Normalization {
+        &self.normalization
+    }
+
+    /// The robot's rectangle.
+    pub fn footprint(&self) -> &Footprint {
+        &self.footprint
+    }
+
+    /// The scenario's static obstacles.
+    pub fn obstacles(&self) -> &ObstacleSet {
+        &self.real
+    }
+
+    /// The virtual obstacles that close narrow passages.
+    pub fn virtual_obstacles(&self) -> &[VirtualObstacle] {
+        &self.virtuals
+    }
+
+    /// Real and virtual obstacles together.
+    pub fn planning_obstacles(&self) -> &ObstacleSet {
+        &self.planning
+    }
+
+    /// The Bump-Surface.
+    pub fn bump_surface(&self) -> &BumpSurface {
+        &self.bump
+    }
+
+    /// Clearance of the robot at `pose`: the distance from its rectangle to the nearest
+    /// obstacle (virtual ones included when `include_virtual`) or the world's border, 0
+    /// when touching or overlapping (no penetration depth).
+    pub fn clearance(&self, pose: &Pose2, include_virtual: bool) -> f64 {
+        self.clearance_below(pose, include_virtual, f64::INFINITY)
+    }
+
+    /// Like [`World::clearance`], but any value of `cutoff` or more is reported as
+    /// `cutoff`: obstacles farther than that are not measured, which is much faster when
+    /// only "is it at least `cutoff`?" and the shortfall matter.
+    pub fn clearance_below(&self, pose: &Pose2, include_virtual: bool, cutoff: f64) -> f64 {
+        let set = if include_virtual { &self.planning } else { &self.real };
+        footprint_clearance(set, &self.bounds, &self.footprint, pose, cutoff)
+    }
+}

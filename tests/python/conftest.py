@@ -1,0 +1,84 @@
+"""Shared helpers: scenario builders and random polygons for the cross-checks."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import bumpsurf_rs as bs
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIOS = ROOT / "scenarios"
+
+ROBOT: dict[str, float] = {
+    "length": 0.5,
+    "width": 0.25,
+    "wheelbase": 0.35,
+    "rear_overhang": 0.075,
+    "max_steer": 0.5,
+}
+
+
+def scenario_dict(
+    obstacles: list[list[list[float]]],
+    world: tuple[float, float, float, float] = (0.0, 0.0, 10.0, 10.0),
+    start: tuple[float, float, float] = (0.5, 0.5, 0.0),
+    goal: tuple[float, float, float] = (9.0, 9.5, 0.0),
+    **sections: Any,
+) -> dict[str, Any]:
+    """A scenario as a dict: the test robot, the given obstacles, defaults elsewhere."""
+    d: dict[str, Any] = {
+        "world": dict(zip(("xmin", "ymin", "xmax", "ymax"), world, strict=True)),
+        "robot": dict(ROBOT),
+        "start": dict(zip(("x", "y", "theta"), start, strict=True)),
+        "goal": dict(zip(("x", "y", "theta"), goal, strict=True)),
+        "static_obstacles": [{"polygon": p} for p in obstacles],
+    }
+    d.update(sections)
+    return d
+
+
+def make_scenario(obstacles: list[list[list[float]]], **kw: Any) -> bs.Scenario:
+    return bs.Scenario.from_dict(scenario_dict(obstacles, **kw))
+
+
+def random_convex(rng: np.random.Generator, center: np.ndarray, radius: float) -> list[list[float]]:
+    """The convex hull of random points in a disc, counter-clockwise."""
+    from shapely.geometry import MultiPoint
+
+    pts = center + rng.uniform(-radius, radius, size=(12, 2))
+    hull = MultiPoint([tuple(p) for p in pts]).convex_hull
+    coords = list(hull.exterior.coords)[:-1]
+    return [[float(x), float(y)] for x, y in coords]
+
+
+def random_star(rng: np.random.Generator, center: np.ndarray, radius: float) -> list[list[float]]:
+    """A star-shaped, usually non-convex, simple polygon."""
+    n = int(rng.integers(5, 11))
+    # evenly spread angles with a little jitter keep the vertices apart
+    angles = np.linspace(0, 2 * math.pi, n, endpoint=False) + rng.uniform(0, 0.5 / n, size=n)
+    radii = radius * rng.uniform(0.35, 1.0, size=n)
+    pts = center + np.c_[radii * np.cos(angles), radii * np.sin(angles)]
+    return [[float(x), float(y)] for x, y in pts]
+
+
+def footprint_polygon(pose: np.ndarray) -> Any:
+    """The robot's rectangle at a pose, built here from ALGORITHM.md section 0."""
+    from shapely.geometry import Polygon
+
+    x, y, th = pose
+    t = np.array([math.cos(th), math.sin(th)])
+    n = np.array([-t[1], t[0]])
+    p = np.array([x, y])
+    rear, front, half = -ROBOT["rear_overhang"], ROBOT["length"] - ROBOT["rear_overhang"], ROBOT["width"] / 2
+    corners = [p + t * rear - n * half, p + t * front - n * half, p + t * front + n * half, p + t * rear + n * half]
+    return Polygon([tuple(c) for c in corners])
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(20211909844)
