@@ -13,10 +13,14 @@ from bumpsurf_rs._bumpsurf_rs import (
     BumpsurfError,
     FileError,
     InternalError,
+    PathEvaluation,
+    PlanResult,
     Scenario,
     ScenarioError,
     World,
     __version__,
+    evaluate_path,
+    plan,
     scenario_schema,
 )
 
@@ -28,9 +32,13 @@ __all__ = [
     "BumpsurfError",
     "FileError",
     "InternalError",
+    "PathEvaluation",
+    "PlanResult",
     "Scenario",
     "ScenarioError",
     "World",
     "__version__",
+    "evaluate_path",
+    "plan",
     "scenario_schema",
 ]

@@ -2,7 +2,8 @@
 //!
 //! A generation: score every chromosome (in parallel on a dedicated pool of at most two
 //! threads), turn the scores into fitnesses, keep the `elitism` best unchanged, and fill
-//! the rest by roulette-wheel reproduction, one-point crossover and mutation.
+//! the rest by roulette-wheel reproduction (on linearly scaled fitness), one-point
+//! crossover and mutation.
 //!
 //! Constraint handling: a feasible chromosome's fitness is `1 / cost` (cost = length on
 //! the Bump-Surface); an infeasible one's is scaled so that it lies below every feasible
@@ -27,6 +28,9 @@ use crate::{Error, Result};
 
 /// The most worker threads the genetic algorithm uses.
 pub const MAX_THREADS: usize = 2;
+
+/// Expected copies of the best chromosome under linear fitness scaling.
+pub const SCALING_MULTIPLE: f64 = 2.0;
 
 /// Settings of one run.
 #[derive(Debug, Clone, PartialEq)]
@@ -155,7 +159,9 @@ pub fn run<P: Problem>(
         pool.install(|| {
             population
                 .par_iter()
-                .map_init(P::Scratch::default, |scratch, genes| problem.score(genes, scratch))
+                .map_init(P::Scratch::default, |scratch, genes| {
+                    problem.score(genes, scratch)
+                })
                 .collect()
         })
     };
@@ -177,7 +183,10 @@ pub fn run<P: Problem>(
         if generation == config.generations {
             break;
         }
-        if config.stall_generations.is_some_and(|n| since_improvement >= n) {
+        if config
+            .stall_generations
+            .is_some_and(|n| since_improvement >= n)
+        {
             stop = StopReason::Stalled;
             break;
         }
@@ -259,10 +268,11 @@ fn fitnesses(scores: &[Score]) -> Vec<f64> {
 }
 
 fn statistics(generation: usize, fitness: &[f64], scores: &[Score]) -> GenerationStats {
-    let (i, _) = fitness
-        .iter()
-        .enumerate()
-        .fold((0, f64::MIN), |(bi, bf), (i, &f)| if f > bf { (i, f) } else { (bi, bf) });
+    let (i, _) =
+        fitness.iter().enumerate().fold(
+            (0, f64::MIN),
+            |(bi, bf), (i, &f)| if f > bf { (i, f) } else { (bi, bf) },
+        );
     GenerationStats {
         generation,
         best_fitness: fitness[i],
@@ -287,7 +297,7 @@ fn next_generation<P: Problem>(
         .iter()
         .map(|&i| population[i].clone())
         .collect();
-    let cumulative: Vec<f64> = fitness
+    let cumulative: Vec<f64> = operators::linear_scaling(fitness, SCALING_MULTIPLE)
         .iter()
         .scan(0.0, |sum, &f| {
             *sum += f;
@@ -376,9 +386,18 @@ mod tests {
     #[test]
     fn infeasible_fitness_is_below_every_feasible_one() {
         let scores = [
-            Score { feasible: true, cost: 100.0 },
-            Score { feasible: false, cost: 1.0 },
-            Score { feasible: true, cost: 2.0 },
+            Score {
+                feasible: true,
+                cost: 100.0,
+            },
+            Score {
+                feasible: false,
+                cost: 1.0,
+            },
+            Score {
+                feasible: true,
+                cost: 2.0,
+            },
         ];
         let f = fitnesses(&scores);
         assert!(f[1] < f[0] && f[0] < f[2]);

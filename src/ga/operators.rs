@@ -13,6 +13,28 @@ pub fn roulette(cumulative: &[f64], rng: &mut impl Rng) -> usize {
         .min(cumulative.len() - 1)
 }
 
+/// Goldberg's linear fitness scaling (Goldberg 1989, ch. 3): `f' = a f + b` keeps the mean
+/// and gives the best `multiple` times the mean (2 is usual), or, where that would make
+/// the worst negative, maps the worst to 0 instead. Without it, fitnesses `1 / L` of paths of
+/// similar length are nearly equal and roulette selection barely selects.
+pub fn linear_scaling(fitness: &[f64], multiple: f64) -> Vec<f64> {
+    let n = fitness.len() as f64;
+    let mean = fitness.iter().sum::<f64>() / n;
+    let max = fitness.iter().copied().fold(f64::MIN, f64::max);
+    let min = fitness.iter().copied().fold(f64::MAX, f64::min);
+    if max - mean <= f64::EPSILON * mean.abs() {
+        return vec![1.0; fitness.len()];
+    }
+    let (a, b) = if min > (multiple * mean - max) / (multiple - 1.0) {
+        let a = (multiple - 1.0) * mean / (max - mean);
+        (a, mean * (1.0 - a))
+    } else {
+        let a = mean / (mean - min);
+        (a, -min * a)
+    };
+    fitness.iter().map(|f| (a * f + b).max(0.0)).collect()
+}
+
 /// One-point crossover: the children swap everything from a cut on. The cut falls
 /// between gene groups (`groups` holds each group's first gene), so a control point's
 /// coordinates travel together. With a single group nothing can be exchanged.
@@ -76,6 +98,16 @@ mod tests {
         assert_eq!(counts[1], 0);
         let ratio = counts[2] as f64 / counts[0] as f64;
         assert!((ratio - 3.0).abs() < 0.15, "{ratio}");
+    }
+
+    #[test]
+    fn scaling_keeps_the_mean_and_doubles_the_best() {
+        let f = [1.0, 1.1, 1.2, 1.3];
+        let g = linear_scaling(&f, 2.0);
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        assert!((mean(&g) - mean(&f)).abs() < 1e-12);
+        assert!((g[3] - 2.0 * mean(&f)).abs() < 1e-12);
+        assert!(g.iter().all(|&v| v >= 0.0));
     }
 
     #[test]

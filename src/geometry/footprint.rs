@@ -5,7 +5,7 @@
 //! across it. Moving obstacles share the shape (Assumption 4) unless a scenario says
 //! otherwise, so this type describes them too.
 
-use parry2d_f64::na::{Isometry2, Point2, Vector2};
+use parry2d_f64::na::{Isometry2, Point2, Translation2, UnitComplex, Vector2};
 use parry2d_f64::shape::Cuboid;
 
 /// A pose in the plane: the reference point and the heading (radians, CCW from +x).
@@ -70,8 +70,14 @@ impl Footprint {
 
     /// Where the cuboid of [`Footprint::cuboid`] sits for a robot at `pose`.
     pub fn isometry(&self, pose: &Pose2) -> Isometry2<f64> {
-        let c = pose.position() + pose.heading() * self.center_offset();
-        Isometry2::new(c.coords, pose.theta)
+        self.isometry_at(&pose.position(), &pose.heading())
+    }
+
+    /// [`Footprint::isometry`] from a reference point and a unit heading vector.
+    pub fn isometry_at(&self, position: &Point2<f64>, heading: &Vector2<f64>) -> Isometry2<f64> {
+        let c = position + heading * self.center_offset();
+        let rotation = UnitComplex::from_cos_sin_unchecked(heading.x, heading.y);
+        Isometry2::from_parts(Translation2::from(c.coords), rotation)
     }
 
     /// The rectangle's centre for a robot at `pose`.
@@ -86,9 +92,12 @@ impl Footprint {
 
     /// The four corners, counter-clockwise from the rear right.
     pub fn corners(&self, pose: &Pose2) -> [Point2<f64>; 4] {
-        let t = pose.heading();
+        self.corners_at(&pose.position(), &pose.heading())
+    }
+
+    /// [`Footprint::corners`] from a reference point and a unit heading vector.
+    pub fn corners_at(&self, p: &Point2<f64>, t: &Vector2<f64>) -> [Point2<f64>; 4] {
         let n = Vector2::new(-t.y, t.x);
-        let p = pose.position();
         let rear = -self.rear_overhang;
         let front = self.length - self.rear_overhang;
         let half = 0.5 * self.width;

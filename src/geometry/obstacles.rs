@@ -59,7 +59,10 @@ impl ObstacleSet {
             }
         }
         let boundaries = polygons.iter().map(|p| closed_polyline(p)).collect();
-        let aabbs = polygons.iter().map(|p| Aabb::from_points(p.iter().copied())).collect();
+        let aabbs = polygons
+            .iter()
+            .map(|p| Aabb::from_points(p.iter().copied()))
+            .collect();
         let compound = (!pieces.is_empty()).then(|| Compound::new(pieces));
         Ok(ObstacleSet {
             polygons,
@@ -248,7 +251,10 @@ mod tests {
         let cuboid = Cuboid::new(Vector2::new(0.5, 0.25));
         let d = set.distance(&Isometry2::translation(0.0, 0.5), &cuboid);
         assert!((d - 1.5).abs() < 1e-12, "{d}");
-        assert_eq!(set.distance_below(&Isometry2::translation(0.0, 0.5), &cuboid, 1.0), None);
+        assert_eq!(
+            set.distance_below(&Isometry2::translation(0.0, 0.5), &cuboid, 1.0),
+            None
+        );
     }
 
     #[test]

@@ -99,7 +99,11 @@ impl PathEncoding {
         out.push(self.start);
         out.push(self.start + self.start_dir * genes[0]);
         if self.control_points >= 4 {
-            out.extend(genes[2..].chunks_exact(2).map(|xy| Point2::new(xy[0], xy[1])));
+            out.extend(
+                genes[2..]
+                    .chunks_exact(2)
+                    .map(|xy| Point2::new(xy[0], xy[1])),
+            );
             out.push(self.goal - self.goal_dir * genes[1]);
         }
         out.push(self.goal);

@@ -8,8 +8,9 @@
 //! not only at the samples; the paper's second-difference estimate
 //! `‖C_{j-1} - 2C_j + C_{j+1}‖ / Δ²` is reported beside it.
 
-use parry2d_f64::na::Point2;
+use parry2d_f64::na::{Point2, Vector2};
 use serde::Serialize;
+use serde_json::{json, Value};
 
 use crate::geometry::Pose2;
 use crate::spline::{BSplineCurve, Resampled};
@@ -36,7 +37,8 @@ pub struct PathLimits {
 pub struct Evaluation {
     /// Arc length of the planar curve.
     pub length: f64,
-    /// Length of the samples lifted onto the Bump-Surface: the objective.
+    /// Length of the path lifted onto the Bump-Surface: the planar length plus what the
+    /// bumps add between consecutive samples. The objective.
     pub surface_length: f64,
     /// Exact maximum curvature over the whole curve.
     pub max_curvature: f64,
@@ -81,6 +83,49 @@ pub struct PathSamples {
     pub clearance: Vec<f64>,
     /// Height of the Bump-Surface under each sample.
     pub height: Vec<f64>,
+}
+
+/// A control polygon with everything its evaluation found: what a planner returns and
+/// what [`PathEvaluator::evaluate_path`] gives for a path from anywhere else.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EvaluatedPath {
+    /// The control polygon (world units).
+    pub control_points: Vec<Point2<f64>>,
+    /// The scalar figures.
+    pub evaluation: Evaluation,
+    /// The per-sample figures.
+    pub samples: PathSamples,
+    /// The bounds it was held to.
+    pub limits: PathLimits,
+}
+
+impl EvaluatedPath {
+    /// The path as JSON (arrays as nested lists).
+    pub fn to_value(&self) -> Value {
+        let e = &self.evaluation;
+        let s = &self.samples;
+        json!({
+            "feasible": e.feasible,
+            "length": e.length,
+            "surface_length": e.surface_length,
+            "max_curvature": e.max_curvature,
+            "max_curvature_discrete": e.max_curvature_discrete,
+            "min_clearance": e.min_clearance,
+            "violations": {
+                "curvature_excess": e.curvature_excess,
+                "clearance_shortfall": e.clearance_shortfall,
+                "clearance_samples": e.clearance_violations,
+            },
+            "curvature_limit": self.limits.max_curvature,
+            "d_safe": self.limits.d_safe,
+            "samples": e.samples,
+            "sample_spacing": e.sample_spacing,
+            "control_points": self.control_points.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
+            "poses": s.poses.iter().map(|p| [p.x, p.y, p.theta]).collect::<Vec<_>>(),
+            "curvature": s.curvature,
+            "clearance": s.clearance,
+        })
+    }
 }
 
 /// Reusable buffers, one per worker thread.
@@ -144,7 +189,7 @@ impl<'w> PathEvaluator<'w> {
 
     /// Scores a control polygon (world units) with every per-sample figure, clearances
     /// measured in full.
-    pub fn evaluate(&self, control_points: &[Point2<f64>]) -> Result<(Evaluation, PathSamples)> {
+    pub fn evaluate_path(&self, control_points: &[Point2<f64>]) -> Result<EvaluatedPath> {
         let mut samples = PathSamples::default();
         let (evaluation, _) = self.run(
             control_points,
@@ -152,7 +197,12 @@ impl<'w> PathEvaluator<'w> {
             f64::INFINITY,
             Some(&mut samples),
         )?;
-        Ok((evaluation, samples))
+        Ok(EvaluatedPath {
+            control_points: control_points.to_vec(),
+            evaluation,
+            samples,
+            limits: self.limits,
+        })
     }
 
     fn run(
@@ -173,15 +223,20 @@ impl<'w> PathEvaluator<'w> {
         let bump = self.world.bump_surface();
         let d_safe = self.limits.d_safe;
 
-        let mut surface_length = 0.0;
+        // The lift onto the surface adds `sqrt(c² + Δz²) - c` to each chord `c`.
+        let mut lift_extra = 0.0;
         let mut previous: Option<(Point2<f64>, f64)> = None;
         let mut min_clearance = f64::INFINITY;
         let (mut shortfall_max, mut shortfall_sum, mut violations) = (0.0_f64, 0.0, 0usize);
         let mut max_discrete = 0.0_f64;
+        let mut heading = Vector2::new(1.0, 0.0);
         for (j, (&s, p)) in resampled.params.iter().zip(&resampled.points).enumerate() {
             let tangent = curve.derivative(s, 1);
-            let pose = Pose2::new(p.x, p.y, tangent.y.atan2(tangent.x));
-            let clearance = self.world.clearance_below(&pose, true, cutoff);
+            // Where control points coincide the tangent can vanish: keep the last heading.
+            if tangent.norm() > 0.0 {
+                heading = tangent / tangent.norm();
+            }
+            let clearance = self.world.clearance_at_heading(p, &heading, cutoff);
             min_clearance = min_clearance.min(clearance);
             if clearance < d_safe {
                 violations += 1;
@@ -191,7 +246,8 @@ impl<'w> PathEvaluator<'w> {
             let unit = normalization.to_unit(p);
             let z = bump.height(unit.x, unit.y);
             if let Some((u0, z0)) = previous {
-                surface_length += ((unit - u0).norm_squared() + (z - z0) * (z - z0)).sqrt();
+                let c2 = (unit - u0).norm_squared();
+                lift_extra += (c2 + (z - z0) * (z - z0)).sqrt() - c2.sqrt();
             }
             previous = Some((unit, z));
             if j > 0 && j + 1 < n {
@@ -201,16 +257,24 @@ impl<'w> PathEvaluator<'w> {
             }
             if let Some(d) = detail.as_deref_mut() {
                 d.params.push(s);
-                d.poses.push(pose);
+                d.poses
+                    .push(Pose2::new(p.x, p.y, heading.y.atan2(heading.x)));
                 d.curvature.push(curve.curvature(s));
                 d.clearance.push(clearance);
                 d.height.push(z);
             }
         }
         let curvature_excess = (max_curvature / self.limits.max_curvature - 1.0).max(0.0);
+        // The exact arc length costs a quadrature: only for detailed results; the genetic
+        // algorithm uses the sampled polyline's, which ranks candidates the same way.
+        let length = if detail.is_some() {
+            curve.length()
+        } else {
+            chord * (n - 1) as f64
+        };
         let evaluation = Evaluation {
-            length: curve.length(),
-            surface_length: surface_length * normalization.scale,
+            length,
+            surface_length: length + lift_extra * normalization.scale,
             max_curvature,
             max_curvature_discrete: max_discrete,
             min_clearance,

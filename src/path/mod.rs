@@ -5,4 +5,4 @@ pub mod encoding;
 pub mod evaluate;
 
 pub use encoding::PathEncoding;
-pub use evaluate::{Evaluation, PathEvaluator, PathLimits, PathSamples, Scratch};
+pub use evaluate::{EvaluatedPath, Evaluation, PathEvaluator, PathLimits, PathSamples, Scratch};

@@ -14,7 +14,7 @@ use serde_json::{json, Value};
 
 use crate::ga::{self, GaConfig, GenerationStats, Problem, Score, StopReason, MAX_THREADS};
 use crate::geometry::Pose2;
-use crate::path::{Evaluation, PathEncoding, PathEvaluator, PathLimits, PathSamples, Scratch};
+use crate::path::{EvaluatedPath, Evaluation, PathEncoding, PathEvaluator, PathLimits, Scratch};
 use crate::scenario::{InitKind, Scenario};
 use crate::world::World;
 use crate::Result;
@@ -103,12 +103,8 @@ pub struct PlanResult {
     pub status: PlanStatus,
     /// Why, in words, when the status is not `Exact`.
     pub reason: Option<String>,
-    /// The control polygon (world units); empty for an invalid start or goal.
-    pub control_points: Vec<Point2<f64>>,
-    /// The path's figures; `None` for an invalid start or goal.
-    pub evaluation: Option<Evaluation>,
-    /// The per-sample figures (empty without a path).
-    pub samples: PathSamples,
+    /// The best path found, evaluated in full; `None` for an invalid start or goal.
+    pub path: Option<EvaluatedPath>,
     /// Per generation, the initial population first.
     pub history: Vec<GenerationStats>,
     /// Chromosomes scored.
@@ -128,7 +124,7 @@ pub struct PlanResult {
 impl PlanResult {
     /// Whether the path meets every constraint.
     pub fn feasible(&self) -> bool {
-        self.evaluation.is_some_and(|e| e.feasible)
+        self.path.as_ref().is_some_and(|p| p.evaluation.feasible)
     }
 
     /// Generations run after the initial population.
@@ -136,32 +132,22 @@ impl PlanResult {
         self.history.len().saturating_sub(1)
     }
 
-    /// The result as JSON (arrays as nested lists, missing figures as `null`).
+    /// The result as JSON: the path's fields (`null` figures and empty arrays without a
+    /// path) and the search's.
     pub fn to_value(&self) -> Value {
-        let e = self.evaluation.as_ref();
-        let s = &self.samples;
-        json!({
+        let mut value = match &self.path {
+            Some(path) => path.to_value(),
+            None => json!({
+                "feasible": false, "length": null, "surface_length": null,
+                "max_curvature": null, "max_curvature_discrete": null, "min_clearance": null,
+                "violations": null, "curvature_limit": self.limits.max_curvature,
+                "d_safe": self.limits.d_safe, "samples": 0, "sample_spacing": null,
+                "control_points": [], "poses": [], "curvature": [], "clearance": [],
+            }),
+        };
+        let search = json!({
             "status": self.status.as_str(),
-            "feasible": self.feasible(),
             "reason": self.reason,
-            "length": e.map(|e| e.length),
-            "surface_length": e.map(|e| e.surface_length),
-            "max_curvature": e.map(|e| e.max_curvature),
-            "max_curvature_discrete": e.map(|e| e.max_curvature_discrete),
-            "min_clearance": e.map(|e| e.min_clearance),
-            "violations": e.map(|e| json!({
-                "curvature_excess": e.curvature_excess,
-                "clearance_shortfall": e.clearance_shortfall,
-                "clearance_samples": e.clearance_violations,
-            })),
-            "curvature_limit": self.limits.max_curvature,
-            "d_safe": self.limits.d_safe,
-            "samples": e.map(|e| e.samples),
-            "sample_spacing": e.map(|e| e.sample_spacing),
-            "control_points": self.control_points.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
-            "poses": s.poses.iter().map(|p| [p.x, p.y, p.theta]).collect::<Vec<_>>(),
-            "curvature": s.curvature,
-            "clearance": s.clearance,
             "history": self.history.iter().map(|h| h.best_fitness).collect::<Vec<_>>(),
             "mean_fitness": self.history.iter().map(|h| h.mean_fitness).collect::<Vec<_>>(),
             "feasible_count": self.history.iter().map(|h| h.feasible).collect::<Vec<_>>(),
@@ -171,7 +157,11 @@ impl PlanResult {
             "seed": self.seed,
             "threads": self.threads,
             "warnings": self.warnings,
-        })
+        });
+        if let (Value::Object(v), Value::Object(s)) = (&mut value, search) {
+            v.extend(s);
+        }
+        value
     }
 }
 
@@ -217,7 +207,14 @@ impl Problem for PathProblem<'_> {
 
     fn score(&self, genes: &[f64], scratch: &mut PathScratch) -> Score {
         self.control_points(genes, &mut scratch.polygon);
-        match self.evaluator.evaluate_fast(&scratch.polygon, &mut scratch.eval) {
+        match self
+            .evaluator
+            .evaluate_fast(&scratch.polygon, &mut scratch.eval)
+        {
+            Ok((e, _)) if !e.surface_length.is_finite() => Score {
+                feasible: false,
+                cost: f64::MAX,
+            },
             Ok((e, _)) if e.feasible => Score {
                 feasible: true,
                 cost: e.surface_length,
@@ -234,6 +231,14 @@ impl Problem for PathProblem<'_> {
             },
         }
     }
+}
+
+/// Evaluates a control polygon (world units) in a scenario's world under its limits, as
+/// the planner would: for scoring paths from other planners.
+pub fn evaluate_path(scenario: &Scenario, control_points: &[Point2<f64>]) -> Result<EvaluatedPath> {
+    let world = World::new(scenario)?;
+    let request = PlanRequest::from_scenario(scenario);
+    PathEvaluator::new(&world, request.limits, request.samples).evaluate_path(control_points)
 }
 
 /// Plans the global path of a scenario.
@@ -272,9 +277,7 @@ pub fn plan_in(
     let empty = |status: PlanStatus, reason: String| PlanResult {
         status,
         reason: Some(reason),
-        control_points: Vec::new(),
-        evaluation: None,
-        samples: PathSamples::default(),
+        path: None,
         history: Vec::new(),
         evaluations: 0,
         elapsed_s: started.elapsed().as_secs_f64(),
@@ -298,22 +301,29 @@ pub fn plan_in(
             };
             return Ok(empty(
                 status,
-                format!("{name}: the robot's rectangle {why}; clearance {clearance}, d_safe {d_safe}"),
+                format!(
+                    "{name}: the robot's rectangle {why}; clearance {clearance}, d_safe {d_safe}"
+                ),
             ));
         }
     }
 
     let n = world.normalization();
-    let (start_unit, goal_unit) = (n.to_unit(&request.start.position()), n.to_unit(&request.goal.position()));
+    let (start_unit, goal_unit) = (
+        n.to_unit(&request.start.position()),
+        n.to_unit(&request.goal.position()),
+    );
     let unit_start = Pose2::new(start_unit.x, start_unit.y, request.start.theta);
     let unit_goal = Pose2::new(goal_unit.x, goal_unit.y, request.goal.theta);
-    let span = (goal_unit - start_unit).norm().max(world.footprint().length / n.scale);
+    let span = (goal_unit - start_unit)
+        .norm()
+        .max(world.footprint().length / n.scale);
     let encoding = PathEncoding::new(
         &unit_start,
         &unit_goal,
         request.control_points,
         &n.unit_bounds(world.bounds()),
-        (0.01 * span, span),
+        (0.01 * span, 0.5 * span),
     );
     let fp = world.footprint();
     let problem = PathProblem {
@@ -331,7 +341,8 @@ pub fn plan_in(
 
     let mut control_points = Vec::new();
     problem.control_points(&outcome.best, &mut control_points);
-    let (evaluation, samples) = problem.evaluator.evaluate(&control_points)?;
+    let path = problem.evaluator.evaluate_path(&control_points)?;
+    let evaluation = &path.evaluation;
     let (status, reason) = match (outcome.stop, evaluation.feasible) {
         (StopReason::TimeLimit, feasible) => (
             PlanStatus::Timeout,
@@ -342,14 +353,15 @@ pub fn plan_in(
             )),
         ),
         (_, true) => (PlanStatus::Exact, None),
-        (_, false) => (PlanStatus::Approximate, Some(violation_text(&evaluation, &request.limits))),
+        (_, false) => (
+            PlanStatus::Approximate,
+            Some(violation_text(evaluation, &request.limits)),
+        ),
     };
     Ok(PlanResult {
         status,
         reason,
-        control_points,
-        evaluation: Some(evaluation),
-        samples,
+        path: Some(path),
         history: outcome.history,
         evaluations: outcome.evaluations,
         elapsed_s: started.elapsed().as_secs_f64(),
@@ -379,7 +391,11 @@ fn violation_text(e: &Evaluation, limits: &PathLimits) -> String {
 
 /// A quarter of the population around the A* route's control polygon, jittered; the
 /// rest is left to the random draw. Without a route, nothing is seeded.
-fn seeded_population(world: &World, request: &PlanRequest, encoding: &PathEncoding) -> Vec<Vec<f64>> {
+fn seeded_population(
+    world: &World,
+    request: &PlanRequest,
+    encoding: &PathEncoding,
+) -> Vec<Vec<f64>> {
     let Some(route) = seeding::coarse_route(
         world,
         request.start.position(),

@@ -18,13 +18,22 @@ fn node_margin(world: &World, d_safe: f64) -> f64 {
 
 /// A route of world points from `start` to `goal` through grid nodes that keep
 /// [`node_margin`] from every obstacle and the border, or `None` when the grid has none.
-pub fn coarse_route(world: &World, start: Point2<f64>, goal: Point2<f64>, d_safe: f64) -> Option<Vec<Point2<f64>>> {
+pub fn coarse_route(
+    world: &World,
+    start: Point2<f64>,
+    goal: Point2<f64>,
+    d_safe: f64,
+) -> Option<Vec<Point2<f64>>> {
     let bump = world.bump_surface();
     let ng = bump.ng();
     let n = world.normalization();
     let bounds = world.bounds();
     let margin = node_margin(world, d_safe);
-    let nodes: Vec<Point2<f64>> = bump.net().iter().map(|p| n.to_world(&Point2::new(p.x, p.y))).collect();
+    let nodes: Vec<Point2<f64>> = bump
+        .net()
+        .iter()
+        .map(|p| n.to_world(&Point2::new(p.x, p.y)))
+        .collect();
     let free: Vec<bool> = nodes
         .iter()
         .map(|p| {
@@ -33,9 +42,11 @@ pub fn coarse_route(world: &World, start: Point2<f64>, goal: Point2<f64>, d_safe
         })
         .collect();
     let nearest_free = |target: Point2<f64>| {
-        (0..nodes.len())
-            .filter(|&i| free[i])
-            .min_by(|&a, &b| (nodes[a] - target).norm().total_cmp(&(nodes[b] - target).norm()))
+        (0..nodes.len()).filter(|&i| free[i]).min_by(|&a, &b| {
+            (nodes[a] - target)
+                .norm()
+                .total_cmp(&(nodes[b] - target).norm())
+        })
     };
     let (from, to) = (nearest_free(start)?, nearest_free(goal)?);
 
@@ -52,7 +63,16 @@ pub fn coarse_route(world: &World, start: Point2<f64>, goal: Point2<f64>, d_safe
             break;
         }
         let (r, c) = ((i / ng) as isize, (i % ng) as isize);
-        for (dr, dc) in [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)] {
+        for (dr, dc) in [
+            (-1, -1),
+            (-1, 0),
+            (-1, 1),
+            (0, -1),
+            (0, 1),
+            (1, -1),
+            (1, 0),
+            (1, 1),
+        ] {
             let (nr, nc) = (r + dr, c + dc);
             if nr < 0 || nc < 0 || nr >= ng as isize || nc >= ng as isize {
                 continue;

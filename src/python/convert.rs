@@ -2,7 +2,9 @@
 //! values (with the field path of any number that JSON cannot hold).
 
 use numpy::ndarray::{Array1, Array2, Array3};
-use numpy::{AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLike1, PyArrayLike2};
+use numpy::{
+    AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLike1, PyArrayLike2,
+};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::{Map, Number, Value};
@@ -29,7 +31,10 @@ pub fn rows(name: &str, array: &Matrix<'_>, columns: usize) -> PyResult<Vec<Vec<
     for (i, row) in view.outer_iter().enumerate() {
         let row: Vec<f64> = row.iter().copied().collect();
         if let Some(v) = row.iter().find(|v| !v.is_finite()) {
-            return Err(argument_error(&format!("{name}[{i}]"), format!("must be finite, got {v}")));
+            return Err(argument_error(
+                &format!("{name}[{i}]"),
+                format!("must be finite, got {v}"),
+            ));
         }
         out.push(row);
     }
@@ -40,7 +45,10 @@ pub fn rows(name: &str, array: &Matrix<'_>, columns: usize) -> PyResult<Vec<Vec<
 pub fn values(name: &str, array: &Vector<'_>) -> PyResult<Vec<f64>> {
     let out: Vec<f64> = array.as_array().iter().copied().collect();
     if let Some((i, v)) = out.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(argument_error(&format!("{name}[{i}]"), format!("must be finite, got {v}")));
+        return Err(argument_error(
+            &format!("{name}[{i}]"),
+            format!("must be finite, got {v}"),
+        ));
     }
     Ok(out)
 }
@@ -59,7 +67,11 @@ pub fn array2<'py>(py: Python<'py>, flat: Vec<f64>, columns: usize) -> Bound<'py
 }
 
 /// An `(A, B, C)` array from row-major values.
-pub fn array3<'py>(py: Python<'py>, flat: Vec<f64>, shape: (usize, usize, usize)) -> Bound<'py, PyArray3<f64>> {
+pub fn array3<'py>(
+    py: Python<'py>,
+    flat: Vec<f64>,
+    shape: (usize, usize, usize),
+) -> Bound<'py, PyArray3<f64>> {
     Array3::from_shape_vec(shape, flat)
         .expect("values fill the declared shape")
         .into_pyarray(py)
@@ -81,7 +93,10 @@ pub fn to_json(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
         if let Ok(v) = i.extract::<u64>() {
             return Ok(Value::from(v));
         }
-        return Err(scenario_error(path, format!("integer out of range, got {i}")));
+        return Err(scenario_error(
+            path,
+            format!("integer out of range, got {i}"),
+        ));
     }
     if let Ok(f) = obj.cast::<PyFloat>() {
         return float(f.value(), path);
@@ -95,7 +110,11 @@ pub fn to_json(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
             let key: String = k
                 .extract()
                 .map_err(|_| scenario_error(path, format!("keys must be strings, got {k}")))?;
-            let child = if path.is_empty() { key.clone() } else { format!("{path}.{key}") };
+            let child = if path.is_empty() {
+                key.clone()
+            } else {
+                format!("{path}.{key}")
+            };
             map.insert(key, to_json(&v, &child)?);
         }
         return Ok(Value::Object(map));
@@ -112,7 +131,10 @@ pub fn to_json(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
         return to_json(&obj.call_method0("tolist")?, path);
     }
     let type_name = obj.get_type().name()?;
-    Err(scenario_error(path, format!("unsupported value of type {type_name}")))
+    Err(scenario_error(
+        path,
+        format!("unsupported value of type {type_name}"),
+    ))
 }
 
 fn float(v: f64, path: &str) -> PyResult<Value> {

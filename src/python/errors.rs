@@ -131,19 +131,28 @@ pub fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
         Err(payload) => Python::attach(|py| {
             Err(PyErr::from_type(
                 class(py, &INTERNAL_ERROR),
-                format!("internal error (please report): {}", panic_message(payload.as_ref())),
+                format!(
+                    "internal error (please report): {}",
+                    panic_message(payload.as_ref())
+                ),
             ))
         }),
     }
 }
 
 /// Runs `f` with the GIL released (long work), panics caught, errors converted.
-pub fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> crate::Result<T> + Send) -> PyResult<T> {
+pub fn detached<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce() -> crate::Result<T> + Send,
+) -> PyResult<T> {
     match py.detach(|| catch_unwind(AssertUnwindSafe(f))) {
         Ok(result) => result.map_err(PyErr::from),
         Err(payload) => Err(PyErr::from_type(
             class(py, &INTERNAL_ERROR),
-            format!("internal error (please report): {}", panic_message(payload.as_ref())),
+            format!(
+                "internal error (please report): {}",
+                panic_message(payload.as_ref())
+            ),
         )),
     }
 }

@@ -5,6 +5,7 @@
 
 mod convert;
 mod errors;
+mod planner;
 mod scenario;
 mod spline;
 mod world;
@@ -21,5 +22,9 @@ fn _bumpsurf_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<world::PyBumpSurface>()?;
     m.add_class::<spline::PyBSplineCurve>()?;
     m.add_class::<spline::PyBSplineSurface>()?;
+    m.add_class::<planner::PyPathEvaluation>()?;
+    m.add_class::<planner::PyPlanResult>()?;
+    m.add_function(wrap_pyfunction!(planner::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(planner::evaluate_path, m)?)?;
     Ok(())
 }

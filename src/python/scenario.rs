@@ -27,13 +27,21 @@ impl PyScenario {
     /// Loads and validates a scenario file.
     #[classmethod]
     fn load(_cls: &Bound<'_, PyType>, path: std::path::PathBuf) -> PyResult<Self> {
-        guarded(|| Ok(PyScenario { inner: scenario::Scenario::load(&path)? }))
+        guarded(|| {
+            Ok(PyScenario {
+                inner: scenario::Scenario::load(&path)?,
+            })
+        })
     }
 
     /// Parses and validates a scenario from JSON text.
     #[classmethod]
     fn from_json(_cls: &Bound<'_, PyType>, text: &str) -> PyResult<Self> {
-        guarded(|| Ok(PyScenario { inner: scenario::Scenario::from_json(text)? }))
+        guarded(|| {
+            Ok(PyScenario {
+                inner: scenario::Scenario::from_json(text)?,
+            })
+        })
     }
 
     /// Validates a scenario given as a dict of plain values (lists, numbers, strings;
@@ -42,7 +50,9 @@ impl PyScenario {
     fn from_dict(_cls: &Bound<'_, PyType>, data: &Bound<'_, PyAny>) -> PyResult<Self> {
         guarded(|| {
             let value = to_json(data, "")?;
-            Ok(PyScenario { inner: scenario::Scenario::from_value(value)? })
+            Ok(PyScenario {
+                inner: scenario::Scenario::from_value(value)?,
+            })
         })
     }
 
@@ -62,7 +72,9 @@ impl PyScenario {
         guarded(|| {
             let mut value = self.inner.to_value();
             merge(&mut value, to_json(changes, "")?);
-            Ok(PyScenario { inner: scenario::Scenario::from_value(value)? })
+            Ok(PyScenario {
+                inner: scenario::Scenario::from_value(value)?,
+            })
         })
     }
 

@@ -40,7 +40,12 @@ impl PyBSplineCurve {
     /// The control points, `(K, 2)`.
     #[getter]
     fn control_points<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        let flat = self.inner.control_points().iter().flat_map(|p| [p.x, p.y]).collect();
+        let flat = self
+            .inner
+            .control_points()
+            .iter()
+            .flat_map(|p| [p.x, p.y])
+            .collect();
         array2(py, flat, 2)
     }
 
@@ -51,7 +56,11 @@ impl PyBSplineCurve {
     }
 
     /// Points `C(s)` for each parameter of `s`, `(N, 2)`.
-    fn evaluate<'py>(&self, py: Python<'py>, s: Vector<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        s: Vector<'py>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let s = values("s", &s)?;
         let flat = s.iter().flat_map(|&t| {
             let p = self.inner.evaluate(t);
@@ -62,7 +71,12 @@ impl PyBSplineCurve {
 
     /// The `order`-th derivative `dᵏC/dsᵏ` at each parameter, `(N, 2)`.
     #[pyo3(signature = (s, order = 1))]
-    fn derivative<'py>(&self, py: Python<'py>, s: Vector<'py>, order: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn derivative<'py>(
+        &self,
+        py: Python<'py>,
+        s: Vector<'py>,
+        order: usize,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let s = values("s", &s)?;
         let flat = s.iter().flat_map(|&t| {
             let d = self.inner.derivative(t, order);
@@ -72,9 +86,16 @@ impl PyBSplineCurve {
     }
 
     /// The exact curvature `|x'y'' - y'x''| / |C'|³` at each parameter, `(N,)`.
-    fn curvature<'py>(&self, py: Python<'py>, s: Vector<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn curvature<'py>(
+        &self,
+        py: Python<'py>,
+        s: Vector<'py>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let s = values("s", &s)?;
-        Ok(array1(py, s.iter().map(|&t| self.inner.curvature(t)).collect()))
+        Ok(array1(
+            py,
+            s.iter().map(|&t| self.inner.curvature(t)).collect(),
+        ))
     }
 
     /// The largest curvature over the whole curve and the parameter where it is reached.
@@ -93,11 +114,19 @@ impl PyBSplineCurve {
             return Err(argument_error("n", format!("must be >= 2, got {n}")));
         }
         let r = self.inner.resample(n);
-        Ok(array2(py, r.points.iter().flat_map(|p| [p.x, p.y]).collect(), 2))
+        Ok(array2(
+            py,
+            r.points.iter().flat_map(|p| [p.x, p.y]).collect(),
+            2,
+        ))
     }
 
     /// The parameters of the points of [`resample`](Self::resample), `(n,)`, increasing.
-    fn resample_parameters<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn resample_parameters<'py>(
+        &self,
+        py: Python<'py>,
+        n: usize,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         if n < 2 {
             return Err(argument_error("n", format!("must be >= 2, got {n}")));
         }
@@ -122,7 +151,10 @@ impl PyBSplineSurface {
             let view = array.as_array();
             let (nu, nv, c) = view.dim();
             if c != 3 {
-                return Err(argument_error("net", format!("expected shape (nu, nv, 3), got ({nu}, {nv}, {c})")));
+                return Err(argument_error(
+                    "net",
+                    format!("expected shape (nu, nv, 3), got ({nu}, {nv}, {c})"),
+                ));
             }
             let points: Vec<Point3<f64>> = view
                 .outer_iter()
@@ -139,7 +171,11 @@ impl PyBSplineSurface {
     }
 
     /// Points `S(u, v)` for each row of an `(N, 2)` array of parameters, `(N, 3)`.
-    fn evaluate<'py>(&self, py: Python<'py>, uv: Matrix<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        uv: Matrix<'py>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let uv = rows("uv", &uv, 2)?;
         let flat = uv.iter().flat_map(|r| {
             let p = self.inner.evaluate(r[0], r[1]);
@@ -149,7 +185,13 @@ impl PyBSplineSurface {
     }
 
     /// The partial derivative `∂^(du+dv) S / ∂u^du ∂v^dv` at each parameter pair, `(N, 3)`.
-    fn derivative<'py>(&self, py: Python<'py>, uv: Matrix<'py>, du: usize, dv: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn derivative<'py>(
+        &self,
+        py: Python<'py>,
+        uv: Matrix<'py>,
+        du: usize,
+        dv: usize,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let uv = rows("uv", &uv, 2)?;
         let flat = uv.iter().flat_map(|r| {
             let d = self.inner.derivative(r[0], r[1], du, dv);

@@ -43,7 +43,9 @@ impl PyWorld {
     fn new(py: Python<'_>, scenario: &PyScenario) -> PyResult<Self> {
         let scenario = scenario.inner.clone();
         let inner = detached(py, move || world::World::new(&scenario))?;
-        Ok(PyWorld { inner: Arc::new(inner) })
+        Ok(PyWorld {
+            inner: Arc::new(inner),
+        })
     }
 
     /// `(xmin, ymin, xmax, ymax)`.
@@ -69,7 +71,10 @@ impl PyWorld {
     /// The virtual obstacles that close narrow passages, each an `(M, 2)` array.
     #[getter]
     fn virtual_obstacles<'py>(&self, py: Python<'py>) -> Vec<Bound<'py, PyArray2<f64>>> {
-        polygons(py, self.inner.virtual_obstacles().iter().map(|v| &v.polygon))
+        polygons(
+            py,
+            self.inner.virtual_obstacles().iter().map(|v| &v.polygon),
+        )
     }
 
     /// For each virtual obstacle: what it stands between and the gap it closes, as
@@ -99,14 +104,21 @@ impl PyWorld {
             .collect();
         let world = self.inner.clone();
         let out = detached(py, move || {
-            Ok(poses.iter().map(|p| world.clearance(p, include_virtual)).collect())
+            Ok(poses
+                .iter()
+                .map(|p| world.clearance(p, include_virtual))
+                .collect())
         })?;
         Ok(array1(py, out))
     }
 
     /// The robot's rectangle at each pose: an `(N, 4, 2)` array of corners,
     /// counter-clockwise from the rear right.
-    fn footprints<'py>(&self, py: Python<'py>, poses: Matrix<'py>) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    fn footprints<'py>(
+        &self,
+        py: Python<'py>,
+        poses: Matrix<'py>,
+    ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let rows = rows("poses", &poses, 3)?;
         let fp = self.inner.footprint();
         let flat: Vec<f64> = rows
@@ -119,7 +131,9 @@ impl PyWorld {
 
     /// The Bump-Surface.
     fn bump_surface(&self) -> PyBumpSurface {
-        PyBumpSurface { world: self.inner.clone() }
+        PyBumpSurface {
+            world: self.inner.clone(),
+        }
     }
 
     fn __repr__(&self) -> String {
@@ -188,12 +202,19 @@ impl PyBumpSurface {
     fn height<'py>(&self, py: Python<'py>, xy: Matrix<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let points = self.unit_points(&xy)?;
         let bump = self.world.bump_surface();
-        Ok(array1(py, points.iter().map(|p| bump.height(p.x, p.y)).collect()))
+        Ok(array1(
+            py,
+            points.iter().map(|p| bump.height(p.x, p.y)).collect(),
+        ))
     }
 
     /// The surface point `S` over each world point, `(N, 3)` `[x, y, z]` with x and y in
     /// world units: `S` reproduces `(x, y)` (local isometry).
-    fn evaluate<'py>(&self, py: Python<'py>, xy: Matrix<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn evaluate<'py>(
+        &self,
+        py: Python<'py>,
+        xy: Matrix<'py>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guarded(|| {
             let points = self.unit_points(&xy)?;
             let surface = self.world.bump_surface().surface();

@@ -14,7 +14,7 @@ use super::types::{
 };
 use crate::error::{Error, Result};
 use crate::geometry::polygon::check_simple_polygon;
-use crate::geometry::{footprint_clearance, Bounds, Footprint, Pose2};
+use crate::geometry::{Bounds, Clearance, Footprint, Pose2};
 
 /// The most memory the Bump-Surface's control net may take (256 MiB); a larger `grid` is
 /// refused before anything is allocated, so that a typo cannot exhaust the machine.
@@ -59,9 +59,15 @@ fn check_poses_clear(scenario: &Scenario) -> Result<()> {
     let r = &scenario.robot;
     let footprint = Footprint::new(r.length, r.width, r.rear_overhang);
     let d_safe = scenario.planner.d_safe;
+    let clearance_of = Clearance {
+        obstacles: &obstacles,
+        field: None,
+        bounds: &bounds,
+        footprint: &footprint,
+    };
     for (name, pose) in [("start", &scenario.start), ("goal", &scenario.goal)] {
         let pose = Pose2::new(pose.x, pose.y, pose.theta);
-        let clearance = footprint_clearance(&obstacles, &bounds, &footprint, &pose, f64::INFINITY);
+        let clearance = clearance_of.at(&pose, f64::INFINITY);
         if clearance == 0.0 {
             return Err(Error::scenario(
                 name,

@@ -21,6 +21,11 @@ pub type BasisValues = [f64; MAX_DEGREE + 1];
 /// derivative vanishes) are zero.
 pub type BasisDerivatives = [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1];
 
+/// Coefficients of the basis functions of one span as polynomials in the span's local
+/// parameter: `coefficients[e][j]` is the coefficient of `x^e` in
+/// `N_{span - degree + j}(t_span + x (t_{span+1} - t_span))`, `x ∈ [0, 1]`.
+pub type PowerBasis = [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1];
+
 /// The clamped uniform knot vector of a spline with `n_control` control points:
 /// `degree + 1` zeros, the interior knots `i / (n_control - degree)` for
 /// `i = 1..n_control - degree`, and `degree + 1` ones (`n_control + degree + 1` knots).
@@ -112,23 +117,22 @@ pub fn ders_basis_funs(
     }
 }
 
-/// Coefficients of the basis functions of one span as polynomials in the span's local
-/// parameter: `coefficients[e][j]` is the coefficient of `x^e` in
-/// `N_{span - degree + j}(t_span + x (t_{span+1} - t_span))`, `x ∈ [0, 1]`.
-pub type PowerBasis = [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1];
-
 /// The basis functions of span `span` (from [`find_span`]) as polynomials in the local
 /// parameter `x = (s - t_span) / (t_{span+1} - t_span)`.
 ///
 /// Evaluating a spline through these (Horner's rule, no division) is several times faster
-/// than A2.2/A2.3 at every call, so the hot paths precompute them once per span. For
-/// degree 2 they come in closed form from blossoming (Piegl & Tiller, section 5.4): with
-/// `λ = (t_i - t_{i-1}) / (t_{i+1} - t_{i-1})` and `μ = (t_{i+2} - t_{i+1}) / (t_{i+2} - t_i)`,
-/// the Bezier points of span `i` are `(1-λ) P_{i-2} + λ P_{i-1}`, `P_{i-1}` and
-/// `μ P_{i-1} + (1-μ) P_i`, so `N_{i-2} = (1-λ)(1-x)²`, `N_i = (1-μ) x²` and
-/// `N_{i-1} = 1 - N_{i-2} - N_i`. (On uniform knots `λ = μ = 1/2`, the Bezier end points
-/// being the midpoints of the control polygon's legs, except at the clamped ends where
-/// `λ = 0` or `μ = 0`.) Other degrees use the Taylor expansion at the span's start,
+/// than A2.2/A2.3 at every call, so the hot paths precompute them once per span.
+///
+/// For degree 2 they come in closed form from the span's Bezier points (the decomposition
+/// that Piegl & Tiller's A5.6 DecomposeCurve does by knot insertion). By blossoming, the
+/// control points are `P_j = b(t_{j+1}, t_{j+2})` and the Bezier points of span `i` are
+/// `b(t_i, t_i)`, `b(t_i, t_{i+1}) = P_{i-1}` and `b(t_{i+1}, t_{i+1})`; the blossom `b` is
+/// affine in each argument, so with `λ = (t_i - t_{i-1}) / (t_{i+1} - t_{i-1})` and
+/// `μ = (t_{i+2} - t_{i+1}) / (t_{i+2} - t_i)` the end points are
+/// `(1-λ) P_{i-2} + λ P_{i-1}` and `μ P_{i-1} + (1-μ) P_i`. Hence `N_{i-2} = (1-λ)(1-x)²`,
+/// `N_i = (1-μ) x²` and `N_{i-1} = 1 - N_{i-2} - N_i`. (On uniform knots `λ = μ = 1/2`:
+/// the Bezier end points are the midpoints of the control polygon's legs, except at the
+/// clamped ends, where `λ = 0` or `μ = 0`.) Other degrees use the Taylor expansion at the span's start,
 /// `N^(e)(t_span) w^e / e!` with `w` the span's width, from A2.3.
 ///
 /// # Panics
@@ -166,6 +170,7 @@ pub fn greville_abscissae(knots: &[f64], degree: usize) -> Vec<f64> {
         .collect()
 }
 
+/// Panics if the stack arrays cannot hold a basis of this degree.
 fn assert_supported(degree: usize) {
     assert!(
         degree <= MAX_DEGREE,
@@ -268,12 +273,13 @@ fn ders_basis_funs_of_degree(
         }
     }
 
-    let mut factor = p as f64;
-    for k in 1..=n_ders {
-        for value in &mut ders[k][..=p] {
+    // Scale row k by p! / (p - k)!.
+    let mut factor = 1.0;
+    for (k, row) in ders.iter_mut().enumerate().take(n_ders + 1).skip(1) {
+        factor *= (p + 1 - k) as f64;
+        for value in &mut row[..=p] {
             *value *= factor;
         }
-        factor *= (p - k) as f64;
     }
     ders
 }
@@ -293,8 +299,10 @@ mod tests {
         let ratio = |num: f64, den: f64| if den == 0.0 { 0.0 } else { num / den };
         ratio(s - knots[i], knots[i + degree] - knots[i])
             * cox_de_boor(knots, i, degree - 1, s, n_control)
-            + ratio(knots[i + degree + 1] - s, knots[i + degree + 1] - knots[i + 1])
-                * cox_de_boor(knots, i + 1, degree - 1, s, n_control)
+            + ratio(
+                knots[i + degree + 1] - s,
+                knots[i + degree + 1] - knots[i + 1],
+            ) * cox_de_boor(knots, i + 1, degree - 1, s, n_control)
     }
 
     fn samples() -> impl Iterator<Item = f64> {
@@ -308,7 +316,10 @@ mod tests {
             vec![0.0, 0.0, 0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0, 1.0, 1.0]
         );
         assert_eq!(clamped_uniform_knots(3, 2), vec![0., 0., 0., 1., 1., 1.]);
-        assert_eq!(clamped_uniform_knots(4, 1), vec![0., 0., 1. / 3., 2. / 3., 1., 1.]);
+        assert_eq!(
+            clamped_uniform_knots(4, 1),
+            vec![0., 0., 1. / 3., 2. / 3., 1., 1.]
+        );
     }
 
     #[test]
@@ -323,8 +334,10 @@ mod tests {
             }
             assert_eq!(find_span(&knots, n, p, -0.5), p);
             assert_eq!(find_span(&knots, n, p, 1.5), n - 1);
-            // On a knot, the span is the one that starts there.
-            assert_eq!(find_span(&knots, n, p, knots[p + 1]), p + 1);
+            // On an interior knot, the span is the one that starts there.
+            if n > p + 1 {
+                assert_eq!(find_span(&knots, n, p, knots[p + 1]), p + 1);
+            }
         }
     }
 
@@ -392,6 +405,28 @@ mod tests {
         let ders = ders_basis_funs(&knots, span, 3, 0.4, 1);
         assert!(ders[1].iter().any(|&d| d != 0.0));
         assert!(ders[2..].iter().flatten().all(|&d| d == 0.0));
+    }
+
+    #[test]
+    fn power_basis_reproduces_the_basis_functions() {
+        let non_uniform = [0., 0., 0., 0.1, 0.15, 0.9, 1., 1., 1.];
+        let cases = (1..=MAX_DEGREE)
+            .map(|p| (clamped_uniform_knots(p + 3, p), p + 3, p))
+            .chain([(non_uniform.to_vec(), 6, 2)]);
+        for (knots, n, p) in cases {
+            for span in p..n {
+                let powers = span_power_basis(&knots, p, span);
+                let (start, end) = (knots[span], knots[span + 1]);
+                for x in [0.0, 0.3, 0.7, 1.0] {
+                    let s = start + x * (end - start);
+                    let expected = basis_funs(&knots, span, p, s);
+                    for j in 0..=p {
+                        let value: f64 = (0..=p).map(|e| powers[e][j] * x.powi(e as i32)).sum();
+                        assert!((value - expected[j]).abs() < 1e-13, "p={p} span={span}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

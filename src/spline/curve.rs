@@ -5,7 +5,9 @@ use nalgebra::{Point2, Vector2};
 use super::basis::{
     basis_funs, clamped_uniform_knots, ders_basis_funs, find_span, span_power_basis, MAX_DEGREE,
 };
-use super::{check_degree, check_finite, clamp_parameter, locate_uniform, SplineError};
+use super::{
+    check_count, check_degree, check_finite, clamp_parameter, locate_uniform, SplineError,
+};
 
 /// A planar B-spline curve `C(s) = Σ_i N_{i,p}(s) P_i`, `s ∈ [0, 1]`, on the clamped uniform
 /// knot vector ([`clamped_uniform_knots`]), so that `C(0)` is the first control point and
@@ -69,14 +71,7 @@ impl BSplineCurve {
     /// [`SplineError::NonFiniteCoordinate`] if a coordinate is NaN or infinite.
     pub fn new(control_points: Vec<Point2<f64>>, degree: usize) -> Result<Self, SplineError> {
         check_degree("degree", degree)?;
-        if control_points.len() <= degree {
-            return Err(SplineError::TooFewControlPoints {
-                argument: "control_points",
-                degree_name: "degree",
-                needed: degree + 1,
-                got: control_points.len(),
-            });
-        }
+        check_count("control_points", "degree", control_points.len(), degree)?;
         check_finite(
             "control_points",
             control_points.iter().map(|p| p.coords.as_slice()),
@@ -186,12 +181,7 @@ impl BSplineCurve {
     }
 
     /// `∫_a^b |C'|` by one Gauss-Legendre rule.
-    fn quadrature_length<const N: usize>(
-        &self,
-        rule: &GaussLegendre<N>,
-        a: f64,
-        b: f64,
-    ) -> f64 {
+    fn quadrature_length<const N: usize>(&self, rule: &GaussLegendre<N>, a: f64, b: f64) -> f64 {
         let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
         let speed = |s: f64| self.point_and_tangent(s).1.norm();
         let sum: f64 = rule
@@ -261,17 +251,18 @@ impl BSplineCurve {
         let mut best = (f64::NEG_INFINITY, 0.0);
         for (k, c) in self.power_form.chunks_exact(3).enumerate() {
             let (c1, c2) = (c[1], c[2]);
-            let c2_squared = c2.norm_squared();
-            let x = if c2_squared > 0.0 {
-                (-c1.dot(&c2) / (2.0 * c2_squared)).clamp(0.0, 1.0)
+            let (cross, c2_squared) = (cross(&c1, &c2), c2.norm_squared());
+            let vertex = -c1.dot(&c2) / (2.0 * c2_squared);
+            let (x, speed_squared) = if vertex > 0.0 && vertex < 1.0 {
+                // Lagrange's identity: min |c1 + 2 c2 x|² = (c1 × c2)² / |c2|², free of the
+                // cancellation that computing c1 + 2 c2 x suffers near a cusp.
+                (vertex, cross * cross / c2_squared)
             } else {
-                0.0
+                let x = if vertex >= 1.0 { 1.0 } else { 0.0 };
+                (x, (c1 + c2 * (2.0 * x)).norm_squared())
             };
-            let speed_squared = (c1 + c2 * (2.0 * x)).norm_squared();
-            let curvature = curvature_ratio(
-                2.0 * cross(&c1, &c2).abs(),
-                speed_squared * speed_squared.sqrt(),
-            );
+            let curvature =
+                curvature_ratio(2.0 * cross.abs(), speed_squared * speed_squared.sqrt());
             if curvature > best.0 {
                 best = (curvature, (k as f64 + x) / spans as f64);
             }
@@ -376,5 +367,265 @@ fn golden_section_max(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f
         (c, fc)
     } else {
         (d, fd)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn curve(points: &[(f64, f64)], degree: usize) -> BSplineCurve {
+        let points = points.iter().map(|&(x, y)| Point2::new(x, y)).collect();
+        BSplineCurve::new(points, degree).unwrap()
+    }
+
+    /// A path like the planner's: 8 control points from (0.1, 0.1) to (0.9, 0.9).
+    fn path() -> BSplineCurve {
+        curve(
+            &[
+                (0.1, 0.1),
+                (0.2, 0.12),
+                (0.35, 0.3),
+                (0.3, 0.5),
+                (0.55, 0.6),
+                (0.7, 0.55),
+                (0.85, 0.75),
+                (0.9, 0.9),
+            ],
+            2,
+        )
+    }
+
+    /// Control points on a circle of radius 2 (a circular-ish arc of 3/4 turn).
+    fn arc(degree: usize) -> BSplineCurve {
+        let points: Vec<_> = (0..7)
+            .map(|k| {
+                let angle = 0.75 * std::f64::consts::TAU * k as f64 / 6.0;
+                (2.0 * angle.cos(), 2.0 * angle.sin())
+            })
+            .collect();
+        curve(&points, degree)
+    }
+
+    /// Parameters in the middle of spans, away from the knots.
+    fn mid_span_params(curve: &BSplineCurve) -> Vec<f64> {
+        let spans = curve.span_count();
+        (0..spans)
+            .flat_map(|k| [0.2, 0.5, 0.8].map(|x| (k as f64 + x) / spans as f64))
+            .collect()
+    }
+
+    #[test]
+    fn rejects_bad_input_naming_the_argument() {
+        let points = || vec![Point2::new(0.0, 0.0), Point2::new(1.0, 0.0)];
+        let error = BSplineCurve::new(points(), 2).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "control_points: need at least degree+1 = 3 points, got 2"
+        );
+        let error = BSplineCurve::new(points(), 0).unwrap_err();
+        assert_eq!(error.to_string(), "degree: must be between 1 and 7, got 0");
+        assert!(matches!(
+            BSplineCurve::new(vec![Point2::origin(); 9], 8),
+            Err(SplineError::InvalidDegree { got: 8, .. })
+        ));
+        let mut bad = points();
+        bad[1].y = f64::NAN;
+        let error = BSplineCurve::new(bad, 1).unwrap_err();
+        assert_eq!(
+            error.to_string(),
+            "control_points[1].y: must be finite, got NaN"
+        );
+    }
+
+    #[test]
+    fn interpolates_the_end_points_and_clamps_parameters() {
+        let c = path();
+        assert_eq!(c.evaluate(0.0), c.control_points()[0]);
+        assert_eq!(c.evaluate(1.0), c.control_points()[7]);
+        assert_eq!(c.evaluate(-3.0), c.evaluate(0.0));
+        assert_eq!(c.evaluate(7.0), c.evaluate(1.0));
+        assert_eq!(c.knots().len(), 8 + 2 + 1);
+        assert_eq!(c.degree(), 2);
+    }
+
+    #[test]
+    fn power_form_matches_the_basis_functions() {
+        for degree in 1..=MAX_DEGREE {
+            let c = arc(degree.min(6));
+            for k in 0..=100 {
+                let s = k as f64 / 100.0;
+                let (point, tangent) = c.point_and_tangent(s);
+                assert!((point - c.evaluate(s)).norm() < 1e-13);
+                let expected = c.derivative(s, 1);
+                assert!((tangent - expected).norm() < 1e-12 * expected.norm().max(1.0));
+            }
+        }
+    }
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        let h = 1e-6;
+        for degree in 1..=5 {
+            let c = arc(degree);
+            for s in mid_span_params(&c) {
+                assert_eq!(c.derivative(s, 0), c.evaluate(s).coords);
+                for order in 1..=degree {
+                    let fd = (c.derivative(s + h, order - 1) - c.derivative(s - h, order - 1))
+                        / (2.0 * h);
+                    let exact = c.derivative(s, order);
+                    let scale = exact.norm().max(1.0);
+                    assert!(
+                        (exact - fd).norm() < 1e-5 * scale,
+                        "degree {degree} order {order}"
+                    );
+                }
+                assert_eq!(c.derivative(s, degree + 1), Vector2::zeros());
+            }
+        }
+    }
+
+    #[test]
+    fn curvature_of_an_arc_matches_finite_differences() {
+        let c = arc(2);
+        let h = 1e-4;
+        for s in mid_span_params(&c) {
+            let (before, at, after) = (c.evaluate(s - h), c.evaluate(s), c.evaluate(s + h));
+            let first = (after - before) / (2.0 * h);
+            let second = (after - 2.0 * at.coords + before.coords).coords / (h * h);
+            let expected = cross(&first, &second) / first.norm().powi(3);
+            let curvature = c.signed_curvature(s);
+            assert!(
+                (curvature - expected).abs() < 1e-6 * expected.abs(),
+                "s = {s}"
+            );
+            // The arc turns counter-clockwise.
+            assert!(curvature > 0.0);
+            assert_eq!(c.curvature(s), curvature);
+        }
+    }
+
+    #[test]
+    fn curvature_where_the_curve_pauses() {
+        // P0 = P1: C'(0) = 0 and C'(0) × C''(0) = 0, so the curvature is 0 there.
+        let c = curve(&[(0.0, 0.0), (0.0, 0.0), (1.0, 0.0), (1.0, 1.0)], 2);
+        assert_eq!(c.derivative(0.0, 1), Vector2::zeros());
+        assert_eq!(c.curvature(0.0), 0.0);
+        assert_eq!(curvature_ratio(1.0, 0.0), f64::INFINITY);
+        assert_eq!(curvature_ratio(-1.0, 0.0), f64::NEG_INFINITY);
+        assert_eq!(curvature_ratio(0.0, 0.0), 0.0);
+    }
+
+    /// The largest curvature among `samples_per_span + 1` samples on each closed span
+    /// (each span's own polynomial, so that both one-sided limits at a knot count).
+    fn sampled_max_curvature(c: &BSplineCurve, samples_per_span: usize) -> f64 {
+        let scale = c.span_count() as f64;
+        let mut best = 0.0_f64;
+        for coefficients in c.power_form.chunks_exact(c.degree + 1) {
+            for i in 0..=samples_per_span {
+                let x = i as f64 / samples_per_span as f64;
+                let (mut first, mut second) = (Vector2::zeros(), Vector2::zeros());
+                for (e, coefficient) in coefficients.iter().enumerate().skip(1) {
+                    first += coefficient * (e as f64 * x.powi(e as i32 - 1) * scale);
+                    if e >= 2 {
+                        let factor = (e * (e - 1)) as f64 * x.powi(e as i32 - 2);
+                        second += coefficient * (factor * scale * scale);
+                    }
+                }
+                let curvature = curvature_ratio(cross(&first, &second), first.norm().powi(3));
+                best = best.max(curvature.abs());
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn quadratic_max_curvature_is_exact() {
+        for c in [
+            path(),
+            arc(2),
+            curve(&[(0.0, 0.0), (1.0, 0.0), (1.0, 1.0)], 2),
+        ] {
+            let (exact, s) = c.max_curvature();
+            assert!((0.0..=1.0).contains(&s));
+            let (refined, _) = c.max_curvature_sampled();
+            assert!(
+                (exact - refined).abs() <= 1e-9 * exact,
+                "{exact} vs {refined}"
+            );
+            let dense = sampled_max_curvature(&c, 100_000);
+            assert!(dense <= exact * (1.0 + 1e-12) && dense >= exact * (1.0 - 1e-9));
+        }
+    }
+
+    #[test]
+    fn quadratic_max_curvature_of_a_parabola() {
+        // y = x² on [-1, 1], whose curvature 2 / (1 + 4x²)^1.5 peaks at 2 at x = 0.
+        let c = curve(&[(-1.0, 1.0), (0.0, -1.0), (1.0, 1.0)], 2);
+        let (curvature, s) = c.max_curvature();
+        assert!((curvature - 2.0).abs() < 1e-14 && (s - 0.5).abs() < 1e-15);
+        // A straight line does not bend anywhere.
+        let line = curve(&[(0.0, 0.0), (1.0, 1.0), (2.0, 2.0), (4.0, 4.0)], 2);
+        assert_eq!(line.max_curvature().0, 0.0);
+    }
+
+    #[test]
+    fn quadratic_max_curvature_near_a_cusp() {
+        // a = P1 - P0, d = P2 - 2 P1 + P0: the maximum is |d|³ / (2 (a × d)²).
+        let epsilon = 1e-6;
+        let c = curve(&[(0.0, 0.0), (1.0, 0.0), (0.0, epsilon)], 2);
+        let expected = (4.0 + epsilon * epsilon).powf(1.5) / (2.0 * epsilon * epsilon);
+        let (curvature, s) = c.max_curvature();
+        assert!((curvature - expected).abs() < 1e-14 * expected);
+        assert!((c.curvature(s) - expected).abs() < 1e-6 * expected);
+    }
+
+    #[test]
+    fn sampled_max_curvature_of_a_cubic() {
+        let c = curve(
+            &[
+                (0.0, 0.0),
+                (1.0, 0.2),
+                (1.2, 1.0),
+                (2.0, 1.1),
+                (2.1, 0.0),
+                (3.0, 0.3),
+            ],
+            3,
+        );
+        let (maximum, s) = c.max_curvature();
+        assert!((c.curvature(s) - maximum).abs() <= 1e-15 * maximum);
+        let dense = sampled_max_curvature(&c, 300_000);
+        assert!(
+            (maximum - dense).abs() <= 1e-9 * maximum,
+            "{maximum} vs {dense}"
+        );
+    }
+
+    #[test]
+    fn length_of_a_line_and_of_a_quadratic_bezier() {
+        let line = curve(
+            &[(0.0, 0.0), (1.0, 0.5), (2.0, 1.0), (3.0, 1.5), (4.0, 2.0)],
+            2,
+        );
+        assert!((line.length() - 20.0_f64.sqrt()).abs() < 1e-13);
+
+        // A single quadratic span: ∫ 2|a + t d| dt in closed form.
+        let (p0, p1, p2) = (
+            Vector2::new(0.0, 0.0),
+            Vector2::new(1.0, 2.0),
+            Vector2::new(3.0, 0.5),
+        );
+        let c = curve(&[(p0.x, p0.y), (p1.x, p1.y), (p2.x, p2.y)], 2);
+        let (a, d) = (p1 - p0, p2 - 2.0 * p1 + p0);
+        let (qa, qb, qc) = (d.dot(&d), 2.0 * a.dot(&d), a.dot(&a));
+        let antiderivative = |t: f64| {
+            let root = (qa * t * t + qb * t + qc).sqrt();
+            (2.0 * qa * t + qb) * root / (4.0 * qa)
+                + (4.0 * qa * qc - qb * qb) / (8.0 * qa.powf(1.5))
+                    * (2.0 * qa.sqrt() * root + 2.0 * qa * t + qb).ln()
+        };
+        let expected = 2.0 * (antiderivative(1.0) - antiderivative(0.0));
+        assert!((c.length() - expected).abs() < 1e-12 * expected);
     }
 }

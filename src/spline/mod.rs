@@ -19,8 +19,7 @@
 
 pub mod basis;
 mod curve;
-/// TEMP
-pub mod resample;
+mod resample;
 mod surface;
 
 pub use basis::MAX_DEGREE;
@@ -88,6 +87,25 @@ fn check_degree(argument: &'static str, degree: usize) -> Result<(), SplineError
     }
 }
 
+/// Checks that there are at least `degree + 1` control points (`count`).
+fn check_count(
+    argument: &'static str,
+    degree_name: &'static str,
+    count: usize,
+    degree: usize,
+) -> Result<(), SplineError> {
+    if count > degree {
+        Ok(())
+    } else {
+        Err(SplineError::TooFewControlPoints {
+            argument,
+            degree_name,
+            needed: degree + 1,
+            got: count,
+        })
+    }
+}
+
 /// Checks that every coordinate of every point is finite; `points` yields each point's
 /// coordinates in `x, y, z` order.
 fn check_finite<'a>(
@@ -112,6 +130,7 @@ fn check_finite<'a>(
 }
 
 /// Clamps a parameter into the domain `[0, 1]` (NaN stays NaN).
+#[inline(always)]
 fn clamp_parameter(s: f64) -> f64 {
     s.clamp(0.0, 1.0)
 }

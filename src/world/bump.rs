@@ -52,12 +52,15 @@ impl BumpSurface {
         for &u in &abscissae {
             for &v in &abscissae {
                 let world = normalization.to_world(&Point2::new(u, v));
-                let z = net_height(depth_below_boundary(&world, bounds, obstacles), normalization);
+                let z = net_height(
+                    depth_below_boundary(&world, bounds, obstacles),
+                    normalization,
+                );
                 net.push(Point3::new(u, v, z));
             }
         }
-        let surface = BSplineSurface::biquadratic(net, ng, ng)
-            .map_err(|e| Error::argument("grid", e))?;
+        let surface =
+            BSplineSurface::biquadratic(net, ng, ng).map_err(|e| Error::argument("grid", e))?;
         Ok(BumpSurface { surface, ng })
     }
 

@@ -15,9 +15,13 @@ pub use bump::BumpSurface;
 pub use narrow::{BorderSide, Side, VirtualObstacle};
 pub use normalize::Normalization;
 
-use crate::geometry::{footprint_clearance, Bounds, Footprint, ObstacleSet, Pose2};
+use crate::geometry::{Bounds, Clearance, DistanceField, Footprint, ObstacleSet, Pose2};
 use crate::scenario::Scenario;
 use crate::{Error, Result};
+use parry2d_f64::na::Vector2;
+
+/// Grid step of the distance field, in robot widths.
+const FIELD_STEP: f64 = 0.5;
 
 /// The static world of a scenario, with everything the planner derives from it.
 #[derive(Debug, Clone)]
@@ -30,6 +34,8 @@ pub struct World {
     virtuals: Vec<VirtualObstacle>,
     /// Real and virtual obstacles together: what the planner avoids.
     planning: ObstacleSet,
+    /// Distance field of `planning`, to skip exact clearance queries far from obstacles.
+    field: DistanceField,
     bump: BumpSurface,
 }
 
@@ -59,7 +65,13 @@ impl World {
             between: (Side::Extra, Side::Extra),
             gap: 0.0,
         }));
-        Self::assemble(self.bounds, self.footprint, self.real.clone(), virtuals, grid)
+        Self::assemble(
+            self.bounds,
+            self.footprint,
+            self.real.clone(),
+            virtuals,
+            grid,
+        )
     }
 
     fn assemble(
@@ -71,10 +83,10 @@ impl World {
     ) -> Result<Self> {
         let mut all: Vec<Vec<Point2<f64>>> = real.polygons().to_vec();
         all.extend(virtuals.iter().map(|v| v.polygon.clone()));
-        let planning = ObstacleSet::new(all)
-            .map_err(|e| Error::argument("obstacles", e))?;
+        let planning = ObstacleSet::new(all).map_err(|e| Error::argument("obstacles", e))?;
         let normalization = Normalization::of(&bounds);
         let bump = BumpSurface::build(grid, &normalization, &bounds, &planning)?;
+        let field = DistanceField::new(&planning, &bounds, FIELD_STEP * footprint.width);
         Ok(World {
             bounds,
             normalization,
@@ -82,6 +94,7 @@ impl World {
             real,
             virtuals,
             planning,
+            field,
             bump,
         })
     }
@@ -132,7 +145,32 @@ impl World {
     /// `cutoff`: obstacles farther than that are not measured, which is much faster when
     /// only "is it at least `cutoff`?" and the shortfall matter.
     pub fn clearance_below(&self, pose: &Pose2, include_virtual: bool, cutoff: f64) -> f64 {
-        let set = if include_virtual { &self.planning } else { &self.real };
-        footprint_clearance(set, &self.bounds, &self.footprint, pose, cutoff)
+        self.clearance_query(include_virtual).at(pose, cutoff)
+    }
+
+    /// [`World::clearance_below`] for a reference point and a unit heading vector, the
+    /// planner's hot path (no angle computed). Virtual obstacles count.
+    pub fn clearance_at_heading(
+        &self,
+        position: &Point2<f64>,
+        heading: &Vector2<f64>,
+        cutoff: f64,
+    ) -> f64 {
+        self.clearance_query(true)
+            .at_heading(position, heading, cutoff)
+    }
+
+    fn clearance_query(&self, include_virtual: bool) -> Clearance<'_> {
+        let (obstacles, field) = if include_virtual {
+            (&self.planning, Some(&self.field))
+        } else {
+            (&self.real, None)
+        };
+        Clearance {
+            obstacles,
+            field,
+            bounds: &self.bounds,
+            footprint: &self.footprint,
+        }
     }
 }

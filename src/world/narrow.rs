@@ -72,12 +72,21 @@ pub fn fill_narrow_passages(
                 .unwrap_or(f64::INFINITY);
             if gap > 0.0 && gap < min_gap {
                 let mut points = boundary_within(a.points(), |p| point_distance(b, p), min_gap);
-                points.extend(boundary_within(b.points(), |p| point_distance(a, p), min_gap));
+                points.extend(boundary_within(
+                    b.points(),
+                    |p| point_distance(a, p),
+                    min_gap,
+                ));
                 let between = (Side::Obstacle(owner_a), Side::Obstacle(owner_b));
                 virtuals.extend(hull_obstacle(&points, between, gap));
             }
         }
-        for side in [BorderSide::Bottom, BorderSide::Right, BorderSide::Top, BorderSide::Left] {
+        for side in [
+            BorderSide::Bottom,
+            BorderSide::Right,
+            BorderSide::Top,
+            BorderSide::Left,
+        ] {
             let beyond = |p: &Point2<f64>| distance_beyond(bounds, side, p);
             let gap = a.points().iter().map(beyond).fold(f64::INFINITY, f64::min);
             if gap > 0.0 && gap < min_gap {
@@ -145,8 +154,16 @@ fn segment_within(
     if g(t_near) >= r {
         return Vec::new();
     }
-    let t_lo = if g(0.0) < r { 0.0 } else { bisect(&g, r, 0.0, t_near) };
-    let t_hi = if g(1.0) < r { 1.0 } else { bisect(&g, r, 1.0, t_near) };
+    let t_lo = if g(0.0) < r {
+        0.0
+    } else {
+        bisect(&g, r, 0.0, t_near)
+    };
+    let t_hi = if g(1.0) < r {
+        1.0
+    } else {
+        bisect(&g, r, 1.0, t_near)
+    };
     vec![at(t_lo), at(t_hi)]
 }
 
@@ -180,7 +197,11 @@ fn bisect(g: &impl Fn(f64) -> f64, r: f64, mut outside: f64, mut inside: f64) ->
     inside
 }
 
-fn hull_obstacle(points: &[Point2<f64>], between: (Side, Side), gap: f64) -> Option<VirtualObstacle> {
+fn hull_obstacle(
+    points: &[Point2<f64>],
+    between: (Side, Side),
+    gap: f64,
+) -> Option<VirtualObstacle> {
     let hull = convex_hull(points);
     let xy: Vec<[f64; 2]> = hull.iter().map(|p| [p.x, p.y]).collect();
     let scale = xy.iter().flatten().fold(1.0_f64, |m, v| m.max(v.abs()));
@@ -206,20 +227,29 @@ mod tests {
 
     #[test]
     fn a_gap_between_two_blocks_is_filled_with_the_gap_rectangle() {
-        let set = ObstacleSet::new(vec![rect(4.5, 0.8, 5.5, 2.8), rect(4.5, 3.2, 5.5, 4.6)]).unwrap();
+        let set =
+            ObstacleSet::new(vec![rect(4.5, 0.8, 5.5, 2.8), rect(4.5, 3.2, 5.5, 4.6)]).unwrap();
         let bounds = Bounds::new(0.0, 0.0, 10.0, 6.0);
         let v = fill_narrow_passages(&set, &bounds, 0.5);
         assert_eq!(v.len(), 1, "{v:?}");
         assert!((v[0].gap - 0.4).abs() < 1e-12);
         let xy: Vec<[f64; 2]> = v[0].polygon.iter().map(|p| [p.x, p.y]).collect();
         // [4.5, 5.5] × [2.7, 3.3]: the facing edges and the side edges' last 0.1.
-        assert!((signed_area(&xy) - 0.6).abs() < 1e-9, "{}", signed_area(&xy));
+        assert!(
+            (signed_area(&xy) - 0.6).abs() < 1e-9,
+            "{}",
+            signed_area(&xy)
+        );
     }
 
     #[test]
     fn wide_gaps_and_touching_obstacles_get_nothing() {
-        let set = ObstacleSet::new(vec![rect(1.0, 1.0, 2.0, 2.0), rect(2.0, 1.0, 3.0, 2.0), rect(1.0, 3.0, 2.0, 4.0)])
-            .unwrap();
+        let set = ObstacleSet::new(vec![
+            rect(1.0, 1.0, 2.0, 2.0),
+            rect(2.0, 1.0, 3.0, 2.0),
+            rect(1.0, 3.0, 2.0, 4.0),
+        ])
+        .unwrap();
         let bounds = Bounds::new(0.0, 0.0, 10.0, 10.0);
         assert!(fill_narrow_passages(&set, &bounds, 0.99).is_empty());
     }
@@ -233,6 +263,10 @@ mod tests {
         assert_eq!(v[0].between.1, Side::Border(BorderSide::Bottom));
         let xy: Vec<[f64; 2]> = v[0].polygon.iter().map(|p| [p.x, p.y]).collect();
         // The trapezoid (0.6, 0), (2.4, 0), (2, 0.5), (1, 0.5).
-        assert!((signed_area(&xy) - 0.7).abs() < 1e-9, "{}", signed_area(&xy));
+        assert!(
+            (signed_area(&xy) - 0.7).abs() < 1e-9,
+            "{}",
+            signed_area(&xy)
+        );
     }
 }

@@ -1,0 +1,252 @@
+//! `bumpsurf`: the command-line face of the library, a thin shell over it.
+//!
+//! Exit codes: 0 success, 1 a plan or simulation that did not succeed (infeasible,
+//! collision), 2 bad input (one line on stderr naming the field and the value).
+
+use std::io::IsTerminal;
+use std::ops::ControlFlow;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use bumpsurf::ga::GenerationStats;
+use bumpsurf::planner::{plan_with_observer, PlanResult};
+use bumpsurf::scenario::{json_schema, Scenario};
+use bumpsurf::world::World;
+use bumpsurf::Error;
+
+/// Motion planning for a car-like robot among static and moving obstacles (Xidias 2021).
+#[derive(Parser)]
+#[command(name = "bumpsurf", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check a scenario file; print a one-line summary when it is valid.
+    Validate {
+        /// The scenario file (JSON).
+        file: PathBuf,
+    },
+    /// Print the JSON Schema of the scenario format.
+    Schema,
+    /// Print the static world as the planner sees it: obstacles, virtual obstacles,
+    /// Bump-Surface, clearance of the start and goal.
+    Info {
+        /// The scenario file (JSON).
+        file: PathBuf,
+    },
+    /// Plan the global path of a scenario with the Static/GA.
+    Plan(PlanArgs),
+}
+
+#[derive(Args)]
+struct PlanArgs {
+    /// The scenario file (JSON).
+    file: PathBuf,
+    /// Write the result here as JSON.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Override planner.seed.
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Override planner.threads (capped at 2).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Override planner.population.
+    #[arg(long)]
+    population: Option<usize>,
+    /// Override planner.generations.
+    #[arg(long)]
+    generations: Option<usize>,
+    /// Override planner.control_points.
+    #[arg(long)]
+    control_points: Option<usize>,
+    /// Override planner.time_limit (seconds).
+    #[arg(long)]
+    time_limit: Option<f64>,
+    /// No progress bar.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// Bad input: exit 2 with one line; a run that did not succeed: exit 1.
+enum Failure {
+    Input(Error),
+    Unsuccessful,
+}
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure::Input(e)
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Unsuccessful) => ExitCode::from(1),
+        Err(Failure::Input(e)) => {
+            eprintln!("bumpsurf: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run(command: Command) -> Result<(), Failure> {
+    match command {
+        Command::Validate { file } => {
+            let s = Scenario::load(&file)?;
+            println!(
+                "{}: valid scenario {:?}: {} static and {} moving obstacles",
+                file.display(),
+                s.name.as_deref().unwrap_or(""),
+                s.static_obstacles.len(),
+                s.moving_obstacles.len()
+            );
+        }
+        Command::Schema => {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&json_schema()).expect("a schema is JSON")
+            );
+        }
+        Command::Info { file } => info(&Scenario::load(&file)?)?,
+        Command::Plan(args) => plan(args)?,
+    }
+    Ok(())
+}
+
+fn info(s: &Scenario) -> Result<(), Failure> {
+    let world = World::new(s)?;
+    let b = world.bounds();
+    let bump = world.bump_surface();
+    let raised = bump.net().iter().filter(|p| p.z > 0.0).count();
+    println!("scenario    {}", s.name.as_deref().unwrap_or("(unnamed)"));
+    println!(
+        "world       [{}, {}] x [{}, {}], scale {}",
+        b.xmin,
+        b.xmax,
+        b.ymin,
+        b.ymax,
+        world.normalization().scale
+    );
+    println!(
+        "obstacles   {} static ({} convex pieces), {} virtual (narrow passages < 2w = {})",
+        world.obstacles().len(),
+        world.obstacles().pieces().count(),
+        world.virtual_obstacles().len(),
+        2.0 * s.robot.width
+    );
+    println!(
+        "surface     {0} x {0} net, {1} points raised ({2:.1}%)",
+        bump.ng(),
+        raised,
+        100.0 * raised as f64 / bump.net().len() as f64
+    );
+    for (name, p) in [("start", &s.start), ("goal", &s.goal)] {
+        let pose = bumpsurf::geometry::Pose2::new(p.x, p.y, p.theta);
+        println!(
+            "{name:<11} ({}, {}, {:.3}) clearance {:.4} (d_safe {})",
+            p.x,
+            p.y,
+            p.theta,
+            world.clearance(&pose, true),
+            s.planner.d_safe
+        );
+    }
+    Ok(())
+}
+
+fn plan(args: PlanArgs) -> Result<(), Failure> {
+    let mut scenario = Scenario::load(&args.file)?;
+    let p = &mut scenario.planner;
+    p.seed = args.seed.unwrap_or(p.seed);
+    p.threads = args.threads.unwrap_or(p.threads);
+    p.population = args.population.unwrap_or(p.population);
+    p.generations = args.generations.unwrap_or(p.generations);
+    p.control_points = args.control_points.unwrap_or(p.control_points);
+    p.time_limit = args.time_limit.or(p.time_limit);
+    scenario.validate()?;
+
+    let generations = scenario.planner.generations;
+    let show = !args.quiet && std::io::stderr().is_terminal();
+    let mut progress = |g: &GenerationStats| {
+        if show {
+            progress_bar(g, generations);
+        }
+        ControlFlow::Continue(())
+    };
+    let result = plan_with_observer(&scenario, &mut progress)?;
+    if show {
+        eprintln!();
+    }
+    for w in &result.warnings {
+        eprintln!("bumpsurf: warning: {w}");
+    }
+    if let Some(out) = &args.output {
+        let text = serde_json::to_string_pretty(&result.to_value()).expect("results are JSON");
+        std::fs::write(out, text).map_err(|source| Error::Io {
+            path: out.display().to_string(),
+            source,
+        })?;
+    }
+    println!("{}", summary(&result));
+    if result.feasible() {
+        Ok(())
+    } else {
+        Err(Failure::Unsuccessful)
+    }
+}
+
+fn progress_bar(g: &GenerationStats, total: usize) {
+    let width = 30;
+    let done = (g.generation * width).checked_div(total).unwrap_or(width);
+    eprint!(
+        "\r[{}{}] generation {}/{}  best {:.4}  feasible {}   ",
+        "#".repeat(done),
+        " ".repeat(width - done),
+        g.generation,
+        total,
+        g.best_cost,
+        g.feasible
+    );
+}
+
+fn summary(r: &PlanResult) -> String {
+    match &r.path {
+        None => format!(
+            "{}: {}",
+            r.status.as_str(),
+            r.reason.as_deref().unwrap_or("")
+        ),
+        Some(path) => {
+            let e = &path.evaluation;
+            let mut text = format!(
+                "{}: path of {} control points, length {:.3} ({:.3} on the Bump-Surface), max curvature {:.3} of {:.3} allowed, min clearance {:.3} (d_safe {}); {} generations, {} evaluations in {:.2} s with {} thread(s), seed {}.",
+                r.status.as_str(),
+                path.control_points.len(),
+                e.length,
+                e.surface_length,
+                e.max_curvature,
+                r.limits.max_curvature,
+                e.min_clearance,
+                r.limits.d_safe,
+                r.generations(),
+                r.evaluations,
+                r.elapsed_s,
+                r.threads,
+                r.seed
+            );
+            if let Some(reason) = &r.reason {
+                text.push(' ');
+                text.push_str(reason);
+            }
+            text
+        }
+    }
+}
