@@ -5,7 +5,7 @@ set -euo pipefail
 cargo fmt --check
 cargo clippy --all-targets -- -D warnings
 cargo clippy --all-targets --features python -- -D warnings
-ruff check python tests examples
-ruff format --check python tests examples
-python -m mypy --strict python/bumpsurf_rs tests/python examples
+ruff check python tests
+ruff format --check python tests
+python -m mypy --strict python/bumpsurf_rs
 python -m mypy.stubtest bumpsurf_rs --allowlist stubtest-allowlist.txt

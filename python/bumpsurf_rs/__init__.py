@@ -21,6 +21,8 @@ from bumpsurf_rs._bumpsurf_rs import (
     __version__,
     evaluate_path,
     plan,
+    random_kinds,
+    random_scenario,
     scenario_schema,
 )
 
@@ -40,5 +42,7 @@ __all__ = [
     "__version__",
     "evaluate_path",
     "plan",
+    "random_kinds",
+    "random_scenario",
     "scenario_schema",
 ]

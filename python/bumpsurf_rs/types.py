@@ -5,8 +5,12 @@ These are ``TypedDict`` declarations only: no behaviour lives here.
 
 from typing import Literal, TypedDict
 
+import numpy as np
+import numpy.typing as npt
+
 __all__ = [
     "DecisionDict",
+    "FloatArray",
     "MovingObstacleDict",
     "PlannerDict",
     "PoseDict",
@@ -16,6 +20,9 @@ __all__ = [
     "StaticObstacleDict",
     "WorldDict",
 ]
+
+FloatArray = npt.NDArray[np.float64]
+"""What every array-returning function returns: float64 arrays."""
 
 
 class WorldDict(TypedDict):

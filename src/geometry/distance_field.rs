@@ -77,7 +77,11 @@ mod tests {
             let exact = set.distance_to_point(&p);
             let bound = field.lower_bound(&p);
             assert!(bound <= exact + 1e-12);
-            assert!(bound >= exact - 0.3, "{bound} {exact}");
+            // the nearest node is within step / √2, and the bound loses twice that at most
+            assert!(
+                bound >= exact - 0.3 * std::f64::consts::SQRT_2 - 1e-12,
+                "{bound} {exact}"
+            );
         }
     }
 }

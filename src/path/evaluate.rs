@@ -230,8 +230,13 @@ impl<'w> PathEvaluator<'w> {
         let (mut shortfall_max, mut shortfall_sum, mut violations) = (0.0_f64, 0.0, 0usize);
         let mut max_discrete = 0.0_f64;
         let mut heading = Vector2::new(1.0, 0.0);
-        for (j, (&s, p)) in resampled.params.iter().zip(&resampled.points).enumerate() {
-            let tangent = curve.derivative(s, 1);
+        for (j, ((&s, p), tangent)) in resampled
+            .params
+            .iter()
+            .zip(&resampled.points)
+            .zip(&resampled.tangents)
+            .enumerate()
+        {
             // Where control points coincide the tangent can vanish: keep the last heading.
             if tangent.norm() > 0.0 {
                 heading = tangent / tangent.norm();

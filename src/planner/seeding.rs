@@ -10,10 +10,11 @@ use parry2d_f64::na::Point2;
 
 use crate::world::World;
 
-/// Free-space margin a grid node needs to be on the route: half the robot's width plus
-/// the safety distance (world units).
+/// Free-space margin a grid node needs to be on the route: the robot's circumradius plus
+/// twice the safety distance (world units), so the robot can turn anywhere on the route
+/// and the smoother spline, which cuts the route's corners, still has room.
 fn node_margin(world: &World, d_safe: f64) -> f64 {
-    0.5 * world.footprint().width + d_safe
+    world.footprint().circumradius() + 2.0 * d_safe
 }
 
 /// A route of world points from `start` to `goal` through grid nodes that keep

@@ -28,10 +28,13 @@ pyo3::create_exception!(
     "Base class of every error bumpsurf raises."
 );
 
-static SCENARIO_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
-static ARGUMENT_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
-static FILE_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
-static INTERNAL_ERROR: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+/// A lazily made exception class.
+type ClassCell = PyOnceLock<Py<PyType>>;
+
+static SCENARIO_ERROR: ClassCell = PyOnceLock::new();
+static ARGUMENT_ERROR: ClassCell = PyOnceLock::new();
+static FILE_ERROR: ClassCell = PyOnceLock::new();
+static INTERNAL_ERROR: ClassCell = PyOnceLock::new();
 
 fn make_class<'py>(
     py: Python<'py>,
@@ -49,7 +52,7 @@ fn make_class<'py>(
     Ok(class.cast_into::<PyType>()?.unbind())
 }
 
-fn class<'py>(py: Python<'py>, cell: &PyOnceLock<Py<PyType>>) -> Bound<'py, PyType> {
+fn class<'py>(py: Python<'py>, cell: &ClassCell) -> Bound<'py, PyType> {
     cell.get(py)
         .expect("exception classes are made when the module is imported")
         .bind(py)
@@ -62,7 +65,7 @@ pub fn register<'py>(m: &Bound<'py, PyModule>) -> PyResult<()> {
     let base = py.get_type::<BumpsurfError>();
     m.add("BumpsurfError", &base)?;
     let with = |other: Bound<'py, PyType>| PyTuple::new(py, [base.clone(), other]);
-    let classes: [(&PyOnceLock<Py<PyType>>, &str, Bound<'py, PyTuple>, &str); 4] = [
+    let classes: [(&ClassCell, &str, Bound<'py, PyTuple>, &str); 4] = [
         (
             &SCENARIO_ERROR,
             "ScenarioError",

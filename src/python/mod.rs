@@ -18,6 +18,8 @@ fn _bumpsurf_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_function(wrap_pyfunction!(scenario::scenario_schema, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::random_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::random_kinds, m)?)?;
     m.add_class::<world::PyWorld>()?;
     m.add_class::<world::PyBumpSurface>()?;
     m.add_class::<spline::PyBSplineCurve>()?;

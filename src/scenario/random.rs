@@ -288,15 +288,15 @@ fn wall_with_gap(rng: &mut ChaCha8Rng, world: &WorldBounds) -> Vec<Vec<[f64; 2]>
     ]
 }
 
-/// `walls` walls from alternate borders, each leaving an opening of 2.6 to 3.2 at the
+/// `walls` walls from alternate borders, each leaving an opening of 3.0 to 3.5 at the
 /// other side, evenly spaced along x.
 fn slalom(rng: &mut ChaCha8Rng, world: &WorldBounds, walls: usize) -> Vec<Vec<[f64; 2]>> {
     let walls = walls.max(1);
     let t = 0.3;
     (0..walls)
         .map(|i| {
-            let x = 2.5 + 5.0 * (i as f64 + 0.5) / walls as f64 + rng.random_range(-0.3..0.3);
-            let opening = rng.random_range(2.6..3.2);
+            let x = 2.0 + 6.0 * (i as f64 + 0.5) / walls as f64 + rng.random_range(-0.2..0.2);
+            let opening = rng.random_range(3.0..3.5);
             if i % 2 == 0 {
                 rectangle(x, world.ymin, x + t, world.ymax - opening)
             } else {

@@ -251,7 +251,9 @@ pub struct PlannerConfig {
     /// Whether gaps narrower than twice the robot's width are filled with virtual obstacles
     /// (paper section 2 A). Default true.
     pub fill_narrow_passages: bool,
-    /// How the first generation is made. Default "random", the paper's.
+    /// How the first generation is made: "seeded" (default) starts a quarter of it around
+    /// a coarse A* route on the Bump-Surface grid; "random" draws every chromosome
+    /// uniformly, as the paper does.
     pub init: InitKind,
     /// Best chromosomes copied unchanged into the next generation (< `population`).
     /// Default 2.
@@ -280,7 +282,7 @@ impl Default for PlannerConfig {
             seed: 0,
             threads: 2,
             fill_narrow_passages: true,
-            init: InitKind::Random,
+            init: InitKind::Seeded,
             elitism: 2,
             stall_generations: None,
             time_limit: None,
@@ -292,11 +294,12 @@ impl Default for PlannerConfig {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum InitKind {
-    /// Uniformly random control points, as in the paper; the reproduction runs use this.
-    #[default]
+    /// Uniformly random control points, as in the paper.
     Random,
-    /// Part of the population seeded with paths that already avoid the obstacles, which
-    /// converges faster than the paper's configuration.
+    /// A quarter of the population around the control polygon of a coarse A* route over
+    /// the free grid nodes, jittered; the rest random. Converges faster and more reliably
+    /// than the paper's random start, with the same GA otherwise.
+    #[default]
     Seeded,
 }
 

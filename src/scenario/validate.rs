@@ -478,7 +478,7 @@ mod tests {
         assert!(value.get("name").is_none() && value.get("description").is_none());
         assert_eq!(value["planner"]["samples"], Value::Null);
         assert_eq!(value["sim"]["t_max"], Value::Null);
-        assert_eq!(value["planner"]["init"], "random");
+        assert_eq!(value["planner"]["init"], "seeded");
         assert_eq!(value["decision"]["mode"], "paper");
         assert!(value["moving_obstacles"][0].get("length").is_none());
     }

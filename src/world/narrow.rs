@@ -205,7 +205,7 @@ fn hull_obstacle(
     let hull = convex_hull(points);
     let xy: Vec<[f64; 2]> = hull.iter().map(|p| [p.x, p.y]).collect();
     let scale = xy.iter().flatten().fold(1.0_f64, |m, v| m.max(v.abs()));
-    (hull.len() >= 3 && signed_area(&xy).abs() > 1e-12 * scale * scale).then(|| VirtualObstacle {
+    (hull.len() >= 3 && signed_area(&xy).abs() > 1e-12 * scale * scale).then_some(VirtualObstacle {
         polygon: hull,
         between,
         gap,

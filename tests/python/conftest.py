@@ -6,10 +6,9 @@ import math
 from pathlib import Path
 from typing import Any
 
+import bumpsurf_rs as bs
 import numpy as np
 import pytest
-
-import bumpsurf_rs as bs
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
@@ -74,8 +73,17 @@ def footprint_polygon(pose: np.ndarray) -> Any:
     t = np.array([math.cos(th), math.sin(th)])
     n = np.array([-t[1], t[0]])
     p = np.array([x, y])
-    rear, front, half = -ROBOT["rear_overhang"], ROBOT["length"] - ROBOT["rear_overhang"], ROBOT["width"] / 2
-    corners = [p + t * rear - n * half, p + t * front - n * half, p + t * front + n * half, p + t * rear + n * half]
+    rear, front, half = (
+        -ROBOT["rear_overhang"],
+        ROBOT["length"] - ROBOT["rear_overhang"],
+        ROBOT["width"] / 2,
+    )
+    corners = [
+        p + t * rear - n * half,
+        p + t * front - n * half,
+        p + t * front + n * half,
+        p + t * rear + n * half,
+    ]
     return Polygon([tuple(c) for c in corners])
 
 

@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
+import bumpsurf_rs as bs
 import numpy as np
 from conftest import footprint_polygon, make_scenario, random_convex, random_star
 from shapely.geometry import Polygon, box
-
-import bumpsurf_rs as bs
 
 
 def shapely_clearance(pose: np.ndarray, polygons: list[Polygon], world: Polygon) -> float:
@@ -47,7 +46,10 @@ def test_clearance_agrees_with_shapely_on_random_worlds(rng: np.random.Generator
 
 
 def test_virtual_obstacles_count_in_clearance(rng: np.random.Generator) -> None:
-    blocks = [[[4.5, 0.8], [5.5, 0.8], [5.5, 2.8], [4.5, 2.8]], [[4.5, 3.2], [5.5, 3.2], [5.5, 4.6], [4.5, 4.6]]]
+    blocks = [
+        [[4.5, 0.8], [5.5, 0.8], [5.5, 2.8], [4.5, 2.8]],
+        [[4.5, 3.2], [5.5, 3.2], [5.5, 4.6], [4.5, 4.6]],
+    ]
     scenario = make_scenario(blocks, world=(0, 0, 10, 6), start=(0.8, 3, 0), goal=(9.2, 3, 0))
     world = bs.World(scenario)
     shapes = [Polygon(p) for p in world.obstacles + world.virtual_obstacles]

@@ -6,10 +6,9 @@ import json
 import math
 from typing import Any
 
+import bumpsurf_rs as bs
 import pytest
 from conftest import SCENARIOS, scenario_dict
-
-import bumpsurf_rs as bs
 
 
 @pytest.mark.parametrize("name", ["paper_like", "crossing", "head_on", "narrow_gap"])
@@ -114,6 +113,14 @@ def test_replace_merges_and_validates() -> None:
 def test_schema_describes_every_top_level_key() -> None:
     schema = bs.scenario_schema()
     keys = set(schema["properties"])
-    assert {"world", "robot", "start", "goal", "static_obstacles", "moving_obstacles", "planner"} <= keys
+    assert {
+        "world",
+        "robot",
+        "start",
+        "goal",
+        "static_obstacles",
+        "moving_obstacles",
+        "planner",
+    } <= keys
     assert set(schema["required"]) == {"world", "robot", "start", "goal"}
     json.dumps(schema)

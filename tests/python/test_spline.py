@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
+import bumpsurf_rs as bs
 import numpy as np
 import pytest
 from scipy.interpolate import BSpline
-
-import bumpsurf_rs as bs
 
 
 def clamped_knots(n: int, p: int) -> np.ndarray:
@@ -26,11 +25,16 @@ def test_curve_matches_scipy(rng: np.random.Generator, degree: int) -> None:
         for order in range(1, degree + 1):
             scale = np.abs(ref.derivative(order)(s)).max()
             np.testing.assert_allclose(
-                ours.derivative(s, order), ref.derivative(order)(s), rtol=0, atol=1e-12 * max(1, scale)
+                ours.derivative(s, order),
+                ref.derivative(order)(s),
+                rtol=0,
+                atol=1e-12 * max(1, scale),
             )
         if degree >= 2:
             d1, d2 = ref.derivative(1)(s), ref.derivative(2)(s)
-            kappa = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.linalg.norm(d1, axis=1) ** 3
+            kappa = (
+                np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / np.linalg.norm(d1, axis=1) ** 3
+            )
             np.testing.assert_allclose(ours.curvature(s), kappa, rtol=1e-10, atol=1e-12)
 
 
@@ -86,7 +90,9 @@ def test_surface_matches_scipy_tensor_product(rng: np.random.Generator, du: int,
     np.testing.assert_allclose(surface.evaluate(uv), expected, atol=1e-12)
     # first partial derivatives, through scipy's derivative of each basis
     tu = clamped_knots(nu, du)
-    dbu = np.stack([BSpline(tu, np.eye(nu)[i], du).derivative(1)(uv[:, 0]) for i in range(nu)], axis=1)
+    dbu = np.stack(
+        [BSpline(tu, np.eye(nu)[i], du).derivative(1)(uv[:, 0]) for i in range(nu)], axis=1
+    )
     expected_du = np.einsum("ni,nj,ijc->nc", dbu, bv, net)
     np.testing.assert_allclose(surface.derivative(uv, 1, 0), expected_du, atol=1e-10)
 

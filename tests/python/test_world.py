@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
+import bumpsurf_rs as bs
 import numpy as np
 import pytest
 from conftest import SCENARIOS, make_scenario, random_convex
 from shapely.geometry import LineString, Point, Polygon, box
 from shapely.ops import nearest_points, unary_union
-
-import bumpsurf_rs as bs
 
 W = 0.25  # the test robot's width
 
@@ -25,7 +24,9 @@ def test_narrow_gap_scenario_is_closed() -> None:
 
 
 def test_filling_can_be_switched_off() -> None:
-    s = bs.Scenario.load(SCENARIOS / "narrow_gap.json").replace({"planner": {"fill_narrow_passages": False}})
+    s = bs.Scenario.load(SCENARIOS / "narrow_gap.json").replace(
+        {"planner": {"fill_narrow_passages": False}}
+    )
     assert bs.World(s).virtual_obstacles == []
 
 
@@ -33,7 +34,10 @@ def test_a_gap_of_two_widths_is_left_open() -> None:
     gap = 2 * W + 0.01
     blocks = [[[4, 1], [5, 1], [5, 3], [4, 3]], [[4, 3 + gap], [5, 3 + gap], [5, 5], [4, 5]]]
     assert bs.World(make_scenario(blocks)).virtual_obstacles == []
-    closer = [[[4, 1], [5, 1], [5, 3], [4, 3]], [[4, 3 + gap - 0.02], [5, 3 + gap - 0.02], [5, 5], [4, 5]]]
+    closer = [
+        [[4, 1], [5, 1], [5, 3], [4, 3]],
+        [[4, 3 + gap - 0.02], [5, 3 + gap - 0.02], [5, 5], [4, 5]],
+    ]
     assert len(bs.World(make_scenario(closer)).virtual_obstacles) == 1
 
 
@@ -62,10 +66,14 @@ def test_random_worlds_every_narrow_gap_closed_and_nothing_else(rng: np.random.G
     for _ in range(25):
         polys = []
         while len(polys) < 7:
-            p = Polygon(random_convex(rng, rng.uniform(1.2, 8.8, size=2), float(rng.uniform(0.3, 0.9))))
-            if all(p.distance(q) > 0.02 for q in polys) and p.distance(box(0, 0, 1.2, 1.2)) > 0.1 and p.distance(
-                box(8.8, 8.8, 10, 10)
-            ) > 0.1:
+            p = Polygon(
+                random_convex(rng, rng.uniform(1.2, 8.8, size=2), float(rng.uniform(0.3, 0.9)))
+            )
+            if (
+                all(p.distance(q) > 0.02 for q in polys)
+                and p.distance(box(0, 0, 1.2, 1.2)) > 0.1
+                and p.distance(box(8.8, 8.8, 10, 10)) > 0.1
+            ):
                 polys.append(p)
         obstacles = [[list(c) for c in p.exterior.coords[:-1]] for p in polys]
         world_box = box(0, 0, 10, 10)
@@ -73,7 +81,9 @@ def test_random_worlds_every_narrow_gap_closed_and_nothing_else(rng: np.random.G
         virtual = [Polygon(v) for v in world.virtual_obstacles]
         blocked = unary_union(polys + virtual).buffer(1e-7)
         # every gap narrower than 2w, between obstacles or to the border, is closed
-        pairs: list[tuple[Polygon, Polygon]] = [(a, b) for i, a in enumerate(polys) for b in polys[i + 1 :]]
+        pairs: list[tuple[Polygon, Polygon]] = [
+            (a, b) for i, a in enumerate(polys) for b in polys[i + 1 :]
+        ]
         pairs += [(a, world_box.exterior) for a in polys]
         for a, b in pairs:
             d = a.distance(b)
@@ -126,7 +136,9 @@ def test_bump_surface_is_flat_in_free_space_and_raised_inside(rng: np.random.Gen
 def test_bump_surface_reproduces_xy_exactly(rng: np.random.Generator) -> None:
     for world_rect in [(0.0, 0.0, 10.0, 10.0), (-3.0, 2.0, 13.0, 8.0)]:
         x0, y0, x1, y1 = world_rect
-        scenario = make_scenario([], world=world_rect, start=(x0 + 1, y0 + 1, 0), goal=(x1 - 1, y1 - 1, 0))
+        scenario = make_scenario(
+            [], world=world_rect, start=(x0 + 1, y0 + 1, 0), goal=(x1 - 1, y1 - 1, 0)
+        )
         bump = bs.World(scenario).bump_surface()
         xy = np.c_[rng.uniform(x0, x1, 500), rng.uniform(y0, y1, 500)]
         s = bump.evaluate(xy)

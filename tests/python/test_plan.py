@@ -1,0 +1,183 @@
+"""The global planner from Python, its output checked by shapely (tests/python/oracle.py)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+from typing import Any
+
+import bumpsurf_rs as bs
+import numpy as np
+import pytest
+from conftest import SCENARIOS, make_scenario
+from oracle import assert_drivable_and_safe
+from shapely.geometry import LineString, box
+
+
+@pytest.mark.parametrize("name", ["paper_like", "narrow_gap", "crossing", "head_on"])
+def test_example_scenarios_plan_feasibly(name: str) -> None:
+    scenario = bs.Scenario.load(SCENARIOS / f"{name}.json")
+    result = bs.plan(scenario)
+    assert result.status == "exact", result.reason
+    assert result.feasible
+    assert result.max_curvature <= result.curvature_limit
+    assert result.min_clearance >= result.d_safe
+    assert result.control_points.shape == (scenario.planner["control_points"], 2)
+    assert result.generations == scenario.planner["generations"]
+    assert result.evaluations == scenario.planner["population"] * (result.generations + 1)
+    assert len(result.history) == result.generations + 1
+    assert_drivable_and_safe(scenario, result)
+
+
+def test_narrow_gap_path_goes_around_the_gap() -> None:
+    scenario = bs.Scenario.load(SCENARIOS / "narrow_gap.json")
+    result = bs.plan(scenario)
+    gap = box(4.5, 2.8, 5.5, 3.2)
+    assert not LineString(result.poses[:, :2]).intersects(gap)
+
+
+def test_paper_configuration_with_random_init_runs_all_generations() -> None:
+    scenario = bs.Scenario.load(SCENARIOS / "paper_like.json").replace(
+        {"planner": {"init": "random"}}
+    )
+    result = bs.plan(scenario)
+    assert result.generations == 500
+    if result.feasible:
+        assert_drivable_and_safe(scenario, result)
+    else:
+        assert result.status == "approximate" and result.reason
+
+
+def test_result_serialises_with_every_field() -> None:
+    s = bs.Scenario.load(SCENARIOS / "crossing.json").replace({"planner": {"generations": 10}})
+    result = bs.plan(s)
+    d = result.to_dict()
+    for key in [
+        "status",
+        "feasible",
+        "length",
+        "surface_length",
+        "control_points",
+        "poses",
+        "curvature",
+        "clearance",
+        "max_curvature",
+        "max_curvature_discrete",
+        "min_clearance",
+        "history",
+        "generations",
+        "evaluations",
+        "elapsed_s",
+        "seed",
+        "violations",
+    ]:
+        assert key in d, key
+    assert d["poses"] == result.poses.tolist()
+    assert bs.plan(s).to_dict()["control_points"] == d["control_points"]
+
+
+def test_same_seed_same_path_with_one_or_two_threads() -> None:
+    s = bs.Scenario.load(SCENARIOS / "paper_like.json").replace({"planner": {"generations": 30}})
+    one = bs.plan(s.replace({"planner": {"threads": 1}}))
+    two = bs.plan(s.replace({"planner": {"threads": 2}}))
+    assert np.array_equal(one.control_points, two.control_points)
+    assert np.array_equal(one.history, two.history)
+
+
+def test_walled_in_goal_is_not_feasible() -> None:
+    walls = [
+        [[8.4, 2.2], [9.9, 2.2], [9.9, 2.4], [8.4, 2.4]],
+        [[8.4, 3.6], [9.9, 3.6], [9.9, 3.8], [8.4, 3.8]],
+        [[8.4, 2.2], [8.6, 2.2], [8.6, 3.8], [8.4, 3.8]],
+        [[9.7, 2.2], [9.9, 2.2], [9.9, 3.8], [9.7, 3.8]],
+    ]
+    s = make_scenario(
+        walls,
+        world=(0, 0, 10, 6),
+        start=(0.8, 3.0, 0.0),
+        goal=(9.2, 3.0, 0.0),
+        planner={"generations": 40},
+    )
+    result = bs.plan(s)
+    assert result.status == "approximate"
+    assert not result.feasible
+    curvature_excess, shortfall, samples = result.violations
+    assert shortfall > 0 and samples > 0
+    assert result.reason is not None and "no feasible path" in result.reason
+
+
+def test_progress_callback_sees_every_generation_and_can_stop_the_plan() -> None:
+    s = bs.Scenario.load(SCENARIOS / "crossing.json").replace({"planner": {"generations": 15}})
+    seen: list[tuple[int, float, int]] = []
+    bs.plan(s, progress=lambda g, f, n: seen.append((g, f, n)))
+    assert [g for g, _, _ in seen] == list(range(16))
+
+    class Stop(Exception):
+        pass
+
+    def stop_at_3(g: int, f: float, n: int) -> None:
+        if g == 3:
+            raise Stop
+
+    with pytest.raises(Stop):
+        bs.plan(s, progress=stop_at_3)
+
+
+def test_ctrl_c_interrupts_a_long_plan() -> None:
+    s = bs.Scenario.load(SCENARIOS / "paper_like.json").replace(
+        {"planner": {"generations": 100000}}
+    )
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            bs.plan(s)
+    finally:
+        timer.cancel()
+
+
+def test_time_limit_returns_the_best_so_far_as_timeout() -> None:
+    s = bs.Scenario.load(SCENARIOS / "paper_like.json").replace(
+        {"planner": {"generations": 100000, "time_limit": 0.3}}
+    )
+    result = bs.plan(s)
+    assert result.status == "timeout"
+    assert 0 < result.generations < 100000
+    assert result.reason is not None and "time limit" in result.reason
+
+
+def test_evaluate_path_scores_an_external_path() -> None:
+    s = bs.Scenario.load(SCENARIOS / "narrow_gap.json")
+    straight = np.linspace([0.8, 3.0], [9.2, 3.0], 6)
+    through = bs.evaluate_path(s, straight)
+    assert not through.feasible
+    curvature_excess, shortfall, samples = through.violations
+    assert curvature_excess == 0 and samples > 0
+    assert through.length == pytest.approx(8.4, rel=1e-12)
+    planned = bs.plan(s)
+    again = bs.evaluate_path(s, planned.control_points)
+    assert again.feasible
+    assert again.length == planned.length and again.min_clearance == planned.min_clearance
+    with pytest.raises(bs.ArgumentError, match="control_points"):
+        bs.evaluate_path(s, np.zeros((2, 2)))
+
+
+def test_random_batch_feasible_rate() -> None:
+    """50 random worlds of every kind; every feasible path passes the shapely oracle. The
+    rate asserted here is the one the README reports for this configuration."""
+    kinds = bs.random_kinds()
+    feasible = 0
+    failures: list[Any] = []
+    for seed in range(50):
+        kind = kinds[seed % len(kinds)]
+        s = bs.random_scenario(kind, seed).replace(
+            {"planner": {"population": 100, "generations": 150}}
+        )
+        result = bs.plan(s)
+        if result.feasible:
+            assert_drivable_and_safe(s, result)
+            feasible += 1
+        else:
+            failures.append((kind, seed, result.status))
+    assert feasible >= 48, failures
