@@ -5,7 +5,7 @@ set -euo pipefail
 cargo fmt --check
 cargo clippy --all-targets -- -D warnings
 cargo clippy --all-targets --features python -- -D warnings
-ruff check python tests
-ruff format --check python tests
+ruff check python tests benches
+ruff format --check python tests benches
 python -m mypy --strict python/bumpsurf_rs
 python -m mypy.stubtest bumpsurf_rs --allowlist stubtest-allowlist.txt

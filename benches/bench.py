@@ -1,0 +1,86 @@
+"""Python-side benchmarks: medians and ratios measured in one run.
+
+    python benches/bench.py [--quick]
+
+- the paper's configuration on paper_like.json (population 250, 500 generations), random
+  (paper) and seeded start, 1 and 2 threads, over 5 seeds: median time, speed-up,
+  evaluations per second, feasible count;
+- the random batch of the tests (50 worlds, population 100, 150 generations): feasible
+  rate and median planning time;
+- World.clearance on 10^5 poses from Python: time per pose.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+
+import bumpsurf_rs as bs
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def paper_configuration(seeds: list[int]) -> None:
+    base = bs.Scenario.load(ROOT / "scenarios" / "paper_like.json")
+    print("plan, paper_like.json, population 250, 500 generations")
+    for init in ("random", "seeded"):
+        medians = {}
+        for threads in (1, 2):
+            times, evals, feasible = [], [], 0
+            for seed in seeds:
+                s = base.replace({"planner": {"init": init, "threads": threads, "seed": seed}})
+                r = bs.plan(s)
+                times.append(r.elapsed_s)
+                evals.append(r.evaluations / r.elapsed_s)
+                feasible += r.feasible
+            medians[threads] = statistics.median(times)
+            print(
+                f"  init={init:<6} threads={threads}: median {medians[threads]:.3f} s, "
+                f"{statistics.median(evals):,.0f} evaluations/s, feasible {feasible}/{len(seeds)}"
+            )
+        print(f"  init={init:<6} speed-up 1 -> 2 threads: {medians[1] / medians[2]:.2f}x")
+
+
+def random_batch(count: int) -> None:
+    kinds = bs.random_kinds()
+    times, feasible = [], 0
+    for seed in range(count):
+        s = bs.random_scenario(kinds[seed % len(kinds)], seed)
+        r = bs.plan(s.replace({"planner": {"population": 100, "generations": 150}}))
+        times.append(r.elapsed_s)
+        feasible += r.feasible
+    print(
+        f"random batch ({count} worlds, population 100, 150 generations): "
+        f"feasible {feasible}/{count}, median {statistics.median(times):.3f} s"
+    )
+
+
+def clearance_from_python() -> None:
+    world = bs.World(bs.Scenario.load(ROOT / "scenarios" / "paper_like.json"))
+    rng = np.random.default_rng(0)
+    poses = np.c_[rng.uniform(0, 10, size=(100_000, 2)), rng.uniform(-np.pi, np.pi, 100_000)]
+    runs = []
+    for _ in range(5):
+        t = time.perf_counter()
+        world.clearance(poses)
+        runs.append(time.perf_counter() - t)
+    print(
+        f"World.clearance from Python: {statistics.median(runs) / len(poses) * 1e9:.0f} ns per pose"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--quick", action="store_true", help="fewer seeds and worlds")
+    args = parser.parse_args()
+    paper_configuration([1, 2] if args.quick else [1, 2, 3, 4, 5])
+    random_batch(12 if args.quick else 50)
+    clearance_from_python()
+
+
+if __name__ == "__main__":
+    main()
