@@ -17,9 +17,8 @@ import statistics
 import time
 from pathlib import Path
 
-import numpy as np
-
 import bumpsurf_rs as bs
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -27,9 +27,8 @@ def info(scenario: bs.Scenario) -> None:
     print(f"world           [{xmin:g}, {xmax:g}] x [{ymin:g}, {ymax:g}]")
     print(f"obstacles       {len(world.obstacles)} static, {len(scenario.moving_obstacles)} moving")
     sources = world.virtual_obstacle_sources
-    print(
-        f"virtual         {len(sources)} (passages narrower than 2w = {2 * scenario.robot['width']:g})"
-    )
+    two_w = 2 * scenario.robot["width"]
+    print(f"virtual         {len(sources)} (passages narrower than 2w = {two_w:g})")
     for first, second, gap in sources:
         print(f"                  between {first} and {second}, gap {gap:.3f}")
     raised = float((grid[:, :, 2] > 0).mean())
@@ -50,7 +49,8 @@ def info(scenario: bs.Scenario) -> None:
 def plan(scenario: bs.Scenario, output: Path | None) -> int:
     result = bs.plan(scenario)
     print(
-        f"{result.status}: length {result.length:.3f} ({result.surface_length:.3f} on the surface), "
+        f"{result.status}: length {result.length:.3f} "
+        f"({result.surface_length:.3f} on the surface), "
         f"max curvature {result.max_curvature:.3f} of {result.curvature_limit:.3f}, "
         f"min clearance {result.min_clearance:.3f} (d_safe {result.d_safe:g}), "
         f"{result.generations} generations in {result.elapsed_s:.2f} s"
