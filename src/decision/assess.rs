@@ -192,7 +192,7 @@ fn crossing(
 
 /// A shared lane (headings within the lane tolerance, Fig. 9): conflict only if the
 /// rectangles will touch; TTC = `ct_r` = `ct_i` = time to first contact; the area bounds
-/// both grown footprints at that moment.
+/// both grown footprints at that moment, aligned with the lane.
 fn lane(
     r: &Track,
     o: &Track,
@@ -201,7 +201,7 @@ fn lane(
     contact: Option<Window>,
 ) -> Option<Assessment> {
     let c = contact?;
-    let corners = lane_area(r, o, c.entry);
+    let corners = lane_area(r, o, cos, c.entry);
     let centre = Point2::from((corners[0].coords + corners[2].coords) * 0.5);
     let (rs, re) = r.span(&corners);
     let (os, oe) = o.span(&corners);
@@ -588,25 +588,37 @@ mod tests {
 
     #[test]
     fn coincident_vehicles_brake() {
-        // Same pose, different headings: reference points and centres coincide, closing
-        // speed |u⃗ - v⃗| = |(1, 0) - (0, 1)| = √2, the rectangles overlap now: TTC 0.
+        // Same pose and heading, speeds 1 and 0.5: reference points and centres coincide,
+        // so the closing speed is |u⃗ - v⃗| = 0.5; the rectangles overlap now: TTC 0.
         let a = assess(
             &mover(1.0, 1.0, 0.0, 1.0),
-            &mover(1.0, 1.0, FRAC_PI_2, 1.0),
+            &mover(1.0, 1.0, 0.0, 0.5),
             &params(),
         );
-        assert!(close(a.closing_speed, 2f64.sqrt()));
+        assert!(close(a.closing_speed, 0.5));
+        assert_eq!(a.encounter, Encounter::Following);
         assert_eq!(a.ttc, 0.0);
         assert_eq!(a.action, Action::EmergencyBrake);
-        // Same reference point, opposite headings: the centres are 0.35 apart, n̂ joins them.
+        // Same reference point, opposite headings: n̂ joins the centres (0.175, 0) and
+        // (-0.175, 0), along which they move apart (u_ro = (2, 0) · (-1, 0) = -2); but they
+        // overlap now, so this is no separation: TTC 0, brake.
         let b = assess(
             &mover(0.0, 0.0, 0.0, 1.0),
             &mover(0.0, 0.0, PI, 1.0),
             &params(),
         );
-        assert!(close(b.closing_speed, 2.0));
+        assert!(close(b.closing_speed, -2.0));
+        assert_eq!(b.encounter, Encounter::HeadOn);
         assert_eq!(b.ttc, 0.0);
         assert_eq!(b.action, Action::EmergencyBrake);
+        // Same pose, crossing headings: the centres (1.175, 1) and (1, 1.175) differ.
+        let c = assess(
+            &mover(1.0, 1.0, 0.0, 1.0),
+            &mover(1.0, 1.0, FRAC_PI_2, 1.0),
+            &params(),
+        );
+        assert_eq!(c.encounter, Encounter::Crossing);
+        assert_eq!((c.ttc, c.action), (0.0, Action::EmergencyBrake));
     }
 
     #[test]
@@ -749,6 +761,18 @@ mod tests {
             let (robot, obstacle, p) = random_pair(&mut g);
             let a = assess(&robot, &obstacle, &p);
             let m = p.safety_margin;
+            // Centres farther apart than both can travel in 10 s plus their grown
+            // circumradii cannot meet within the horizon: skip the stepping.
+            let radius = |f: &Footprint| 0.5 * (f.length + 2.0 * m).hypot(f.width + 2.0 * m);
+            let gap = (obstacle.footprint.center(&obstacle.pose) - robot.footprint.center(&robot.pose))
+                .norm()
+                - 10.0 * (robot.speed + obstacle.speed)
+                - radius(&robot.footprint)
+                - radius(&obstacle.footprint);
+            if gap > 1e-6 {
+                assert!(a.contact.is_none_or(|c| c.entry > 10.0), "{a:?}");
+                continue;
+            }
             let mut first = None;
             for step in 0..=1000 {
                 let t = step as f64 * 0.01;
@@ -803,8 +827,8 @@ mod tests {
     #[test]
     fn swapping_the_vehicles_swaps_their_numbers() {
         // For random pairs: swapping robot and obstacle swaps ct and the windows and keeps
-        // the encounter, closing speed, contact, TTC and probability; a crossing's area is
-        // the same four points and lies inside both strips.
+        // the encounter, closing speed, contact, TTC, probability and the area's four points;
+        // a crossing's area lies inside both strips.
         let mut g = Lcg(0x5eed_0002);
         let mut crossings = 0;
         for _ in 0..4000 {
@@ -821,14 +845,18 @@ mod tests {
             assert!(same_window(a.robot_window, b.obstacle_window), "{ctx}");
             assert!(same_window(a.obstacle_window, b.robot_window), "{ctx}");
             assert!(same_window(a.contact, b.contact), "{ctx}");
-            if a.encounter == Encounter::Crossing {
-                crossings += 1;
-                let (ca, cb) = (a.collision_area.unwrap(), b.collision_area.unwrap());
+            assert_eq!(a.collision_area.is_some(), b.collision_area.is_some(), "{ctx}");
+            if let (Some(ca), Some(cb)) = (a.collision_area, b.collision_area) {
                 for q in &ca {
-                    let m = p.safety_margin;
-                    assert!(in_strip(&robot, m, q) && in_strip(&obstacle, m, q), "{ctx}");
                     let scale = q.coords.norm().max(1.0);
                     assert!(cb.iter().any(|r| (r - q).norm() < 1e-9 * scale), "{ctx}");
+                }
+            }
+            if a.encounter == Encounter::Crossing {
+                crossings += 1;
+                let m = p.safety_margin;
+                for q in &a.collision_area.unwrap() {
+                    assert!(in_strip(&robot, m, q) && in_strip(&obstacle, m, q), "{ctx}");
                 }
             }
         }

@@ -181,23 +181,27 @@ pub(super) fn parallelogram(r: &Track, o: &Track, cos: f64, sin: f64) -> Paralle
     }
 }
 
-/// The collision area of a shared lane (Fig. 9): the rectangle, in the robot's frame,
-/// bounding both grown footprints at `time` (their first contact). Across it is the union
-/// of the two strips, along it the stretch from the rearmost to the foremost of the two
-/// ends. Counter-clockwise from the robot's rear right.
-pub(super) fn lane_area(r: &Track, o: &Track, time: f64) -> [Point2<f64>; 4] {
-    let rs = r.speed * time;
-    let (mut s_lo, mut s_hi) = (rs + r.rear, rs + r.front);
-    let (mut l_lo, mut l_hi) = (-r.half_width, r.half_width);
-    for q in o.grown_corners(time) {
+/// The collision area of a shared lane (Fig. 9): the rectangle, aligned with the lane,
+/// bounding both grown footprints at `time` (their first contact). The lane's direction
+/// is the bisector of the two headings (of one and the reverse of the other when they are
+/// opposite), so the area does not depend on which vehicle is the robot; for exactly
+/// parallel tracks it is the robot's heading. Across it is the union of the two strips,
+/// along it the stretch from the rearmost to the foremost of the two ends.
+/// Counter-clockwise.
+pub(super) fn lane_area(r: &Track, o: &Track, cos: f64, time: f64) -> [Point2<f64>; 4] {
+    let along = if cos >= 0.0 { r.t + o.t } else { r.t - o.t }.normalize();
+    let across = Vector2::new(-along.y, along.x);
+    let (mut s_lo, mut s_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let (mut l_lo, mut l_hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for q in r.grown_corners(time).iter().chain(&o.grown_corners(time)) {
         let v = q - r.p;
-        let (s, l) = (r.t.dot(&v), r.n.dot(&v));
+        let (s, l) = (along.dot(&v), across.dot(&v));
         s_lo = s_lo.min(s);
         s_hi = s_hi.max(s);
         l_lo = l_lo.min(l);
         l_hi = l_hi.max(l);
     }
-    let at = |s: f64, l: f64| r.p + r.t * s + r.n * l;
+    let at = |s: f64, l: f64| r.p + along * s + across * l;
     [at(s_lo, l_lo), at(s_hi, l_lo), at(s_hi, l_hi), at(s_lo, l_hi)]
 }
 
@@ -375,7 +379,7 @@ mod tests {
         let r = track(0.0, 0.0, 0.0, 1.0);
         let o = track(10.0, 0.0, std::f64::consts::PI, 1.4);
         let t = 8.95 / 2.4;
-        let a = lane_area(&r, &o, t);
+        let a = lane_area(&r, &o, r.t.dot(&o.t), t);
         let (lo, hi) = (t - 0.175, 10.0 - 1.4 * t + 0.175);
         let expected = [(lo, -0.225), (hi, -0.225), (hi, 0.225), (lo, 0.225)];
         for (c, (x, y)) in a.iter().zip(expected) {

@@ -55,9 +55,10 @@
 //!   obstacle comes from behind, overtaking). Their TTC is the *time to contact* (the gap
 //!   between the facing ends minus `2·safety_margin`, over the closing speed along the lane,
 //!   for exactly parallel tracks), and `ct_r = ct_i` = that time. The collision area is the
-//!   rectangle, in the robot's frame, bounding both grown footprints at first contact: the
-//!   lane's width (the union of the two strips across) times the stretch the two vehicles
-//!   cover when they touch, which is what a detour must avoid (4.2 B). Lanes that do not
+//!   rectangle, aligned with the lane (the bisector of the two headings), bounding both
+//!   grown footprints at first contact: the lane's width (the union of the two strips
+//!   across) times the stretch the two vehicles cover when they touch, which is what a
+//!   detour must avoid (4.2 B). Lanes that do not
 //!   touch (parallel tracks far apart, or not closing along the lane) are
 //!   [`Encounter::NoConflict`]. The brief's exact-parallel test `|sin| <= 1e-9` is the
 //!   zero-tolerance limit of this rule; the tolerance exists because the robot follows a

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import signal
 import threading
+import time
 from typing import Any
 
 import bumpsurf_rs as bs
@@ -126,15 +127,21 @@ def test_progress_callback_sees_every_generation_and_can_stop_the_plan() -> None
 
 def test_ctrl_c_interrupts_a_long_plan() -> None:
     s = bs.Scenario.load(SCENARIOS / "paper_like.json").replace(
-        {"planner": {"generations": 100000}}
+        {"planner": {"generations": 100000, "time_limit": 60.0}}
     )
+    # a shell without job control starts background jobs with SIGINT ignored: install
+    # Python's own handler, as an interactive session has it
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     timer.start()
+    started = time.perf_counter()
     try:
         with pytest.raises(KeyboardInterrupt):
             bs.plan(s)
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
+    assert time.perf_counter() - started < 30
 
 
 def test_time_limit_returns_the_best_so_far_as_timeout() -> None:
