@@ -8,7 +8,11 @@ use bumpsurf::scenario::Scenario;
 use bumpsurf::world::World;
 
 fn paper_like() -> World {
-    let s = Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper_like.json")).unwrap();
+    let s = Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/paper_like.json"
+    ))
+    .unwrap();
     World::new(&s).unwrap()
 }
 

@@ -13,12 +13,18 @@ use bumpsurf::scenario::{InitKind, Scenario};
 use bumpsurf::world::World;
 
 fn paper_like() -> Scenario {
-    Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper_like.json")).unwrap()
+    Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/paper_like.json"
+    ))
+    .unwrap()
 }
 
 fn planning(c: &mut Criterion) {
     let mut group = c.benchmark_group("plan_paper_like");
-    group.sample_size(10).measurement_time(Duration::from_secs(30));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(30));
     for (init, name) in [(InitKind::Random, "random"), (InitKind::Seeded, "seeded")] {
         for threads in [1, 2] {
             let mut s = paper_like();
@@ -40,7 +46,11 @@ fn one_evaluation(c: &mut Criterion) {
     let evaluator = PathEvaluator::new(&world, request.limits, request.samples);
     let mut scratch = Scratch::default();
     c.bench_function("evaluate_planned_path", |b| {
-        b.iter(|| evaluator.evaluate_fast(black_box(&path.control_points), &mut scratch).unwrap())
+        b.iter(|| {
+            evaluator
+                .evaluate_fast(black_box(&path.control_points), &mut scratch)
+                .unwrap()
+        })
     });
 }
 

@@ -7,7 +7,11 @@ use bumpsurf::scenario::Scenario;
 use bumpsurf::world::{BumpSurface, World};
 
 fn build(c: &mut Criterion) {
-    let mut s = Scenario::load(concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper_like.json")).unwrap();
+    let mut s = Scenario::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenarios/paper_like.json"
+    ))
+    .unwrap();
     s.planner.grid = 128;
     let world = World::new(&s).unwrap();
     c.bench_function("bump_surface_ng128", |b| {
@@ -21,7 +25,9 @@ fn build(c: &mut Criterion) {
             .unwrap()
         })
     });
-    c.bench_function("world_ng128", |b| b.iter(|| World::new(black_box(&s)).unwrap()));
+    c.bench_function("world_ng128", |b| {
+        b.iter(|| World::new(black_box(&s)).unwrap())
+    });
 }
 
 criterion_group!(benches, build);

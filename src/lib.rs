@@ -17,12 +17,15 @@
 //!    emergency brake) inside the fixed-step [`sim`]ulation.
 #![warn(missing_docs)]
 
+pub mod decision;
 pub mod error;
 pub mod ga;
 pub mod geometry;
+pub mod local;
 pub mod path;
 pub mod planner;
 pub mod scenario;
+pub mod sim;
 pub mod spline;
 pub mod world;
 

@@ -7,6 +7,7 @@ Car-Like Robots in Dynamic Environments", Cybernetics and Systems.
 
 from bumpsurf_rs._bumpsurf_rs import (
     ArgumentError,
+    Assessment,
     BSplineCurve,
     BSplineSurface,
     BumpSurface,
@@ -17,17 +18,23 @@ from bumpsurf_rs._bumpsurf_rs import (
     PlanResult,
     Scenario,
     ScenarioError,
+    SimResult,
     World,
     __version__,
+    assess,
+    assess_many,
     evaluate_path,
+    place_mover,
     plan,
     random_kinds,
     random_scenario,
     scenario_schema,
+    simulate,
 )
 
 __all__ = [
     "ArgumentError",
+    "Assessment",
     "BSplineCurve",
     "BSplineSurface",
     "BumpSurface",
@@ -38,11 +45,16 @@ __all__ = [
     "PlanResult",
     "Scenario",
     "ScenarioError",
+    "SimResult",
     "World",
     "__version__",
+    "assess",
+    "assess_many",
     "evaluate_path",
+    "place_mover",
     "plan",
     "random_kinds",
     "random_scenario",
     "scenario_schema",
+    "simulate",
 ]

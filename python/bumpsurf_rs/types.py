@@ -3,13 +3,18 @@
 These are ``TypedDict`` declarations only: no behaviour lives here.
 """
 
-from typing import Literal, TypedDict
+from typing import Literal, TypeAlias, TypedDict
 
 import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "Action",
+    "AssessmentArrays",
+    "AssessmentColumns",
     "DecisionDict",
+    "Encounter",
+    "EventDict",
     "FloatArray",
     "MovingObstacleDict",
     "PlannerDict",
@@ -18,10 +23,12 @@ __all__ = [
     "ScenarioDict",
     "SimDict",
     "StaticObstacleDict",
+    "TrackColumns",
+    "TrajectoryColumns",
     "WorldDict",
 ]
 
-FloatArray = npt.NDArray[np.float64]
+FloatArray: TypeAlias = npt.NDArray[np.float64]
 """What every array-returning function returns: float64 arrays."""
 
 
@@ -112,3 +119,50 @@ class ScenarioDict(TypedDict, total=False):
     planner: PlannerDict
     decision: DecisionDict
     sim: SimDict
+
+
+Action: TypeAlias = Literal["none", "accelerate", "decelerate", "replan", "emergency_brake"]
+Encounter: TypeAlias = Literal["separating", "no_conflict", "crossing", "head_on", "following"]
+
+
+class AssessmentArrays(TypedDict):
+    closing_speed: FloatArray
+    ct_robot: FloatArray
+    ct_obstacle: FloatArray
+    ttc: FloatArray
+    probability: FloatArray
+    collision_area: FloatArray
+    action: list[Action]
+    encounter: list[Encounter]
+
+
+class TrajectoryColumns(TypedDict):
+    t: FloatArray
+    x: FloatArray
+    y: FloatArray
+    theta: FloatArray
+    v: FloatArray
+    steer: FloatArray
+
+
+class TrackColumns(TypedDict):
+    t: FloatArray
+    x: FloatArray
+    y: FloatArray
+    theta: FloatArray
+
+
+class AssessmentColumns(TypedDict):
+    t: FloatArray
+    ttc: FloatArray
+    probability: FloatArray
+    action: list[Action]
+
+
+class EventDict(TypedDict):
+    t: float
+    obstacle: int | None
+    kind: str
+    ttc: float | None
+    probability: float | None
+    detail: str

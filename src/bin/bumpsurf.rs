@@ -11,8 +11,10 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 
 use bumpsurf::ga::GenerationStats;
-use bumpsurf::planner::{plan_with_observer, PlanResult};
+use bumpsurf::na::Point2;
+use bumpsurf::planner::{adopt_path, plan_with_observer, PlanResult};
 use bumpsurf::scenario::{json_schema, Scenario};
+use bumpsurf::sim::simulate_with_plan;
 use bumpsurf::world::World;
 use bumpsurf::Error;
 
@@ -41,6 +43,20 @@ enum Command {
     },
     /// Plan the global path of a scenario with the Static/GA.
     Plan(PlanArgs),
+    /// Drive the global path among the moving obstacles: decisions, detours, outcome.
+    Simulate(SimulateArgs),
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    /// The scenario file (JSON).
+    file: PathBuf,
+    /// Write the result here as JSON.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Drive this saved plan (the JSON of `bumpsurf plan -o`) instead of planning.
+    #[arg(long)]
+    plan: Option<PathBuf>,
 }
 
 #[derive(Args)]
@@ -117,6 +133,7 @@ fn run(command: Command) -> Result<(), Failure> {
         }
         Command::Info { file } => info(&Scenario::load(&file)?)?,
         Command::Plan(args) => plan(args)?,
+        Command::Simulate(args) => simulate(args)?,
     }
     Ok(())
 }
@@ -197,6 +214,78 @@ fn plan(args: PlanArgs) -> Result<(), Failure> {
     }
     println!("{}", summary(&result));
     if result.feasible() {
+        Ok(())
+    } else {
+        Err(Failure::Unsuccessful)
+    }
+}
+
+fn read_plan(scenario: &Scenario, file: &PathBuf) -> Result<PlanResult, Error> {
+    let path = file.display().to_string();
+    let text = std::fs::read_to_string(file).map_err(|source| Error::Io {
+        path: path.clone(),
+        source,
+    })?;
+    let value: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| Error::argument("--plan", format!("{path}: {e}")))?;
+    let points = value["control_points"]
+        .as_array()
+        .map(|rows| {
+            rows.iter()
+                .filter_map(|r| Some(Point2::new(r.get(0)?.as_f64()?, r.get(1)?.as_f64()?)))
+                .collect::<Vec<_>>()
+        })
+        .filter(|p| p.len() >= 3)
+        .ok_or_else(|| {
+            Error::argument(
+                "--plan",
+                format!("{path}: no control_points list of [x, y] rows"),
+            )
+        })?;
+    adopt_path(scenario, &points)
+}
+
+fn simulate(args: SimulateArgs) -> Result<(), Failure> {
+    let scenario = Scenario::load(&args.file)?;
+    let result = match &args.plan {
+        Some(file) => simulate_with_plan(&scenario, read_plan(&scenario, file)?)?,
+        None => bumpsurf::sim::simulate(&scenario)?,
+    };
+    if let Some(out) = &args.output {
+        let text = serde_json::to_string_pretty(&result.to_value()).expect("results are JSON");
+        std::fs::write(out, text).map_err(|source| Error::Io {
+            path: out.display().to_string(),
+            source,
+        })?;
+    }
+    for e in &result.events {
+        let who = e
+            .obstacle
+            .map_or("robot".to_string(), |i| format!("obstacle {i}"));
+        let ttc = e
+            .ttc
+            .filter(|x| x.is_finite())
+            .map_or(String::new(), |x| format!(" ttc {x:.2} s"));
+        let p = e
+            .probability
+            .map_or(String::new(), |x| format!(" P {x:.2}"));
+        println!(
+            "t {:6.2}  {:<11} {:<16}{ttc}{p}  {}",
+            e.t, who, e.kind, e.detail
+        );
+    }
+    println!(
+        "{}: reached goal {}, collided {}, time to goal {}, min separation {:.3}, max path deviation {:.3}, {} detour(s), {:.2} s",
+        result.outcome,
+        result.reached_goal,
+        result.collided,
+        result.time_to_goal.map_or("-".to_string(), |t| format!("{t:.2} s")),
+        result.min_separation,
+        result.max_path_deviation,
+        result.local_paths.len(),
+        result.elapsed_s
+    );
+    if result.reached_goal && !result.collided {
         Ok(())
     } else {
         Err(Failure::Unsuccessful)

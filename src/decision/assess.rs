@@ -231,7 +231,7 @@ fn choose_action(a: &Assessment, r: &Track, o: &Track, params: &DecisionParams) 
     if a.probability <= 0.0 {
         return Action::None;
     }
-    if !(a.ttc >= params.ttc_critical) {
+    if a.ttc.is_nan() || a.ttc < params.ttc_critical {
         return Action::EmergencyBrake;
     }
     match a.encounter {
@@ -328,7 +328,12 @@ mod tests {
         assert!(close(a.closing_speed, 20.0 / 136f64.sqrt()));
         assert_corners(
             &a,
-            [(6.225, -0.225), (6.225, 0.225), (5.775, 0.225), (5.775, -0.225)],
+            [
+                (6.225, -0.225),
+                (6.225, 0.225),
+                (5.775, 0.225),
+                (5.775, -0.225),
+            ],
         );
         assert!((a.collision_point.unwrap() - Point2::new(6.0, 0.0)).norm() < 1e-9);
         assert!(close(a.ct_robot, 5.825));
@@ -729,10 +734,11 @@ mod tests {
         for axis in axes {
             let k: Vector2<f64> = axis.normalize();
             let proj = |c: &[Point2<f64>; 4]| {
-                c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                    let s = k.dot(&p.coords);
-                    (lo.min(s), hi.max(s))
-                })
+                c.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        let s = k.dot(&p.coords);
+                        (lo.min(s), hi.max(s))
+                    })
             };
             let ((alo, ahi), (blo, bhi)) = (proj(a), proj(b));
             depth = depth.min(ahi.min(bhi) - alo.max(blo));
@@ -747,36 +753,77 @@ mod tests {
         n.dot(&(q - m.pose.position())).abs() <= 0.5 * m.footprint.width + margin + 1e-9
     }
 
+    /// The sampled overlap of two grown movers over time: the separating-axis test of
+    /// [`overlap_depth`] with the corners' projections computed once, since the headings
+    /// (hence the axes) do not change and every projection moves linearly with time.
+    type Interval = (f64, f64);
+
+    struct Sampled {
+        /// Per axis: both rectangles' projected intervals at t = 0 and their rates.
+        axes: [(Interval, f64, Interval, f64); 4],
+    }
+
+    impl Sampled {
+        fn new(r: &Mover, o: &Mover, margin: f64) -> Self {
+            let (a, b) = (grown_at(r, margin, 0.0), grown_at(o, margin, 0.0));
+            let (va, vb) = (r.pose.heading() * r.speed, o.pose.heading() * o.speed);
+            let dirs = [a[1] - a[0], a[3] - a[0], b[1] - b[0], b[3] - b[0]];
+            let axes = dirs.map(|d| {
+                let k: Vector2<f64> = d.normalize();
+                let proj = |c: &[Point2<f64>; 4]| {
+                    c.iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                            let s = k.dot(&p.coords);
+                            (lo.min(s), hi.max(s))
+                        })
+                };
+                (proj(&a), k.dot(&va), proj(&b), k.dot(&vb))
+            });
+            Sampled { axes }
+        }
+
+        fn depth(&self, t: f64) -> f64 {
+            self.axes
+                .iter()
+                .map(|&((alo, ahi), ra, (blo, bhi), rb)| {
+                    (ahi + ra * t).min(bhi + rb * t) - (alo + ra * t).max(blo + rb * t)
+                })
+                .fold(f64::INFINITY, f64::min)
+        }
+    }
+
     #[test]
     fn brute_force_overlap_implies_risk() {
         // For random pairs, step both grown rectangles along their headings (dt = 0.01 s
-        // over the warning horizon, 10 s) and test them with the separating-axis overlap
-        // above. Whenever they overlap, the assessment must see a risk (P > 0, an action);
-        // and the exact contact interval must agree with the sampled overlaps. Also count
-        // how often the paper's tests alone would have said "no risk".
+        // over the warning horizon, 10 s) and test them for overlap on the four edge
+        // normals. Whenever they overlap, the assessment must see a risk (P > 0, an
+        // action); the exact contact interval must agree with the sampled overlaps; and the
+        // TTC must not exceed the time to contact. Also count how often the paper's tests
+        // alone (eq. 8's gate, |ct_r - ct_i| >= ttc_warning) would have said "no risk".
         let mut g = Lcg(0x5eed_0001);
-        let (mut overlapping, mut gate_misses, mut ttc_misses, mut lanes) = (0, 0, 0, 0);
+        let (mut overlapping, mut now, mut lanes) = (0, 0, 0);
+        let (mut gate_misses, mut ttc_misses, mut ttc_misses_moving) = (0, 0, 0);
         let configs = 4000;
-        for _ in 0..configs {
-            let (robot, obstacle, p) = random_pair(&mut g);
+        for i in 0..configs {
+            // Nine pairs in ten apart at t = 0 (redrawn until they are).
+            let (robot, obstacle, p) = loop {
+                let (r, o, p) = random_pair(&mut g);
+                let m = p.safety_margin;
+                if i % 10 == 0 || overlap_depth(&grown_at(&r, m, 0.0), &grown_at(&o, m, 0.0)) < 0.0
+                {
+                    break (r, o, p);
+                }
+            };
             let a = assess(&robot, &obstacle, &p);
             let m = p.safety_margin;
-            // Centres farther apart than both can travel in 10 s plus their grown
-            // circumradii cannot meet within the horizon: skip the stepping.
-            let radius = |f: &Footprint| 0.5 * (f.length + 2.0 * m).hypot(f.width + 2.0 * m);
-            let gap = (obstacle.footprint.center(&obstacle.pose) - robot.footprint.center(&robot.pose))
-                .norm()
-                - 10.0 * (robot.speed + obstacle.speed)
-                - radius(&robot.footprint)
-                - radius(&obstacle.footprint);
-            if gap > 1e-6 {
-                assert!(a.contact.is_none_or(|c| c.entry > 10.0), "{a:?}");
-                continue;
-            }
+            // The sampled check agrees with the plain one at t = 0.
+            let sampled = Sampled::new(&robot, &obstacle, m);
+            let plain = overlap_depth(&grown_at(&robot, m, 0.0), &grown_at(&obstacle, m, 0.0));
+            assert!((sampled.depth(0.0) - plain).abs() < 1e-9);
             let mut first = None;
             for step in 0..=1000 {
                 let t = step as f64 * 0.01;
-                let depth = overlap_depth(&grown_at(&robot, m, t), &grown_at(&obstacle, m, t));
+                let depth = sampled.depth(t);
                 let inside = a
                     .contact
                     .is_some_and(|c| t > c.entry + 1e-7 && t < c.exit - 1e-7);
@@ -803,25 +850,37 @@ mod tests {
                 a.is_risky() && a.action != Action::None,
                 "overlap at t = {t_first} but no risk: {a:?} {robot:?} {obstacle:?} {p:?}"
             );
-            // The TTC never exceeds the time to contact.
             assert!(a.ttc <= a.contact.unwrap().entry + 1e-12);
+            if t_first == 0.0 {
+                // Already within the margins: not what the paper's tests are about.
+                now += 1;
+                continue;
+            }
             if a.closing_speed <= 0.0 {
                 gate_misses += 1;
             }
             let paper = (a.ct_robot - a.ct_obstacle).abs();
-            if a.encounter == Encounter::Crossing && !(paper < p.ttc_warning) {
+            if a.encounter == Encounter::Crossing && (paper.is_nan() || paper >= p.ttc_warning) {
                 ttc_misses += 1;
+                if robot.speed > 0.0 && obstacle.speed > 0.0 {
+                    ttc_misses_moving += 1;
+                }
             }
             if matches!(a.encounter, Encounter::HeadOn | Encounter::Following) {
                 lanes += 1;
             }
         }
         eprintln!(
-            "brute force: {configs} pairs, {overlapping} overlap within 10 s ({lanes} in a lane); \
-             the paper's tests alone would miss {gate_misses} (eq. 8 says separating) and \
-             {ttc_misses} (crossing with |ct_r - ct_i| >= 10 s or infinite)"
+            "brute force: {configs} pairs, {overlapping} overlap within 10 s, {now} of them \
+             already at t = 0; of the {} others ({lanes} in a lane) the paper's tests alone \
+             would call {gate_misses} separating (eq. 8) and {ttc_misses} crossings no risk \
+             (|ct_r - ct_i| >= 10 s or infinite; {ttc_misses_moving} with both moving)",
+            overlapping - now
         );
-        assert!(overlapping > 200, "too few overlapping pairs: {overlapping}");
+        assert!(
+            overlapping - now > 200,
+            "too few pairs: {overlapping} - {now}"
+        );
     }
 
     #[test]
@@ -845,7 +904,11 @@ mod tests {
             assert!(same_window(a.robot_window, b.obstacle_window), "{ctx}");
             assert!(same_window(a.obstacle_window, b.robot_window), "{ctx}");
             assert!(same_window(a.contact, b.contact), "{ctx}");
-            assert_eq!(a.collision_area.is_some(), b.collision_area.is_some(), "{ctx}");
+            assert_eq!(
+                a.collision_area.is_some(),
+                b.collision_area.is_some(),
+                "{ctx}"
+            );
             if let (Some(ca), Some(cb)) = (a.collision_area, b.collision_area) {
                 for q in &ca {
                     let scale = q.coords.norm().max(1.0);

@@ -202,7 +202,12 @@ pub(super) fn lane_area(r: &Track, o: &Track, cos: f64, time: f64) -> [Point2<f6
         l_hi = l_hi.max(l);
     }
     let at = |s: f64, l: f64| r.p + along * s + across * l;
-    [at(s_lo, l_lo), at(s_hi, l_lo), at(s_hi, l_hi), at(s_lo, l_hi)]
+    [
+        at(s_lo, l_lo),
+        at(s_hi, l_lo),
+        at(s_hi, l_hi),
+        at(s_lo, l_hi),
+    ]
 }
 
 /// The times `t >= 0` at which the two grown rectangles overlap (strictly: touching is
@@ -294,7 +299,12 @@ mod tests {
         let sin = r.t.perp(&o.t);
         let cos = r.t.dot(&o.t);
         let a = parallelogram(&r, &o, cos, sin);
-        let expected = [(6.225, -0.225), (6.225, 0.225), (5.775, 0.225), (5.775, -0.225)];
+        let expected = [
+            (6.225, -0.225),
+            (6.225, 0.225),
+            (5.775, 0.225),
+            (5.775, -0.225),
+        ];
         for (c, (x, y)) in a.corners.iter().zip(expected) {
             assert!((c - Point2::new(x, y)).norm() < 1e-12, "{c:?}");
         }

@@ -28,7 +28,7 @@
 //!    `TTC < ttc_critical` → emergency brake; in the warning band a head-on encounter
 //!    (Fig. 9) is re-planned around, a following one is resolved by a speed change, and a
 //!    crossing one by accelerating when the robot reaches the collision point first
-//!    (`ct_r <= ct_i`), by decelerating otherwise.
+//!    (`ct_r <= ct_i`) or is already in the area, by decelerating otherwise.
 //! 7. **Contact** (this crate's addition, see *Soundness*): the exact time interval during
 //!    which the two margin-grown rectangles overlap, from a swept separating-axis test on
 //!    their four edge normals ([`Assessment::contact`]).
@@ -44,12 +44,16 @@
 //!   vehicle never reaches it: [`Encounter::NoConflict`].
 //! - **Times.** `ct = (s_c - centre_offset) / speed`, clamped at 0 when the centre has
 //!   already passed the collision point while the footprint is still in the area, and
-//!   `INFINITY` at speed 0 (the TTC of two infinite times is `INFINITY`). Speeds are
-//!   non-negative (the robot drives forward only, eq. 1).
+//!   `INFINITY` at speed 0 (and `|ct_r - ct_i|` is `INFINITY` when either is). Speeds are
+//!   non-negative (the robot drives forward only, eq. 1), inputs finite.
+//! - **A robot already in the area.** In the warning band a crossing robot whose window
+//!   has already begun (entry 0: its grown front is in the obstacle's strip) is told to
+//!   accelerate even when the obstacle would reach the collision point first: stopping
+//!   there would leave it in the obstacle's way, and it can only clear the strip forward.
 //! - **Lanes** (ALGORITHM.md 4.1 item 2, the degenerate case). When the headings are
 //!   parallel or anti-parallel within [`LANE_ANGLE_TOLERANCE`] (10°), the four-point
-//!   construction is either impossible or gives an area many vehicle lengths long, and a
-//!   speed change is not what resolves an encounter in a shared lane. There the two share a
+//!   construction is either impossible or gives an area many vehicle lengths long, whose
+//!   centre says little about when the two meet. There the two share a
 //!   lane if and only if their grown rectangles will touch: opposite headings are
 //!   [`Encounter::HeadOn`] (Fig. 9), equal ones [`Encounter::Following`] (also when the
 //!   obstacle comes from behind, overtaking). Their TTC is the *time to contact* (the gap
@@ -58,9 +62,8 @@
 //!   rectangle, aligned with the lane (the bisector of the two headings), bounding both
 //!   grown footprints at first contact: the lane's width (the union of the two strips
 //!   across) times the stretch the two vehicles cover when they touch, which is what a
-//!   detour must avoid (4.2 B). Lanes that do not
-//!   touch (parallel tracks far apart, or not closing along the lane) are
-//!   [`Encounter::NoConflict`]. The brief's exact-parallel test `|sin| <= 1e-9` is the
+//!   detour must avoid (4.2 B). Lanes that do not touch (parallel tracks far apart, or not
+//!   closing along the lane) are [`Encounter::NoConflict`]. The brief's exact-parallel test `|sin| <= 1e-9` is the
 //!   zero-tolerance limit of this rule; the tolerance exists because the robot follows a
 //!   curved path and is never exactly anti-parallel to an obstacle that comes head-on along
 //!   it (the paper's second experiment).
@@ -82,6 +85,11 @@
 //!   crossing at a shallow angle the area is long, and the two can overlap at one end of it
 //!   while their times to the centre differ by more than `ttc_warning`; likewise a
 //!   stationary vehicle has `ct = INFINITY` even when the other drives into it.
+//!
+//! In that test's sample (4000 random pairs, long and short vehicles, a third at shallow
+//! angles) 469 pairs come within the margins of each other later in the 10 s horizon; the
+//! paper's tests alone would call 15 of them separating and 85 crossings without risk (24
+//! of these with both vehicles moving, the rest with one standing still).
 //!
 //! So [`assess`] also computes the exact contact interval (step 7), and (a) does not report
 //! *separating* when a contact lies ahead, and (b) lowers the TTC to the time until first
@@ -164,7 +172,8 @@ pub enum Action {
     /// No risk (probability 0): keep driving the path at cruise speed.
     None,
     /// Speed up to leave the collision area before the obstacle arrives (4.2 A,
-    /// `ct_r <= ct_i`), or away from an obstacle closing from behind.
+    /// `ct_r <= ct_i`, or the robot already in the area), or away from an obstacle closing
+    /// from behind in the same lane.
     Accelerate,
     /// Slow down so the obstacle passes the collision area first (4.2 A, `ct_r > ct_i`),
     /// or behind a slower obstacle ahead.
@@ -253,7 +262,9 @@ impl Window {
     /// The time between the two intervals, 0 when they overlap: the area's
     /// post-encroachment time, to which `|ct_r - ct_i|` reduces for point-like vehicles.
     pub fn gap(&self, other: &Window) -> f64 {
-        (other.entry - self.exit).max(self.entry - other.exit).max(0.0)
+        (other.entry - self.exit)
+            .max(self.entry - other.exit)
+            .max(0.0)
     }
 }
 

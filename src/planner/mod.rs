@@ -241,6 +241,35 @@ pub fn evaluate_path(scenario: &Scenario, control_points: &[Point2<f64>]) -> Res
     PathEvaluator::new(&world, request.limits, request.samples).evaluate_path(control_points)
 }
 
+/// A global path from elsewhere (a saved plan, another planner) as a [`PlanResult`]:
+/// evaluated in the scenario's world, `exact` when feasible and `approximate` otherwise,
+/// with no search history.
+pub fn adopt_path(scenario: &Scenario, control_points: &[Point2<f64>]) -> Result<PlanResult> {
+    let started = Instant::now();
+    let path = evaluate_path(scenario, control_points)?;
+    let request = PlanRequest::from_scenario(scenario);
+    let (status, reason) = if path.evaluation.feasible {
+        (PlanStatus::Exact, None)
+    } else {
+        (
+            PlanStatus::Approximate,
+            Some(violation_text(&path.evaluation, &request.limits)),
+        )
+    };
+    Ok(PlanResult {
+        status,
+        reason,
+        path: Some(path),
+        history: Vec::new(),
+        evaluations: 1,
+        elapsed_s: started.elapsed().as_secs_f64(),
+        seed: request.ga.seed,
+        threads: 1,
+        limits: request.limits,
+        warnings: Vec::new(),
+    })
+}
+
 /// Plans the global path of a scenario.
 pub fn plan(scenario: &Scenario) -> Result<PlanResult> {
     plan_with_observer(scenario, &mut |_| ControlFlow::Continue(()))

@@ -7,6 +7,7 @@ mod convert;
 mod errors;
 mod planner;
 mod scenario;
+mod sim;
 mod spline;
 mod world;
 
@@ -28,5 +29,11 @@ fn _bumpsurf_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<planner::PyPlanResult>()?;
     m.add_function(wrap_pyfunction!(planner::plan, m)?)?;
     m.add_function(wrap_pyfunction!(planner::evaluate_path, m)?)?;
+    m.add_class::<sim::PyAssessment>()?;
+    m.add_class::<sim::PySimResult>()?;
+    m.add_function(wrap_pyfunction!(sim::assess, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::assess_many, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::place_mover, m)?)?;
     Ok(())
 }

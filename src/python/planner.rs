@@ -166,6 +166,13 @@ pub struct PyPlanResult {
     inner: PlanResult,
 }
 
+impl PyPlanResult {
+    /// The Rust result.
+    pub fn result(&self) -> &PlanResult {
+        &self.inner
+    }
+}
+
 #[pymethods]
 impl PyPlanResult {
     /// `"exact"`, `"approximate"`, `"invalid_start"`, `"invalid_goal"` or `"timeout"`.

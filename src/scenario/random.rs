@@ -306,6 +306,142 @@ fn slalom(rng: &mut ChaCha8Rng, world: &WorldBounds, walls: usize) -> Vec<Vec<[f
         .collect()
 }
 
+/// How a generated moving obstacle meets the robot's planned path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MoverKind {
+    /// Crosses the path at a random angle (30° to 150°), arriving at the crossing point a
+    /// random offset (-3 s to 3 s) after the robot would.
+    Crossing,
+    /// Comes towards the robot along the path's tangent at a point ahead.
+    HeadOn,
+    /// Comes from behind along the path's tangent, faster than the robot.
+    Overtaking,
+}
+
+impl MoverKind {
+    /// Every kind.
+    pub const ALL: [MoverKind; 3] = [
+        MoverKind::Crossing,
+        MoverKind::HeadOn,
+        MoverKind::Overtaking,
+    ];
+
+    /// The kind's name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            MoverKind::Crossing => "crossing",
+            MoverKind::HeadOn => "head_on",
+            MoverKind::Overtaking => "overtaking",
+        }
+    }
+
+    /// The kind of a name.
+    pub fn from_name(name: &str) -> Result<Self> {
+        MoverKind::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .ok_or_else(|| {
+                Error::argument(
+                    "kind",
+                    format!("must be one of crossing, head_on, overtaking, got {name:?}"),
+                )
+            })
+    }
+}
+
+/// A moving obstacle of `kind` placed to conflict with a path the robot drives at
+/// `speed` from its start: `path` holds `(arc length, x, y, theta)` samples, increasing.
+///
+/// Within the paper's assumptions: the obstacle has the robot's shape, a speed of 1.4
+/// (the paper's) or, overtaking, 1.4 to 1.8, and it is placed so that the robot senses it
+/// with time to act (it starts at least `sensor_range` from the conflict).
+pub fn place_mover(
+    kind: MoverKind,
+    path: &[(f64, f64, f64, f64)],
+    speed: f64,
+    sensor_range: f64,
+    seed: u64,
+) -> Result<super::types::MovingObstacle> {
+    let length = path.last().map_or(0.0, |p| p.0);
+    if path.len() < 2 || length <= 0.0 {
+        return Err(Error::argument("path", "needs two samples at least"));
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let at = |s: f64| {
+        let i = path.partition_point(|p| p.0 < s).min(path.len() - 1);
+        path[i]
+    };
+    let obstacle = |x: f64, y: f64, theta: f64, v: f64| super::types::MovingObstacle {
+        x,
+        y,
+        theta,
+        speed: v,
+        t0: 0.0,
+        length: None,
+        width: None,
+        rear_overhang: None,
+    };
+    Ok(match kind {
+        MoverKind::Crossing => {
+            let s = rng.random_range(0.35..0.75) * length;
+            let (_, cx, cy, heading) = at(s);
+            let side = if rng.random::<bool>() { 1.0 } else { -1.0 };
+            let theta = heading + side * rng.random_range(PI / 6.0..5.0 * PI / 6.0);
+            let v = 1.4;
+            let arrival = s / speed.max(1e-3) + rng.random_range(-3.0..3.0);
+            let back = (v * arrival).max(sensor_range);
+            obstacle(cx - back * theta.cos(), cy - back * theta.sin(), theta, v)
+        }
+        MoverKind::HeadOn => {
+            // a point whose last `sensor_range` of path is nearly straight, so the two
+            // share a lane when the robot first senses the obstacle
+            let turn = |s: f64| {
+                let (a, b) = (at((s - sensor_range - 3.0).max(0.0)).3, at(s).3);
+                (b - a).sin().abs()
+            };
+            let candidates: Vec<f64> = (0..24)
+                .map(|k| (0.5 + 0.4 * k as f64 / 23.0) * length)
+                .collect();
+            let straight: Vec<f64> = candidates
+                .iter()
+                .copied()
+                .filter(|&s| turn(s) < 0.08)
+                .collect();
+            let s = if straight.is_empty() {
+                candidates
+                    .iter()
+                    .copied()
+                    .min_by(|a, b| turn(*a).total_cmp(&turn(*b)))
+                    .unwrap_or(0.7 * length)
+            } else {
+                straight[rng.random_range(0..straight.len())]
+            };
+            let (_, x, y, heading) = at(s);
+            let v = 1.4;
+            let extra = sensor_range + rng.random_range(0.0..2.0);
+            let theta = heading + PI;
+            // start farther along the tangent so it is first seen from sensor range
+            obstacle(
+                x + extra * heading.cos(),
+                y + extra * heading.sin(),
+                theta,
+                v,
+            )
+        }
+        MoverKind::Overtaking => {
+            let (_, x, y, heading) = at(0.0);
+            let v = rng.random_range(1.4_f64..1.8).max(speed + 0.3);
+            let behind = rng.random_range(1.5..3.0);
+            obstacle(
+                x - behind * heading.cos(),
+                y - behind * heading.sin(),
+                heading,
+                v,
+            )
+        }
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -330,10 +330,10 @@ pub struct DecisionConfig {
     #[schemars(range(min = 3))]
     pub detour_control_points: usize,
     /// Chromosomes per generation of the detour's genetic algorithm (>= 2, and more than
-    /// the planner's `elitism`). Default 60.
+    /// the planner's `elitism`). Default 40.
     #[schemars(range(min = 2))]
     pub detour_population: usize,
-    /// Generations of the detour's genetic algorithm (>= 1). Default 80.
+    /// Generations of the detour's genetic algorithm (>= 1). Default 40.
     #[schemars(range(min = 1))]
     pub detour_generations: usize,
 }
@@ -347,8 +347,8 @@ impl Default for DecisionConfig {
             mode: DecisionMode::Paper,
             safety_margin: 0.1,
             detour_control_points: 5,
-            detour_population: 60,
-            detour_generations: 80,
+            detour_population: 40,
+            detour_generations: 40,
         }
     }
 }

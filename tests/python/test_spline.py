@@ -58,7 +58,16 @@ def test_resample_gives_equal_chords_on_the_curve(rng: np.random.Generator) -> N
         cps = rng.uniform(0, 10, size=(int(rng.integers(3, 10)), 2))
         curve = bs.BSplineCurve(cps)
         ref = BSpline(clamped_knots(len(cps), 2), cps, 2)
-        n = int(rng.integers(2, 200))
+        # Equal chords exist (and are unique) when a chord is shorter than the tightest
+        # turn's radius: pick n so that it is at most half that radius.
+        dense = np.linspace(0, 1, 20001)
+        d1, d2 = ref.derivative(1)(dense), ref.derivative(2)(dense)
+        speed = np.linalg.norm(d1, axis=1)
+        kappa = np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]) / speed**3
+        length = float(np.sum(speed[:-1] * np.diff(dense)))
+        n = max(int(rng.integers(2, 200)), int(np.ceil(2 * length * kappa.max())) + 1)
+        if n > 5000:
+            continue  # a cusp: no chord is short enough
         pts = curve.resample(n)
         params = curve.resample_parameters(n)
         assert pts.shape == (n, 2)

@@ -1,0 +1,170 @@
+//! The path the robot drives, sampled densely by arc length: where the robot is after
+//! driving a distance `s`, which way it faces, how it steers.
+
+use parry2d_f64::na::{Point2, Vector2};
+
+use crate::geometry::Pose2;
+use crate::spline::BSplineCurve;
+use crate::{Error, Result};
+
+/// A drivable path: poses at increasing arc length, heading along the tangent.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Route {
+    /// Arc length of each sample, from 0.
+    s: Vec<f64>,
+    points: Vec<Point2<f64>>,
+    headings: Vec<Vector2<f64>>,
+    curvature: Vec<f64>,
+}
+
+impl Route {
+    /// The quadratic B-spline of a control polygon, sampled every `spacing` (at most).
+    pub fn from_control_points(control_points: &[Point2<f64>], spacing: f64) -> Result<Self> {
+        let curve = BSplineCurve::new(control_points.to_vec(), 2)
+            .map_err(|e| Error::argument("control_points", e))?;
+        let n = ((curve.length() / spacing).ceil() as usize + 1).max(2);
+        let resampled = curve.resample(n);
+        let mut s = Vec::with_capacity(n);
+        let mut arc = 0.0;
+        for (i, p) in resampled.points.iter().enumerate() {
+            if i > 0 {
+                arc += (p - resampled.points[i - 1]).norm();
+            }
+            s.push(arc);
+        }
+        let headings = resampled
+            .tangents
+            .iter()
+            .map(|t| {
+                if t.norm() > 0.0 {
+                    t / t.norm()
+                } else {
+                    Vector2::x()
+                }
+            })
+            .collect();
+        let curvature = resampled
+            .params
+            .iter()
+            .map(|&u| curve.signed_curvature(u))
+            .collect();
+        Ok(Route {
+            s,
+            points: resampled.points.clone(),
+            headings,
+            curvature,
+        })
+    }
+
+    /// Total length.
+    pub fn length(&self) -> f64 {
+        *self.s.last().expect("a route has two samples at least")
+    }
+
+    /// The sample index at or before `s` and the fraction towards the next one.
+    fn locate(&self, s: f64) -> (usize, f64) {
+        let s = s.clamp(0.0, self.length());
+        let i = self
+            .s
+            .partition_point(|&x| x <= s)
+            .saturating_sub(1)
+            .min(self.s.len() - 2);
+        let span = self.s[i + 1] - self.s[i];
+        let f = if span > 0.0 {
+            (s - self.s[i]) / span
+        } else {
+            0.0
+        };
+        (i, f)
+    }
+
+    /// The pose after driving `s` from the start (clamped to the route).
+    pub fn pose_at(&self, s: f64) -> Pose2 {
+        let (i, f) = self.locate(s);
+        let p = self.points[i] + (self.points[i + 1] - self.points[i]) * f;
+        let h = self.headings[i] * (1.0 - f) + self.headings[i + 1] * f;
+        Pose2::new(p.x, p.y, h.y.atan2(h.x))
+    }
+
+    /// Signed curvature after driving `s`.
+    pub fn curvature_at(&self, s: f64) -> f64 {
+        let (i, f) = self.locate(s);
+        self.curvature[i] * (1.0 - f) + self.curvature[i + 1] * f
+    }
+
+    /// The arc length of the sample nearest to `p`, and its distance.
+    pub fn project(&self, p: &Point2<f64>) -> (f64, f64) {
+        let mut best = (0.0, f64::INFINITY);
+        for w in 0..self.points.len() - 1 {
+            let (a, b) = (self.points[w], self.points[w + 1]);
+            let ab = b - a;
+            let t = if ab.norm_squared() > 0.0 {
+                ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let d = (a + ab * t - p).norm();
+            if d < best.1 {
+                best = (self.s[w] + t * (self.s[w + 1] - self.s[w]), d);
+            }
+        }
+        best
+    }
+
+    /// This route up to `leave_s`, then all of `detour`, then `rest` from `rejoin_s` on:
+    /// the robot leaves its route, drives the detour and rejoins.
+    pub fn spliced(&self, leave_s: f64, detour: &Route, rest: &Route, rejoin_s: f64) -> Route {
+        let (i, _) = self.locate(leave_s);
+        let mut out = Route {
+            s: self.s[..=i].to_vec(),
+            points: self.points[..=i].to_vec(),
+            headings: self.headings[..=i].to_vec(),
+            curvature: self.curvature[..=i].to_vec(),
+        };
+        out.extend_with(detour, 0.0);
+        out.extend_with(rest, rejoin_s);
+        out
+    }
+
+    /// Appends the samples of `route` from arc length `from` on, arc lengths continued.
+    fn extend_with(&mut self, route: &Route, from: f64) {
+        let start = route.s.partition_point(|&x| x < from);
+        for k in start..route.s.len() {
+            let last = *self.points.last().expect("a route is never empty");
+            let step = (route.points[k] - last).norm();
+            if step <= 1e-12 {
+                continue;
+            }
+            let arc = self.length() + step;
+            self.s.push(arc);
+            self.points.push(route.points[k]);
+            self.headings.push(route.headings[k]);
+            self.curvature.push(route.curvature[k]);
+        }
+    }
+
+    /// The sampled points (for results and plots).
+    pub fn points(&self) -> &[Point2<f64>] {
+        &self.points
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_straight_route_is_driven_at_unit_speed() {
+        let cps = [
+            Point2::new(0.0, 0.0),
+            Point2::new(5.0, 0.0),
+            Point2::new(10.0, 0.0),
+        ];
+        let r = Route::from_control_points(&cps, 0.1).unwrap();
+        assert!((r.length() - 10.0).abs() < 1e-9);
+        let p = r.pose_at(3.3);
+        assert!((p.x - 3.3).abs() < 1e-9 && p.y.abs() < 1e-12 && p.theta.abs() < 1e-12);
+        let (s, d) = r.project(&Point2::new(4.0, 1.0));
+        assert!((s - 4.0).abs() < 1e-9 && (d - 1.0).abs() < 1e-12);
+    }
+}

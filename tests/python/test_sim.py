@@ -1,0 +1,157 @@
+"""The dynamic phase: decisions and outcomes, every trajectory checked for collisions by
+shapely against obstacle positions recomputed here from the scenario file."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import bumpsurf_rs as bs
+import numpy as np
+import pytest
+from conftest import SCENARIOS, footprint_polygon
+from shapely.geometry import Polygon
+
+
+def mover_polygon(m: dict[str, Any], robot: dict[str, float], t: float) -> Polygon | None:
+    """The obstacle's rectangle at time t from the file's numbers (Assumption 5)."""
+    if t < m.get("t0", 0.0):
+        return None
+    d = m["speed"] * (t - m.get("t0", 0.0))
+    x, y, th = m["x"] + d * math.cos(m["theta"]), m["y"] + d * math.sin(m["theta"]), m["theta"]
+    length = m.get("length") or robot["length"]
+    width = m.get("width") or robot["width"]
+    overhang = m.get("rear_overhang")
+    overhang = robot["rear_overhang"] if overhang is None else overhang
+    t_hat = np.array([math.cos(th), math.sin(th)])
+    n_hat = np.array([-t_hat[1], t_hat[0]])
+    p = np.array([x, y])
+    rear, front, half = -overhang, length - overhang, width / 2
+    corners = [
+        p + t_hat * rear - n_hat * half,
+        p + t_hat * front - n_hat * half,
+        p + t_hat * front + n_hat * half,
+        p + t_hat * rear + n_hat * half,
+    ]
+    return Polygon([tuple(c) for c in corners])
+
+
+def shapely_collisions(scenario: bs.Scenario, result: bs.SimResult) -> list[tuple[float, int]]:
+    """(t, obstacle) of every step where the robot's rectangle meets a moving obstacle's or
+    a static obstacle's (index -1)."""
+    tr = result.trajectory
+    robot = dict(scenario.robot)
+    statics = [Polygon(o["polygon"]) for o in scenario.static_obstacles]
+    movers = [dict(m) for m in scenario.moving_obstacles]
+    hits = []
+    for t, x, y, th in zip(tr["t"], tr["x"], tr["y"], tr["theta"], strict=True):
+        fp = footprint_polygon(np.array([x, y, th]))
+        if any(fp.intersects(s) for s in statics):
+            hits.append((float(t), -1))
+        for i, m in enumerate(movers):
+            poly = mover_polygon(m, robot, float(t))
+            if poly is not None and fp.intersects(poly):
+                hits.append((float(t), i))
+    return hits
+
+
+def kinds(result: bs.SimResult) -> list[str]:
+    return [e["kind"] for e in result.events]
+
+
+def test_crossing_accelerates_and_arrives() -> None:
+    s = bs.Scenario.load(SCENARIOS / "crossing.json")
+    r = bs.simulate(s)
+    assert "detected" in kinds(r) and "accelerate" in kinds(r)
+    assert r.reached_goal and not r.collided and r.outcome == "reached_goal"
+    assert shapely_collisions(s, r) == []
+    assert r.trajectory["v"].max() > s.robot["speed"] + 0.1  # it did speed up
+    assert r.trajectory["v"][-1] == pytest.approx(s.robot["speed"])  # and came back
+
+
+def test_head_on_detours_and_arrives() -> None:
+    s = bs.Scenario.load(SCENARIOS / "head_on.json")
+    r = bs.simulate(s)
+    assert "replan" in kinds(r)
+    assert len(r.local_paths) == 1
+    detour = r.local_paths[0]
+    assert (
+        detour["feasible"] and len(detour["control_points"]) == s.decision["detour_control_points"]
+    )
+    assert r.reached_goal and not r.collided
+    assert r.max_path_deviation > 0.3  # it left the path
+    assert shapely_collisions(s, r) == []
+
+
+def crossing_scenario(obstacles: list[dict[str, float]], sensor_range: float = 6.0) -> bs.Scenario:
+    base = bs.Scenario.load(SCENARIOS / "crossing.json").to_dict()
+    base["moving_obstacles"] = obstacles
+    base["robot"]["sensor_range"] = sensor_range
+    base["planner"]["generations"] = 30
+    return bs.Scenario.from_dict(base)
+
+
+def test_obstacle_first_makes_the_robot_decelerate() -> None:
+    # The robot's centre reaches x = 6 at t = 4.825; this obstacle's centre reaches y = 5
+    # at about 3.3 s: the obstacle is first, in the warning band.
+    s = crossing_scenario(
+        [{"x": 6.0, "y": 5.0 - 0.175 - 1.4 * 3.3, "theta": math.pi / 2, "speed": 1.4}]
+    )
+    r = bs.simulate(s)
+    assert "decelerate" in kinds(r)
+    assert r.reached_goal and not r.collided
+    assert shapely_collisions(s, r) == []
+    assert r.trajectory["v"].min() < s.robot["speed"] - 0.1
+
+
+def test_simultaneous_arrival_makes_the_robot_brake() -> None:
+    # both centres reach (6, 5) at t = 4.825: TTC ~ 0, seen late (sensor range 2.5)
+    s = crossing_scenario(
+        [{"x": 6.0, "y": 5.0 - 0.175 - 1.4 * 4.825, "theta": math.pi / 2, "speed": 1.4}],
+        sensor_range=2.5,
+    )
+    r = bs.simulate(s)
+    assert "emergency_brake" in kinds(r)
+    assert r.reached_goal and not r.collided
+    assert shapely_collisions(s, r) == []
+    assert r.trajectory["v"].min() == 0.0
+
+
+def test_two_obstacles_at_once_the_most_restrictive_wins() -> None:
+    robot_first = {"x": 6.0, "y": 5.0 - 0.175 - 1.4 * 7.5, "theta": math.pi / 2, "speed": 1.4}
+    obstacle_first = {"x": 7.5, "y": 5.0 + 0.175 + 1.4 * 4.0, "theta": -math.pi / 2, "speed": 1.4}
+    s = crossing_scenario([robot_first, obstacle_first], sensor_range=8.0)
+    r = bs.simulate(s)
+    seen = {e["obstacle"] for e in r.events if e["kind"] == "assessed"}
+    assert seen == {0, 1}
+    a0, a1 = r.assessments
+    both = np.intersect1d(a0["t"][a0["probability"] > 0], a1["t"][a1["probability"] > 0])
+    assert both.size > 0  # both were risky at the same time
+    assert "decelerate" in kinds(r)
+    assert r.reached_goal and not r.collided
+    assert shapely_collisions(s, r) == []
+
+
+def test_result_has_the_documented_columns_and_json() -> None:
+    s = bs.Scenario.load(SCENARIOS / "crossing.json")
+    r = bs.simulate(s)
+    assert set(r.trajectory) == {"t", "x", "y", "theta", "v", "steer"}
+    assert set(r.obstacles[0]) == {"t", "x", "y", "theta"}
+    d = r.to_dict()
+    assert set(d["trajectory"]) == {"t", "x", "y", "theta", "v", "steer"}
+    for key in [
+        "reached_goal",
+        "collided",
+        "time_to_goal",
+        "min_separation",
+        "max_path_deviation",
+        "events",
+        "obstacles",
+        "global_path",
+        "local_paths",
+    ]:
+        assert key in d, key
+    for e in d["events"]:
+        assert {"t", "obstacle", "kind", "ttc", "probability", "detail"} <= set(e)
+    again = bs.simulate(s, plan=r.global_plan)
+    assert again.to_dict()["trajectory"] == d["trajectory"]
