@@ -24,12 +24,13 @@ from test_sim import shapely_collisions  # noqa: E402
 
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--worlds", type=int, default=10)
+    parser.add_argument("--worlds", type=int, default=16)
     parser.add_argument("--per-world", type=int, default=21)
     args = parser.parse_args()
     outcomes: Counter[str] = Counter()
     collisions: Counter[str] = Counter()
     runs: Counter[str] = Counter()
+    refused: Counter[str] = Counter()
     for world_seed in range(args.worlds):
         base = bs.random_scenario("sparse", world_seed, static_count=2).replace(
             {"planner": {"population": 80, "generations": 60}, "robot": {"sensor_range": 7.0}}
@@ -39,7 +40,11 @@ def main() -> None:
             continue
         for k in range(args.per_world):
             kind = ("crossing", "head_on", "overtaking")[k % 3]
-            s = bs.place_mover(base, plan, kind, seed=1000 * world_seed + k)
+            try:
+                s = bs.place_mover(base, plan, kind, seed=1000 * world_seed + k)
+            except bs.ArgumentError:
+                refused[kind] += 1  # no room for an avoidable head-on encounter
+                continue
             r = bs.simulate(s, plan=plan)
             runs[kind] += 1
             outcomes[r.outcome] += 1
@@ -48,7 +53,10 @@ def main() -> None:
     total = sum(runs.values())
     print(f"{total} runs: {dict(outcomes)}")
     for kind, n in runs.items():
-        print(f"  {kind:<10} {n:4d} runs, {collisions[kind]:3d} with a collision (shapely)")
+        print(
+            f"  {kind:<10} {n:4d} runs, {collisions[kind]:3d} with a collision (shapely), "
+            f"{refused[kind]} placements refused"
+        )
 
 
 if __name__ == "__main__":

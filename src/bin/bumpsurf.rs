@@ -285,6 +285,9 @@ fn simulate(args: SimulateArgs) -> Result<(), Failure> {
         result.local_paths.len(),
         result.elapsed_s
     );
+    if let Some(why) = &result.unavoidable {
+        println!("unavoidable: {why}");
+    }
     if result.reached_goal && !result.collided {
         Ok(())
     } else {

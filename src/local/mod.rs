@@ -224,6 +224,9 @@ pub fn in_lane_of(pose: &Pose2, footprint: &Footprint, obstacle: &Mover, margin:
     lo <= half && hi >= -half && ahead >= rear
 }
 
+/// Cosine of the widest angle from head-on at which an obstacle counts as oncoming (30°).
+const ONCOMING_COS: f64 = 0.866_025_403_784_438_6;
+
 /// Whether no change of speed can help: an obstacle coming towards the robot (a fair
 /// player keeps coming, Assumption 5) whose lane covers the robot's rectangle now or where
 /// it would come to rest. Then the safer action is a detour, whatever the encounter was
@@ -234,7 +237,9 @@ pub fn speed_cannot_help(
     limits: &SpeedLimits,
     margin: f64,
 ) -> bool {
-    if obstacle.pose.heading().dot(&robot.pose.heading()) >= 0.0 || obstacle.speed <= 0.0 {
+    // within 30° of head-on; at wider angles the robot may still cross the lane first
+    let oncoming = obstacle.pose.heading().dot(&robot.pose.heading()) < -ONCOMING_COS;
+    if !oncoming || obstacle.speed <= 0.0 {
         return false;
     }
     if in_lane_of(&robot.pose, &robot.footprint, obstacle, margin) {

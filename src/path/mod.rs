@@ -1,8 +1,11 @@
-//! Candidate paths: how a chromosome encodes a control polygon ([`encoding`]) and how a
-//! control polygon is scored ([`evaluate`]).
+//! Candidate paths: how a chromosome encodes a control polygon ([`encoding`]), how a
+//! control polygon is scored ([`evaluate`]), and a chosen path as the robot drives it
+//! ([`route`]).
 
 pub mod encoding;
 pub mod evaluate;
+pub mod route;
 
 pub use encoding::PathEncoding;
 pub use evaluate::{EvaluatedPath, Evaluation, PathEvaluator, PathLimits, PathSamples, Scratch};
+pub use route::Route;

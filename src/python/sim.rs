@@ -231,6 +231,12 @@ impl PySimResult {
         self.inner.outcome
     }
 
+    /// Why the encounter could not be avoided by the method, when that was found out.
+    #[getter]
+    fn unavoidable(&self) -> Option<String> {
+        self.inner.unavoidable.clone()
+    }
+
     /// Time of arrival, or None.
     #[getter]
     fn time_to_goal(&self) -> Option<f64> {
@@ -392,11 +398,20 @@ pub fn place_mover(
             samples.push((arc, p.x, p.y, p.theta));
         }
         let mut s = scenario.inner.clone();
+        let world = crate::world::World::new(&s)?;
+        let room = |x: f64, y: f64| {
+            let p = parry2d_f64::na::Point2::new(x, y);
+            world
+                .planning_obstacles()
+                .distance_to_point(&p)
+                .min(world.bounds().inner_distance(&p))
+        };
         let mover = crate::scenario::random::place_mover(
             kind,
             &samples,
             s.robot.speed,
             s.robot.sensor_range,
+            &room,
             seed,
         )?;
         s.moving_obstacles.push(mover);

@@ -349,17 +349,26 @@ impl MoverKind {
     }
 }
 
+/// Free space a head-on encounter wants on both sides of the path (world units).
+pub const HEAD_ON_ROOM: f64 = 0.9;
+
 /// A moving obstacle of `kind` placed to conflict with a path the robot drives at
 /// `speed` from its start: `path` holds `(arc length, x, y, theta)` samples, increasing.
 ///
 /// Within the paper's assumptions: the obstacle has the robot's shape, a speed of 1.4
 /// (the paper's) or, overtaking, 1.4 to 1.8, and it is placed so that the robot senses it
 /// with time to act (it starts at least `sensor_range` from the conflict).
+///
+/// `room(x, y)` is the distance from a point to the nearest static obstacle or the border:
+/// a head-on obstacle is placed only where the path is straight and has [`HEAD_ON_ROOM`]
+/// on both sides, so that a detour exists (the scenario is avoidable); where the path has
+/// no such stretch, a head-on placement is an error rather than an unavoidable scenario.
 pub fn place_mover(
     kind: MoverKind,
     path: &[(f64, f64, f64, f64)],
     speed: f64,
     sensor_range: f64,
+    room: &dyn Fn(f64, f64) -> f64,
     seed: u64,
 ) -> Result<super::types::MovingObstacle> {
     let length = path.last().map_or(0.0, |p| p.0);
@@ -393,38 +402,42 @@ pub fn place_mover(
             obstacle(cx - back * theta.cos(), cy - back * theta.sin(), theta, v)
         }
         MoverKind::HeadOn => {
-            // a point whose last `sensor_range` of path is nearly straight, so the two
-            // share a lane when the robot first senses the obstacle
-            let turn = |s: f64| {
-                let (a, b) = (at((s - sensor_range - 3.0).max(0.0)).3, at(s).3);
-                (b - a).sin().abs()
+            // Choose the arc `r` where the robot should first sense the obstacle: the path
+            // over the next sensor range (where they meet and the robot detours) must be
+            // nearly straight, so they share a lane, and have room on both sides. The
+            // obstacle is put on the tangent at `r` so that it is `sensor_range` ahead of
+            // the robot when the robot gets there.
+            let stretch = move |r: f64| {
+                path.iter()
+                    .filter(move |p| p.0 >= r - 0.5 && p.0 <= r + 0.75 * sensor_range)
             };
-            let candidates: Vec<f64> = (0..24)
-                .map(|k| (0.5 + 0.4 * k as f64 / 23.0) * length)
-                .collect();
-            let straight: Vec<f64> = candidates
-                .iter()
-                .copied()
-                .filter(|&s| turn(s) < 0.08)
-                .collect();
-            let s = if straight.is_empty() {
-                candidates
-                    .iter()
-                    .copied()
-                    .min_by(|a, b| turn(*a).total_cmp(&turn(*b)))
-                    .unwrap_or(0.7 * length)
-            } else {
-                straight[rng.random_range(0..straight.len())]
+            let turn = |r: f64| (at(r + sensor_range).3 - at(r).3).sin().abs();
+            let space = |r: f64| {
+                stretch(r)
+                    .map(|p| room(p.1, p.2))
+                    .fold(f64::INFINITY, f64::min)
             };
-            let (_, x, y, heading) = at(s);
+            let last = length - sensor_range;
+            let good: Vec<f64> = (0..24)
+                .map(|k| 1.0 + (last - 1.0) * k as f64 / 23.0)
+                .filter(|&r| r > 0.0 && turn(r) < 0.08 && space(r) >= HEAD_ON_ROOM)
+                .collect();
+            if good.is_empty() {
+                return Err(Error::argument(
+                    "kind",
+                    format!(
+                        "head_on: no stretch of this path is straight with {HEAD_ON_ROOM} of room on both sides for a detour"
+                    ),
+                ));
+            }
+            let r = good[rng.random_range(0..good.len())];
+            let (_, x, y, heading) = at(r);
             let v = 1.4;
-            let extra = sensor_range + rng.random_range(0.0..2.0);
-            let theta = heading + PI;
-            // start farther along the tangent so it is first seen from sensor range
+            let ahead = sensor_range + 0.1 + v * r / speed.max(1e-3);
             obstacle(
-                x + extra * heading.cos(),
-                y + extra * heading.sin(),
-                theta,
+                x + ahead * heading.cos(),
+                y + ahead * heading.sin(),
+                heading + PI,
                 v,
             )
         }

@@ -11,18 +11,16 @@
 //! obstacle, moving (oriented boxes through parry) and static, and a collision is reported
 //! as it happened: the simulation stops there.
 
-pub mod route;
-
 use parry2d_f64::na::Point2;
 use parry2d_f64::query;
 use serde_json::{json, Value};
 
-pub use route::Route;
+pub use crate::path::Route;
 
 use crate::decision::{assess, Action, Assessment, DecisionParams, Encounter, Mover};
 use crate::ga::GaConfig;
 use crate::geometry::{Footprint, Pose2};
-use crate::local::detour::{lane_ahead, plan_detour, DetourConfig};
+use crate::local::detour::{keeps_clear, passing, plan_detour, DetourConfig};
 use crate::local::{respond, speed_cannot_help, Command, SpeedLimits};
 use crate::planner::{plan, PlanRequest, PlanResult};
 use crate::scenario::{MovingObstacle, Scenario};
@@ -110,6 +108,9 @@ pub struct SimResult {
     pub collided: bool,
     /// `reached_goal`, `collision`, `timeout` or `no_path` (no feasible global path).
     pub outcome: &'static str,
+    /// Why the encounter could not be avoided by the method, when that was found out (an
+    /// oncoming obstacle in the robot's lane and no feasible detour: braking cannot help).
+    pub unavoidable: Option<String>,
     /// Time of arrival at the goal.
     pub time_to_goal: Option<f64>,
     /// Smallest distance between the robot's rectangle and a moving obstacle's.
@@ -186,6 +187,7 @@ pub fn simulate_with_plan(scenario: &Scenario, global: PlanResult) -> Result<Sim
             reached_goal: false,
             collided: false,
             outcome: "timeout",
+            unavoidable: None,
             time_to_goal: None,
             min_separation: f64::INFINITY,
             max_path_deviation: 0.0,
@@ -205,6 +207,8 @@ pub fn simulate_with_plan(scenario: &Scenario, global: PlanResult) -> Result<Sim
         held: vec![false; n_obstacles],
         detour_for: None,
         last_command: Command::Cruise,
+        last_speed: r.speed,
+        fallback: None,
     };
     let Some(path) = global.path.as_ref().filter(|p| p.evaluation.feasible) else {
         sim.result.outcome = "no_path";
@@ -234,6 +238,10 @@ struct Stepper<'a> {
     /// The obstacle a detour is being driven for, and the route arc where it ends.
     detour_for: Option<(usize, f64)>,
     last_command: Command,
+    /// The robot's speed at the current step.
+    last_speed: f64,
+    /// The speed command to keep if the detour tried instead of it cannot be planned.
+    fallback: Option<Command>,
 }
 
 impl Stepper<'_> {
@@ -302,6 +310,8 @@ impl Stepper<'_> {
                 );
                 break;
             }
+            self.last_speed = v;
+            self.fallback = None;
             let command = self.decide(t, &pose, v, &movers);
             let command = self.carry_out(command, t, s, &pose, &movers, &mut route, &global)?;
             if let Some((obstacle, end)) = self.detour_for {
@@ -440,6 +450,8 @@ impl Stepper<'_> {
                 Command::EmergencyBrake | Command::Decelerate(_) | Command::Accelerate(_)
             );
             if speed_only && speed_cannot_help(&robot, m, &self.limits, self.params.safety_margin) {
+                // try a detour; should none be found, the speed command still stands
+                self.fallback = Some(c);
                 c = Command::Detour { obstacle: i };
             }
             if c == Command::EmergencyBrake {
@@ -481,9 +493,24 @@ impl Stepper<'_> {
                     return Ok(command);
                 }
                 Err(why) => {
-                    command = Command::EmergencyBrake;
-                    self.held[obstacle] = true;
-                    self.event(t, Some(obstacle), "emergency_brake", None, why);
+                    command = self.fallback.take().unwrap_or(Command::EmergencyBrake);
+                    self.held[obstacle] = command == Command::EmergencyBrake;
+                    let robot = Mover::new(*pose, self.last_speed, self.footprint);
+                    let futile = movers[obstacle].is_some_and(|m| {
+                        speed_cannot_help(&robot, &m, &self.limits, self.params.safety_margin)
+                    });
+                    if futile && self.result.unavoidable.is_none() {
+                        self.result.unavoidable = Some(format!(
+                            "obstacle {obstacle} comes along the robot's lane and {why}: braking cannot help"
+                        ));
+                    }
+                    self.event(
+                        t,
+                        Some(obstacle),
+                        command.kind(),
+                        None,
+                        format!("no detour: {why}"),
+                    );
                 }
             }
         } else if command.kind() != self.last_command.kind() {
@@ -517,20 +544,7 @@ impl Stepper<'_> {
         let robot = Mover::new(*pose, self.limits.cruise, self.footprint);
         let margin = self.params.safety_margin;
         let clear_ahead = CLEAR_AHEAD_LENGTHS * self.footprint.length + 1.5;
-        let Some(lane) = lane_ahead(&robot, &m, margin, clear_ahead) else {
-            return Ok(Err("too close to leave the obstacle's lane".into()));
-        };
-        // Rejoin the global path behind the obstacle's current rear.
-        let behind = m.pose.position()
-            - m.pose.heading() * (m.footprint.rear_overhang + margin + self.footprint.length + 1.0);
-        let (rejoin_s, _) = global.project(&behind);
         let (here_s, _) = global.project(&pose.position());
-        if rejoin_s <= here_s + clear_ahead {
-            return Ok(Err(
-                "no point of the global path to rejoin beyond the obstacle".into(),
-            ));
-        }
-        let rejoin = global.pose_at(rejoin_s);
         let p = &self.scenario.planner;
         let d = &self.scenario.decision;
         let request = PlanRequest::from_scenario(self.scenario);
@@ -547,37 +561,62 @@ impl Stepper<'_> {
                 ..request.ga
             },
         };
-        let mut planned = plan_detour(self.world, *pose, rejoin, lane.clone(), &config)?;
-        if !planned.feasible() {
-            // one more try with three times the generations before giving up
-            let mut larger = config.clone();
-            larger.ga.generations *= 3;
-            larger.ga.seed = larger.ga.seed.wrapping_add(7919);
-            planned = plan_detour(self.world, *pose, rejoin, lane.clone(), &larger)?;
+        let mut why = String::from("too close to leave the obstacle's line");
+        // a wider passing buffer, then more generations, before giving up
+        for (buffer, generations) in [(1.0, 1), (1.0, 3), (3.0, 3)] {
+            let Some(pass) = passing(&robot, &m, margin, clear_ahead, buffer) else {
+                break;
+            };
+            let (rejoin_s, _) = global.project(&pass.rejoin);
+            if rejoin_s <= here_s + clear_ahead {
+                why = "no point of the global path to rejoin beyond the obstacle".into();
+                continue;
+            }
+            let mut attempt = config.clone();
+            attempt.ga.generations *= generations;
+            attempt.ga.seed = attempt.ga.seed.wrapping_add(generations as u64);
+            let rejoin = global.pose_at(rejoin_s);
+            let planned = plan_detour(self.world, *pose, rejoin, pass.lane.clone(), &attempt)?;
+            let Some(path) = planned.path.as_ref().filter(|p| p.evaluation.feasible) else {
+                why = format!(
+                    "no feasible detour: {}",
+                    planned.reason.clone().unwrap_or_default()
+                );
+                continue;
+            };
+            let detour = Route::from_control_points(&path.control_points, ROUTE_SPACING)?;
+            let candidate = route.spliced(s, &detour, global, rejoin_s);
+            let horizon =
+                (detour.length() + 2.0 * self.footprint.length) / self.limits.cruise.max(0.1);
+            if !keeps_clear(
+                &candidate,
+                s,
+                self.limits.cruise,
+                &self.footprint,
+                &m,
+                margin,
+                horizon,
+            ) {
+                why = "the detour would meet the obstacle on its way".into();
+                continue;
+            }
+            let detail = format!(
+                "detour of {} control points, length {:.2}, planned in {:.1} ms",
+                path.control_points.len(),
+                path.evaluation.length,
+                planned.elapsed_s * 1e3
+            );
+            *route = candidate;
+            self.detour_for = Some((obstacle, s + detour.length()));
+            self.result.local_paths.push(LocalPath {
+                t,
+                obstacle,
+                lane: pass.lane,
+                plan: planned,
+            });
+            return Ok(Ok(detail));
         }
-        let Some(path) = planned.path.as_ref().filter(|p| p.evaluation.feasible) else {
-            return Ok(Err(format!(
-                "no feasible detour: {}",
-                planned.reason.clone().unwrap_or_default()
-            )));
-        };
-        let detour = Route::from_control_points(&path.control_points, ROUTE_SPACING)?;
-        let detail = format!(
-            "detour of {} control points, length {:.2}, planned in {:.1} ms",
-            path.control_points.len(),
-            path.evaluation.length,
-            planned.elapsed_s * 1e3
-        );
-        *route = route.spliced(s, &detour, global, rejoin_s);
-        let end = s + detour.length();
-        self.detour_for = Some((obstacle, end));
-        self.result.local_paths.push(LocalPath {
-            t,
-            obstacle,
-            lane,
-            plan: planned,
-        });
-        Ok(Ok(detail))
+        Ok(Err(why))
     }
 }
 
@@ -589,6 +628,7 @@ impl SimResult {
             "reached_goal": self.reached_goal,
             "collided": self.collided,
             "outcome": self.outcome,
+            "unavoidable": self.unavoidable,
             "time_to_goal": self.time_to_goal,
             "min_separation": finite(self.min_separation),
             "max_path_deviation": self.max_path_deviation,

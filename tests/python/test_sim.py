@@ -155,3 +155,33 @@ def test_result_has_the_documented_columns_and_json() -> None:
         assert {"t", "obstacle", "kind", "ttc", "probability", "detail"} <= set(e)
     again = bs.simulate(s, plan=r.global_plan)
     assert again.to_dict()["trajectory"] == d["trajectory"]
+
+
+def test_monte_carlo_batch_has_no_collision() -> None:
+    """At least 200 random encounters (crossing at random angles and arrival offsets,
+    head-on, overtaking) on planned paths in random sparse worlds: no collision, by the
+    shapely check. Head-on placements need a straight stretch of path with room for a
+    detour; on paths that have none the generator refuses (ArgumentError), which keeps the
+    batch to avoidable scenarios as ALGORITHM.md 4.2 asks."""
+    runs = refused = 0
+    outcomes: dict[str, int] = {}
+    for world_seed in range(16):
+        base = bs.random_scenario("sparse", world_seed, static_count=2).replace(
+            {"planner": {"population": 80, "generations": 60}, "robot": {"sensor_range": 7.0}}
+        )
+        plan = bs.plan(base)
+        assert plan.feasible, plan.reason
+        for k in range(21):
+            kind = ("crossing", "head_on", "overtaking")[k % 3]
+            try:
+                s = bs.place_mover(base, plan, kind, seed=1000 * world_seed + k)
+            except bs.ArgumentError:
+                refused += 1
+                continue
+            r = bs.simulate(s, plan=plan)
+            hits = shapely_collisions(s, r)
+            assert hits == [] and not r.collided, (world_seed, k, kind, hits[:3], r.events)
+            outcomes[r.outcome] = outcomes.get(r.outcome, 0) + 1
+            runs += 1
+    assert runs >= 200, (runs, refused)
+    assert outcomes.get("reached_goal", 0) >= 0.95 * runs, outcomes
