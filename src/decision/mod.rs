@@ -104,10 +104,12 @@
 
 mod assess;
 mod collision_area;
+pub mod path_aware;
 
 use std::fmt;
 
 pub use assess::{assess, probability_of_collision, Assessment};
+pub use path_aware::assess_along_path;
 
 use crate::geometry::{Footprint, Pose2};
 

@@ -17,13 +17,15 @@ use serde_json::{json, Value};
 
 pub use crate::path::Route;
 
-use crate::decision::{assess, Action, Assessment, DecisionParams, Encounter, Mover};
+use crate::decision::{
+    assess, assess_along_path, Action, Assessment, DecisionParams, Encounter, Mover,
+};
 use crate::ga::GaConfig;
 use crate::geometry::{Footprint, Pose2};
 use crate::local::detour::{keeps_clear, passing, plan_detour, DetourConfig};
 use crate::local::{respond, speed_cannot_help, Command, SpeedLimits};
 use crate::planner::{plan, PlanRequest, PlanResult};
-use crate::scenario::{MovingObstacle, Scenario};
+use crate::scenario::{DecisionMode, MovingObstacle, Scenario};
 use crate::world::World;
 use crate::Result;
 
@@ -312,7 +314,7 @@ impl Stepper<'_> {
             }
             self.last_speed = v;
             self.fallback = None;
-            let command = self.decide(t, &pose, v, &movers);
+            let command = self.decide(t, (&route, s), &pose, v, &movers);
             let command = self.carry_out(command, t, s, &pose, &movers, &mut route, &global)?;
             if let Some((obstacle, end)) = self.detour_for {
                 if s >= end {
@@ -391,7 +393,14 @@ impl Stepper<'_> {
     }
 
     /// Senses and assesses every obstacle and combines the local planner's commands.
-    fn decide(&mut self, t: f64, pose: &Pose2, v: f64, movers: &[Option<Mover>]) -> Command {
+    fn decide(
+        &mut self,
+        t: f64,
+        (route, s): (&Route, f64),
+        pose: &Pose2,
+        v: f64,
+        movers: &[Option<Mover>],
+    ) -> Command {
         let robot = Mover::new(*pose, v, self.footprint);
         let range = self.scenario.robot.sensor_range;
         let mut command = Command::Cruise;
@@ -416,7 +425,13 @@ impl Stepper<'_> {
                     format!("in sensor range at distance {d:.2}"),
                 );
             }
-            let a = assess(&robot, m, &self.params);
+            let a = match self.scenario.decision.mode {
+                DecisionMode::Paper => assess(&robot, m, &self.params),
+                DecisionMode::PathAware => {
+                    let future = |dt: f64| route.pose_at(s + v * dt);
+                    assess_along_path(&robot, &future, m, &self.params)
+                }
+            };
             let track = &mut self.result.assessments[i];
             track.t.push(t);
             track.ttc.push(a.ttc);
