@@ -7,7 +7,9 @@
   evaluations per second, feasible count;
 - the random batch of the tests (50 worlds, population 100, 150 generations): feasible
   rate and median planning time;
-- World.clearance on 10^5 poses from Python: time per pose.
+- World.clearance on 10^5 poses from Python: time per pose;
+- assess from Python, one obstacle and a batch of 100;
+- simulate of the example encounters, planning included.
 """
 
 from __future__ import annotations
@@ -72,6 +74,35 @@ def clearance_from_python() -> None:
     )
 
 
+def decision_from_python() -> None:
+    s = bs.Scenario.load(ROOT / "scenarios" / "crossing.json")
+    robot = (0.0, 0.0, 0.0, 1.0)
+    obstacle = (6.0, -10.0, 1.5707963, 1.4)
+    rng = np.random.default_rng(1)
+    many = np.c_[
+        rng.uniform(-8, 8, (100, 2)), rng.uniform(-np.pi, np.pi, 100), rng.uniform(0, 2, 100)
+    ]
+    single, batch = [], []
+    for _ in range(7):
+        t = time.perf_counter()
+        for _ in range(10_000):
+            bs.assess(s, robot, obstacle)
+        single.append((time.perf_counter() - t) / 10_000)
+        t = time.perf_counter()
+        for _ in range(1_000):
+            bs.assess_many(s, robot, many)
+        batch.append((time.perf_counter() - t) / 1_000)
+    print(f"assess from Python: {statistics.median(single) * 1e6:.2f} us per call")
+    print(f"assess_many, 100 obstacles: {statistics.median(batch) * 1e6:.1f} us per call")
+
+
+def simulations() -> None:
+    for name in ("crossing", "head_on", "paper_like"):
+        s = bs.Scenario.load(ROOT / "scenarios" / f"{name}.json")
+        runs = [bs.simulate(s).elapsed_s for _ in range(3)]
+        print(f"simulate {name}: median {statistics.median(runs):.3f} s (planning included)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="fewer seeds and worlds")
@@ -79,6 +110,8 @@ def main() -> None:
     paper_configuration([1, 2] if args.quick else [1, 2, 3, 4, 5])
     random_batch(12 if args.quick else 50)
     clearance_from_python()
+    decision_from_python()
+    simulations()
 
 
 if __name__ == "__main__":

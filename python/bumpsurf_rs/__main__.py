@@ -2,6 +2,7 @@
 
     python -m bumpsurf_rs info scenarios/paper_like.json
     python -m bumpsurf_rs plan scenarios/paper_like.json [--seed N] [-o plan.json]
+    python -m bumpsurf_rs simulate scenarios/head_on.json [-o sim.json]
 
 Every figure comes from the compiled core; this file only formats it.
 """
@@ -62,6 +63,25 @@ def plan(scenario: bs.Scenario, output: Path | None) -> int:
     return 0 if result.feasible else 1
 
 
+def simulate(scenario: bs.Scenario, output: Path | None) -> int:
+    result = bs.simulate(scenario)
+    for e in result.events:
+        who = "robot" if e["obstacle"] is None else f"obstacle {e['obstacle']}"
+        ttc = "" if e["ttc"] is None else f" ttc {e['ttc']:.2f} s"
+        p = "" if e["probability"] is None else f" P {e['probability']:.2f}"
+        print(f"t {e['t']:6.2f}  {who:<11} {e['kind']:<16}{ttc}{p}  {e['detail']}")
+    arrival = "-" if result.time_to_goal is None else f"{result.time_to_goal:.2f} s"
+    print(
+        f"{result.outcome}: collided {result.collided}, time to goal {arrival}, "
+        f"min separation {result.min_separation:.3f}, {len(result.local_paths)} detour(s)"
+    )
+    if result.unavoidable:
+        print(f"unavoidable: {result.unavoidable}")
+    if output is not None:
+        output.write_text(result.to_json())
+    return 0 if result.reached_goal and not result.collided else 1
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m bumpsurf_rs", description=__doc__.splitlines()[0]
@@ -73,12 +93,17 @@ def main(argv: list[str] | None = None) -> int:
     plan_p.add_argument("file", type=Path)
     plan_p.add_argument("--seed", type=int)
     plan_p.add_argument("-o", "--output", type=Path)
+    sim_p = sub.add_parser("simulate", help="drive the path among the moving obstacles")
+    sim_p.add_argument("file", type=Path)
+    sim_p.add_argument("-o", "--output", type=Path)
     args = parser.parse_args(argv)
     try:
         scenario = bs.Scenario.load(args.file)
         if args.command == "info":
             info(scenario)
             return 0
+        if args.command == "simulate":
+            return simulate(scenario, args.output)
         if args.seed is not None:
             scenario = scenario.replace({"planner": {"seed": args.seed}})
         return plan(scenario, args.output)
