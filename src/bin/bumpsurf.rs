@@ -206,11 +206,7 @@ fn plan(args: PlanArgs) -> Result<(), Failure> {
         eprintln!("bumpsurf: warning: {w}");
     }
     if let Some(out) = &args.output {
-        let text = serde_json::to_string_pretty(&result.to_value()).expect("results are JSON");
-        std::fs::write(out, text).map_err(|source| Error::Io {
-            path: out.display().to_string(),
-            source,
-        })?;
+        write_json(out, &result.to_value())?;
     }
     println!("{}", summary(&result));
     if result.feasible() {
@@ -218,6 +214,14 @@ fn plan(args: PlanArgs) -> Result<(), Failure> {
     } else {
         Err(Failure::Unsuccessful)
     }
+}
+
+fn write_json(out: &PathBuf, value: &serde_json::Value) -> Result<(), Error> {
+    let text = serde_json::to_string_pretty(value).expect("results are JSON");
+    std::fs::write(out, text).map_err(|source| Error::Io {
+        path: out.display().to_string(),
+        source,
+    })
 }
 
 fn read_plan(scenario: &Scenario, file: &PathBuf) -> Result<PlanResult, Error> {
@@ -252,11 +256,7 @@ fn simulate(args: SimulateArgs) -> Result<(), Failure> {
         None => bumpsurf::sim::simulate(&scenario)?,
     };
     if let Some(out) = &args.output {
-        let text = serde_json::to_string_pretty(&result.to_value()).expect("results are JSON");
-        std::fs::write(out, text).map_err(|source| Error::Io {
-            path: out.display().to_string(),
-            source,
-        })?;
+        write_json(out, &result.to_value())?;
     }
     for e in &result.events {
         let who = e

@@ -142,6 +142,29 @@ impl Mover {
     }
 }
 
+/// Whether `obstacle`'s lane ahead of it (its width grown by `margin` on each side, from
+/// its rear, less `margin`, on) meets the rectangle `footprint` at `pose`. A fair player
+/// (Assumption 5) only ever occupies its lane.
+pub fn in_lane_of(pose: &Pose2, footprint: &Footprint, obstacle: &Mover, margin: f64) -> bool {
+    let u = obstacle.pose.heading();
+    let n = parry2d_f64::na::Vector2::new(-u.y, u.x);
+    let o = obstacle.pose.position();
+    let half = 0.5 * obstacle.footprint.width + margin;
+    let rear = -obstacle.footprint.rear_overhang - margin;
+    let corners = footprint.corners(pose);
+    let (lo, hi) = corners
+        .iter()
+        .map(|c| (c - o).dot(&n))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+    let ahead = corners
+        .iter()
+        .map(|c| (c - o).dot(&u))
+        .fold(f64::NEG_INFINITY, f64::max);
+    lo <= half && hi >= -half && ahead >= rear
+}
+
 /// Thresholds of the decision algorithm, from the scenario's `decision` section.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DecisionParams {

@@ -10,8 +10,8 @@
 //! bend), and an obstacle whose lane the path never enters is no risk.
 
 use super::{
-    assess, probability_of_collision, Action, Assessment, DecisionParams, Encounter, Mover, Window,
-    LANE_ANGLE_TOLERANCE,
+    assess, in_lane_of, probability_of_collision, Action, Assessment, DecisionParams, Encounter,
+    Mover, Window, LANE_ANGLE_TOLERANCE,
 };
 use crate::geometry::Pose2;
 
@@ -29,7 +29,15 @@ pub fn assess_along_path(
     let margin = params.safety_margin;
     let steps = (params.ttc_warning / STEP).ceil() as usize;
     let times = || (0..=steps).map(|k| k as f64 * STEP);
-    let inside = |t: f64| in_lane(&future(t), robot, &advance(obstacle, t), margin);
+    // the robot's rectangle grown by the margin against the obstacle's grown lane
+    let inside = |t: f64| {
+        in_lane_of(
+            &future(t),
+            &robot.footprint,
+            &advance(obstacle, t),
+            2.0 * margin,
+        )
+    };
     let Some(entry) = times().find(|&t| inside(t)) else {
         // the path never enters the obstacle's lane within the horizon: the paper's view
         // still decides whether the obstacle comes for the robot itself
@@ -95,28 +103,6 @@ fn advance(m: &Mover, t: f64) -> Mover {
         m.speed,
         m.footprint,
     )
-}
-
-/// Whether the robot's rectangle at `pose`, grown by `margin`, meets the obstacle's lane
-/// ahead of the obstacle (its width grown by `margin`, from its rear on).
-fn in_lane(pose: &Pose2, robot: &Mover, obstacle: &Mover, margin: f64) -> bool {
-    let u = obstacle.pose.heading();
-    let n = parry2d_f64::na::Vector2::new(-u.y, u.x);
-    let o = obstacle.pose.position();
-    let half = 0.5 * obstacle.footprint.width + 2.0 * margin;
-    let rear = -obstacle.footprint.rear_overhang - 2.0 * margin;
-    let corners = robot.footprint.corners(pose);
-    let (lo, hi) = corners
-        .iter()
-        .map(|c| (c - o).dot(&n))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-            (lo.min(x), hi.max(x))
-        });
-    let ahead = corners
-        .iter()
-        .map(|c| (c - o).dot(&u))
-        .fold(f64::NEG_INFINITY, f64::max);
-    lo <= half && hi >= -half && ahead >= rear
 }
 
 #[cfg(test)]

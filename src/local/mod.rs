@@ -26,7 +26,7 @@ pub mod detour;
 
 use parry2d_f64::na::Point2;
 
-use crate::decision::{Action, Assessment, Mover};
+use crate::decision::{in_lane_of, Action, Assessment, Mover};
 use crate::geometry::{Footprint, Pose2};
 
 /// The robot's speed limits.
@@ -202,26 +202,6 @@ pub fn respond(
             }
         }
     }
-}
-
-/// Whether `obstacle`'s lane ahead of it (its width grown by `margin` on each side, from
-/// its rear on) covers the robot's rectangle at `pose`.
-pub fn in_lane_of(pose: &Pose2, footprint: &Footprint, obstacle: &Mover, margin: f64) -> bool {
-    let u = obstacle.pose.heading();
-    let n = parry2d_f64::na::Vector2::new(-u.y, u.x);
-    let o = obstacle.pose.position();
-    let half = 0.5 * obstacle.footprint.width + margin;
-    let rear = -obstacle.footprint.rear_overhang - margin;
-    let corners = footprint.corners(pose);
-    let lateral = corners.iter().map(|c| (c - o).dot(&n));
-    let (lo, hi) = lateral.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-        (lo.min(x), hi.max(x))
-    });
-    let ahead = corners
-        .iter()
-        .map(|c| (c - o).dot(&u))
-        .fold(f64::NEG_INFINITY, f64::max);
-    lo <= half && hi >= -half && ahead >= rear
 }
 
 /// Cosine of the widest angle from head-on at which an obstacle counts as oncoming (30°).

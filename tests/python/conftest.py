@@ -65,19 +65,16 @@ def random_star(rng: np.random.Generator, center: np.ndarray, radius: float) -> 
     return [[float(x), float(y)] for x, y in pts]
 
 
-def footprint_polygon(pose: np.ndarray) -> Any:
-    """The robot's rectangle at a pose, built here from ALGORITHM.md section 0."""
+def rectangle(
+    x: float, y: float, theta: float, length: float, width: float, rear_overhang: float
+) -> Any:
+    """A vehicle's rectangle at a pose, built here from ALGORITHM.md section 0."""
     from shapely.geometry import Polygon
 
-    x, y, th = pose
-    t = np.array([math.cos(th), math.sin(th)])
+    t = np.array([math.cos(theta), math.sin(theta)])
     n = np.array([-t[1], t[0]])
     p = np.array([x, y])
-    rear, front, half = (
-        -ROBOT["rear_overhang"],
-        ROBOT["length"] - ROBOT["rear_overhang"],
-        ROBOT["width"] / 2,
-    )
+    rear, front, half = -rear_overhang, length - rear_overhang, width / 2
     corners = [
         p + t * rear - n * half,
         p + t * front - n * half,
@@ -85,6 +82,12 @@ def footprint_polygon(pose: np.ndarray) -> Any:
         p + t * rear + n * half,
     ]
     return Polygon([tuple(c) for c in corners])
+
+
+def footprint_polygon(pose: np.ndarray) -> Any:
+    """The test robot's rectangle at a pose."""
+    x, y, th = pose
+    return rectangle(x, y, th, ROBOT["length"], ROBOT["width"], ROBOT["rear_overhang"])
 
 
 @pytest.fixture

@@ -9,7 +9,7 @@ from typing import Any
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
-from conftest import SCENARIOS, footprint_polygon
+from conftest import SCENARIOS, footprint_polygon, rectangle
 from shapely.geometry import Polygon
 
 
@@ -23,17 +23,7 @@ def mover_polygon(m: dict[str, Any], robot: dict[str, float], t: float) -> Polyg
     width = m.get("width") or robot["width"]
     overhang = m.get("rear_overhang")
     overhang = robot["rear_overhang"] if overhang is None else overhang
-    t_hat = np.array([math.cos(th), math.sin(th)])
-    n_hat = np.array([-t_hat[1], t_hat[0]])
-    p = np.array([x, y])
-    rear, front, half = -overhang, length - overhang, width / 2
-    corners = [
-        p + t_hat * rear - n_hat * half,
-        p + t_hat * front - n_hat * half,
-        p + t_hat * front + n_hat * half,
-        p + t_hat * rear + n_hat * half,
-    ]
-    return Polygon([tuple(c) for c in corners])
+    return rectangle(x, y, th, length, width, overhang)
 
 
 def shapely_collisions(scenario: bs.Scenario, result: bs.SimResult) -> list[tuple[float, int]]:
