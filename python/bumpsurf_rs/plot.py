@@ -1,0 +1,275 @@
+"""Pictures of worlds, plans and simulations (matplotlib, the ``plot`` extra).
+
+Every function takes result objects (or the dicts of their ``to_dict()``/JSON) and returns
+a matplotlib ``Figure``; ``save`` writes one to a file. Nothing here computes anything the
+core does not already report: footprints come from ``World.footprints``, heights from
+``BumpSurface``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.animation import FuncAnimation, PillowWriter
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle, Polygon
+
+import bumpsurf_rs as bs
+
+__all__ = [
+    "animate",
+    "bump_surface",
+    "convergence",
+    "save",
+    "snapshots",
+    "speed_profile",
+    "ttc_profile",
+    "world",
+]
+
+OBSTACLE = "#6b6b6b"
+VIRTUAL = "#f39c12"
+PATH = "#1f77b4"
+ROBOT = "#d62728"
+MOVER = "#17becf"
+DETOUR = "#e377c2"
+
+
+def _as_dict(result: Any) -> dict[str, Any]:
+    if isinstance(result, Mapping):
+        return dict(result)
+    out: dict[str, Any] = result.to_dict()
+    return out
+
+
+def _draw_world(ax: Any, w: bs.World) -> None:
+    xmin, ymin, xmax, ymax = w.bounds
+    ax.add_patch(
+        Polygon([(xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax)], fill=False, lw=1.5)
+    )
+    for p in w.obstacles:
+        ax.add_patch(Polygon(p, color=OBSTACLE, alpha=0.9))
+    for p in w.virtual_obstacles:
+        ax.add_patch(Polygon(p, color=VIRTUAL, alpha=0.8))
+    ax.set_xlim(xmin - 0.3, xmax + 0.3)
+    ax.set_ylim(ymin - 0.3, ymax + 0.3)
+    ax.set_aspect("equal")
+
+
+def world(
+    scenario: bs.Scenario,
+    plan: bs.PathEvaluation | Mapping[str, Any] | None = None,
+    footprints: int = 12,
+) -> Figure:
+    """The world (Fig. 4b, 10a): obstacles, virtual obstacles, the path with its control
+    points, robot footprints along it, and the start and goal poses."""
+    w = bs.World(scenario)
+    fig, ax = plt.subplots(figsize=(7, 7))
+    _draw_world(ax, w)
+    ends = np.array([[p["x"], p["y"], p["theta"]] for p in (scenario.start, scenario.goal)])
+    if plan is not None:
+        d = _as_dict(plan)
+        poses = np.asarray(d["poses"], dtype=float)
+        cps = np.asarray(d["control_points"], dtype=float)
+        if len(poses):
+            ax.plot(poses[:, 0], poses[:, 1], color=PATH, lw=2, label="path")
+            picks = poses[np.linspace(0, len(poses) - 1, max(footprints, 2)).astype(int)]
+            for corners in w.footprints(picks):
+                ax.add_patch(Polygon(corners, fill=False, ec=ROBOT, lw=0.8))
+        if len(cps):
+            ax.plot(cps[:, 0], cps[:, 1], "o--", color="navy", ms=5, lw=0.8, label="control points")
+    for (x, y, th), label in zip(ends, ("start", "goal"), strict=True):
+        ax.add_patch(Polygon(w.footprints(np.array([[x, y, th]]))[0], color=ROBOT, alpha=0.6))
+        ax.annotate(label, (x, y), xytext=(6, 6), textcoords="offset points")
+    ax.set_title(scenario.name or "world")
+    ax.legend(loc="lower right")
+    return fig
+
+
+def bump_surface(
+    scenario: bs.Scenario, plan: bs.PathEvaluation | Mapping[str, Any] | None = None
+) -> Figure:
+    """The Bump-Surface in 3D with the path lifted onto it (Fig. 4c, 6)."""
+    w = bs.World(scenario)
+    grid = w.bump_surface().grid()
+    surface = w.bump_surface()
+    xmin, ymin, xmax, ymax = w.bounds
+    xs, ys = np.meshgrid(np.linspace(xmin, xmax, 90), np.linspace(ymin, ymax, 90))
+    zs = surface.height(np.c_[xs.ravel(), ys.ravel()]).reshape(xs.shape)
+    fig = plt.figure(figsize=(8, 6))
+    ax = fig.add_subplot(projection="3d")
+    ax.plot_surface(xs, ys, zs, cmap="viridis", linewidth=0, antialiased=True, alpha=0.85)
+    if plan is not None:
+        poses = np.asarray(_as_dict(plan)["poses"], dtype=float)
+        if len(poses):
+            z = surface.height(poses[:, :2])
+            ax.plot(poses[:, 0], poses[:, 1], z + 0.01, color=ROBOT, lw=2.5, label="surfaced path")
+            ax.legend()
+    ax.set_zlim(0, max(1.0, float(grid[:, :, 2].max())))
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    ax.set_zlabel("z")
+    ax.set_title("Bump-Surface")
+    return fig
+
+
+def speed_profile(sim: bs.SimResult | Mapping[str, Any]) -> Figure:
+    """The robot's speed over time with the events marked (Fig. 11)."""
+    d = _as_dict(sim)
+    tr = d["trajectory"]
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot(tr["t"], tr["v"], color=ROBOT, lw=2)
+    marks = {
+        "accelerate": "^",
+        "decelerate": "v",
+        "replan": "s",
+        "emergency_brake": "X",
+        "resume": "o",
+    }
+    t = np.asarray(tr["t"], dtype=float)
+    v = np.asarray(tr["v"], dtype=float)
+    for e in d["events"]:
+        if e["kind"] in marks:
+            ax.plot(e["t"], np.interp(e["t"], t, v), marks[e["kind"]], ms=9, label=e["kind"])
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles, strict=True))
+    if unique:
+        ax.legend(unique.values(), unique.keys())
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("speed")
+    ax.set_title("speed profile")
+    ax.grid(alpha=0.3)
+    return fig
+
+
+def ttc_profile(sim: bs.SimResult | Mapping[str, Any], scenario: bs.Scenario) -> Figure:
+    """TTC and probability of collision per obstacle over time, with Fig. 8's warning
+    band between ``ttc_critical`` and ``ttc_warning``."""
+    d = _as_dict(sim)
+    dec = scenario.decision
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    top.axhspan(
+        dec["ttc_critical"], dec["ttc_warning"], color="gold", alpha=0.25, label="warning band"
+    )
+    top.axhspan(0, dec["ttc_critical"], color="red", alpha=0.15, label="imminent")
+    for i, a in enumerate(d["assessments"]):
+        if not len(a["t"]):
+            continue
+        ttc = np.array([np.nan if x is None else x for x in a["ttc"]], dtype=float)
+        top.plot(a["t"], np.where(np.isfinite(ttc), ttc, np.nan), lw=2, label=f"obstacle {i}")
+        bottom.plot(a["t"], a["probability"], lw=2, label=f"obstacle {i}")
+    top.set_ylim(0, dec["ttc_warning"] * 1.3)
+    top.set_ylabel("TTC (s)")
+    top.legend(loc="upper right")
+    bottom.set_ylim(-0.05, 1.05)
+    bottom.set_ylabel("P(collision)")
+    bottom.set_xlabel("t (s)")
+    top.grid(alpha=0.3)
+    bottom.grid(alpha=0.3)
+    return fig
+
+
+def convergence(plan: bs.PlanResult | Mapping[str, Any]) -> Figure:
+    """The GA's convergence: best and mean fitness per generation, and the feasible share."""
+    d = _as_dict(plan)
+    fig, ax = plt.subplots(figsize=(8, 4))
+    gens = np.arange(len(d["history"]))
+    ax.plot(gens, d["history"], lw=2, label="best fitness")
+    ax.plot(gens, d["mean_fitness"], lw=1.5, label="mean fitness")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("fitness")
+    share = ax.twinx()
+    counts = np.asarray(d["feasible_count"], dtype=float)
+    population = max(counts.max(), 1.0) if len(counts) else 1.0
+    share.plot(gens, counts / population, color="green", lw=1, alpha=0.7, label="feasible share")
+    share.set_ylim(0, 1.05)
+    share.set_ylabel("feasible share")
+    ax.legend(loc="lower right")
+    ax.set_title("Static/GA convergence")
+    return fig
+
+
+def _frame(ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any], k: int) -> None:
+    ax.clear()
+    _draw_world(ax, w)
+    tr = d["trajectory"]
+    g = np.asarray(d["global_path"]["poses"], dtype=float)
+    if len(g):
+        ax.plot(g[:, 0], g[:, 1], color=PATH, lw=1.2)
+    for lp in d["local_paths"]:
+        if lp["t"] <= tr["t"][k]:
+            poses = np.asarray(lp["poses"], dtype=float)
+            ax.plot(poses[:, 0], poses[:, 1], color=DETOUR, lw=1.5)
+            ax.add_patch(Polygon(lp["lane"], color=DETOUR, alpha=0.2))
+    pose = np.array([[tr["x"][k], tr["y"][k], tr["theta"][k]]])
+    ax.add_patch(Polygon(w.footprints(pose)[0], color=ROBOT))
+    ax.add_patch(
+        Circle(
+            (tr["x"][k], tr["y"][k]), scenario.robot["sensor_range"], fill=False, ls="--", lw=0.8
+        )
+    )
+    t = tr["t"][k]
+    for track in d["obstacles"]:
+        times = np.asarray(track["t"], dtype=float)
+        if len(times) and times[0] <= t + 1e-9:
+            j = int(np.searchsorted(times, t - 1e-9))
+            j = min(j, len(times) - 1)
+            o = np.array([[track["x"][j], track["y"][j], track["theta"][j]]])
+            ax.add_patch(Polygon(w.footprints(o)[0], color=MOVER))
+    ax.set_title(f"t = {t:.2f} s")
+
+
+def snapshots(
+    sim: bs.SimResult | Mapping[str, Any], scenario: bs.Scenario, times: Sequence[float]
+) -> Figure:
+    """Snapshots of a simulation at the given times (Fig. 10, 12-14): robot, obstacles,
+    sensor circle, detours and the lanes they avoided."""
+    d = _as_dict(sim)
+    w = bs.World(scenario)
+    t = np.asarray(d["trajectory"]["t"], dtype=float)
+    cols = min(len(times), 3)
+    rows = math.ceil(len(times) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 5 * rows), squeeze=False)
+    for ax, when in zip(axes.ravel(), times, strict=False):
+        _frame(ax, w, scenario, d, int(np.clip(np.searchsorted(t, when), 0, len(t) - 1)))
+    for ax in axes.ravel()[len(times) :]:
+        ax.axis("off")
+    return fig
+
+
+def animate(
+    sim: bs.SimResult | Mapping[str, Any],
+    scenario: bs.Scenario,
+    path: str | Path,
+    fps: int = 20,
+    max_frames: int = 150,
+) -> Path:
+    """An animation of a simulation, at most `max_frames` frames: a GIF through Pillow, or
+    an MP4 when the file name ends in .mp4 and ffmpeg is present. Returns the file."""
+    d = _as_dict(sim)
+    w = bs.World(scenario)
+    fig, ax = plt.subplots(figsize=(6, 6))
+    n = len(d["trajectory"]["t"])
+    step = max(1, n // max_frames)
+    frames = list(range(0, n, step))
+    anim = FuncAnimation(fig, lambda k: _frame(ax, w, scenario, d, k), frames=frames)
+    out = Path(path)
+    if out.suffix == ".mp4":
+        anim.save(out, fps=fps)
+    else:
+        anim.save(out, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return out
+
+
+def save(fig: Figure, path: str | Path, dpi: int = 110) -> Path:
+    """Writes a figure and closes it."""
+    out = Path(path)
+    fig.savefig(out, dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    return out

@@ -1,0 +1,53 @@
+"""Every picture renders headless (Agg) into a non-trivial image."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import bumpsurf_rs as bs  # noqa: E402
+from bumpsurf_rs import plot  # noqa: E402
+from conftest import SCENARIOS  # noqa: E402
+from PIL import Image  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def head_on() -> tuple[bs.Scenario, bs.SimResult]:
+    s = bs.Scenario.load(SCENARIOS / "head_on.json").replace({"planner": {"generations": 60}})
+    return s, bs.simulate(s)
+
+
+def assert_picture(path: Path) -> None:
+    assert path.exists() and path.stat().st_size > 5_000
+    pixels = np.asarray(Image.open(path).convert("L"), dtype=float)
+    assert pixels.std() > 5.0  # not a blank canvas
+
+
+def test_static_pictures(tmp_path: Path) -> None:
+    s = bs.Scenario.load(SCENARIOS / "paper_like.json").replace({"planner": {"generations": 40}})
+    result = bs.plan(s)
+    assert_picture(plot.save(plot.world(s, result), tmp_path / "world.png"))
+    assert_picture(plot.save(plot.bump_surface(s, result), tmp_path / "bump.png"))
+    assert_picture(plot.save(plot.convergence(result), tmp_path / "ga.png"))
+    # from the JSON form too
+    assert_picture(plot.save(plot.world(s, result.to_dict()), tmp_path / "world_json.png"))
+
+
+def test_simulation_pictures(tmp_path: Path, head_on: tuple[bs.Scenario, bs.SimResult]) -> None:
+    s, sim = head_on
+    assert_picture(plot.save(plot.speed_profile(sim), tmp_path / "speed.png"))
+    assert_picture(plot.save(plot.ttc_profile(sim, s), tmp_path / "ttc.png"))
+    assert_picture(plot.save(plot.snapshots(sim, s, [2.0, 4.0, 6.0]), tmp_path / "snap.png"))
+
+
+def test_animation_gif(tmp_path: Path, head_on: tuple[bs.Scenario, bs.SimResult]) -> None:
+    s, sim = head_on
+    out = plot.animate(sim, s, tmp_path / "sim.gif", fps=10, max_frames=24)
+    assert out.exists() and out.stat().st_size > 20_000
+    with Image.open(out) as gif:
+        assert getattr(gif, "n_frames", 1) > 10
