@@ -216,7 +216,7 @@ fn plan(args: PlanArgs) -> Result<(), Failure> {
     }
 }
 
-fn write_json(out: &PathBuf, value: &serde_json::Value) -> Result<(), Error> {
+fn write_json(out: &std::path::Path, value: &serde_json::Value) -> Result<(), Error> {
     let text = serde_json::to_string_pretty(value).expect("results are JSON");
     std::fs::write(out, text).map_err(|source| Error::Io {
         path: out.display().to_string(),

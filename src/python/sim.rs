@@ -11,7 +11,7 @@ use super::planner::{plan_result, PyPlanResult};
 use super::scenario::PyScenario;
 use crate::decision::{self, DecisionParams, Mover};
 use crate::geometry::{Footprint, Pose2};
-use crate::scenario::Scenario;
+use crate::scenario::{random, Scenario};
 use crate::sim::{self, SimResult};
 
 fn params(s: &Scenario) -> DecisionParams {
@@ -412,6 +412,7 @@ pub fn place_mover(
             s.robot.speed,
             s.robot.sensor_range,
             &room,
+            (0.0, random::HEAD_ON_ROOM, random::HEAD_ON_TURN),
             seed,
         )?;
         s.moving_obstacles.push(mover);

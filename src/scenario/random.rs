@@ -349,8 +349,41 @@ impl MoverKind {
     }
 }
 
+/// A mover at the paper's speed 1.4 that crosses the path at arc `s`, at `angle` from the
+/// path's heading there (positive: from the right, moving left), and reaches the crossing
+/// point `offset` seconds after the robot would (positive: the robot is first). It starts
+/// at least `sensor_range` from the crossing point.
+pub fn crossing_at(
+    path: &[(f64, f64, f64, f64)],
+    speed: f64,
+    sensor_range: f64,
+    s: f64,
+    angle: f64,
+    offset: f64,
+) -> super::types::MovingObstacle {
+    let i = path.partition_point(|p| p.0 < s).min(path.len() - 1);
+    let (_, cx, cy, heading) = path[i];
+    let theta = heading + angle;
+    let v = 1.4;
+    let arrival = s / speed.max(1e-3) + offset;
+    let back = (v * arrival).max(sensor_range);
+    super::types::MovingObstacle {
+        x: cx - back * theta.cos(),
+        y: cy - back * theta.sin(),
+        theta,
+        speed: v,
+        t0: 0.0,
+        length: None,
+        width: None,
+        rear_overhang: None,
+    }
+}
+
 /// Free space a head-on encounter wants on both sides of the path (world units).
 pub const HEAD_ON_ROOM: f64 = 0.9;
+
+/// Largest sine of the path's turn over a head-on encounter in the random trials (4.6°).
+pub const HEAD_ON_TURN: f64 = 0.08;
 
 /// A moving obstacle of `kind` placed to conflict with a path the robot drives at
 /// `speed` from its start: `path` holds `(arc length, x, y, theta)` samples, increasing.
@@ -359,6 +392,9 @@ pub const HEAD_ON_ROOM: f64 = 0.9;
 /// (the paper's) or, overtaking, 1.4 to 1.8, and it is placed so that the robot senses it
 /// with time to act (it starts at least `sensor_range` from the conflict).
 ///
+/// A head-on obstacle is met after the robot has driven `after` along the path, where the
+/// path has `min_room` ([`HEAD_ON_ROOM`] in the random trials) on both sides and turns by
+/// less than `asin(max_turn)` over the sensor range ([`HEAD_ON_TURN`]).
 /// `room(x, y)` is the distance from a point to the nearest static obstacle or the border:
 /// a head-on obstacle is placed only where the path is straight and has [`HEAD_ON_ROOM`]
 /// on both sides, so that a detour exists (the scenario is avoidable); where the path has
@@ -369,6 +405,7 @@ pub fn place_mover(
     speed: f64,
     sensor_range: f64,
     room: &dyn Fn(f64, f64) -> f64,
+    (after, min_room, max_turn): (f64, f64, f64),
     seed: u64,
 ) -> Result<super::types::MovingObstacle> {
     let length = path.last().map_or(0.0, |p| p.0);
@@ -393,13 +430,16 @@ pub fn place_mover(
     Ok(match kind {
         MoverKind::Crossing => {
             let s = rng.random_range(0.35..0.75) * length;
-            let (_, cx, cy, heading) = at(s);
             let side = if rng.random::<bool>() { 1.0 } else { -1.0 };
-            let theta = heading + side * rng.random_range(PI / 6.0..5.0 * PI / 6.0);
-            let v = 1.4;
-            let arrival = s / speed.max(1e-3) + rng.random_range(-3.0..3.0);
-            let back = (v * arrival).max(sensor_range);
-            obstacle(cx - back * theta.cos(), cy - back * theta.sin(), theta, v)
+            let angle = side * rng.random_range(PI / 6.0..5.0 * PI / 6.0);
+            crossing_at(
+                path,
+                speed,
+                sensor_range,
+                s,
+                angle,
+                rng.random_range(-3.0..3.0),
+            )
         }
         MoverKind::HeadOn => {
             // Choose the arc `r` where the robot should first sense the obstacle: the path
@@ -420,13 +460,13 @@ pub fn place_mover(
             let last = length - sensor_range;
             let good: Vec<f64> = (0..24)
                 .map(|k| 1.0 + (last - 1.0) * k as f64 / 23.0)
-                .filter(|&r| r > 0.0 && turn(r) < 0.08 && space(r) >= HEAD_ON_ROOM)
+                .filter(|&r| r > after && turn(r) < max_turn && space(r) >= min_room)
                 .collect();
             if good.is_empty() {
                 return Err(Error::argument(
                     "kind",
                     format!(
-                        "head_on: no stretch of this path is straight with {HEAD_ON_ROOM} of room on both sides for a detour"
+                        "head_on: no stretch of this path is straight with {min_room} of room on both sides for a detour"
                     ),
                 ));
             }
