@@ -367,11 +367,16 @@ pub fn crossing_at(
     let v = 1.4;
     let arrival = s / speed.max(1e-3) + offset;
     let back = (v * arrival).max(sensor_range);
+    mover(cx - back * theta.cos(), cy - back * theta.sin(), theta, v)
+}
+
+/// A mover of the robot's shape, present from the start.
+fn mover(x: f64, y: f64, theta: f64, speed: f64) -> super::types::MovingObstacle {
     super::types::MovingObstacle {
-        x: cx - back * theta.cos(),
-        y: cy - back * theta.sin(),
+        x,
+        y,
         theta,
-        speed: v,
+        speed,
         t0: 0.0,
         length: None,
         width: None,
@@ -416,16 +421,6 @@ pub fn place_mover(
     let at = |s: f64| {
         let i = path.partition_point(|p| p.0 < s).min(path.len() - 1);
         path[i]
-    };
-    let obstacle = |x: f64, y: f64, theta: f64, v: f64| super::types::MovingObstacle {
-        x,
-        y,
-        theta,
-        speed: v,
-        t0: 0.0,
-        length: None,
-        width: None,
-        rear_overhang: None,
     };
     Ok(match kind {
         MoverKind::Crossing => {
@@ -474,7 +469,7 @@ pub fn place_mover(
             let (_, x, y, heading) = at(r);
             let v = 1.4;
             let ahead = sensor_range + 0.1 + v * r / speed.max(1e-3);
-            obstacle(
+            mover(
                 x + ahead * heading.cos(),
                 y + ahead * heading.sin(),
                 heading + PI,
@@ -485,7 +480,7 @@ pub fn place_mover(
             let (_, x, y, heading) = at(0.0);
             let v = rng.random_range(1.4_f64..1.8).max(speed + 0.3);
             let behind = rng.random_range(1.5..3.0);
-            obstacle(
+            mover(
                 x - behind * heading.cos(),
                 y - behind * heading.sin(),
                 heading,
