@@ -5,7 +5,8 @@ set -euo pipefail
 cargo fmt --check
 cargo clippy --all-targets -- -D warnings
 cargo clippy --all-targets --features python -- -D warnings
-ruff check python tests benches
-ruff format --check python tests benches
+ruff check python tests benches examples
+ruff format --check python tests benches examples
 python -m mypy --strict python/bumpsurf_rs
+python -m mypy --strict examples
 python -m mypy.stubtest bumpsurf_rs --allowlist stubtest-allowlist.txt

@@ -15,10 +15,14 @@
 //!    [`decision`] algorithm (closing speed, collision area, TTC, probability of collision)
 //!    picks an action that the [`local`] planner carries out (speed change, GA detour,
 //!    emergency brake) inside the fixed-step [`sim`]ulation.
+//!
+//! [`experiment`] builds scenarios on a planned path: movers placed to conflict with it,
+//! the random trials, and the paper's experiment.
 #![warn(missing_docs)]
 
 pub mod decision;
 pub mod error;
+pub mod experiment;
 pub mod ga;
 pub mod geometry;
 pub mod local;

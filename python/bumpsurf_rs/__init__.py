@@ -6,6 +6,7 @@ Car-Like Robots in Dynamic Environments", Cybernetics and Systems.
 """
 
 from bumpsurf_rs._bumpsurf_rs import (
+    DEMO_SEED,
     ArgumentError,
     Assessment,
     BSplineCurve,
@@ -24,6 +25,7 @@ from bumpsurf_rs._bumpsurf_rs import (
     assess,
     assess_many,
     evaluate_path,
+    paper_experiment,
     place_mover,
     plan,
     random_kinds,
@@ -33,6 +35,7 @@ from bumpsurf_rs._bumpsurf_rs import (
 )
 
 __all__ = [
+    "DEMO_SEED",
     "ArgumentError",
     "Assessment",
     "BSplineCurve",
@@ -51,6 +54,7 @@ __all__ = [
     "assess",
     "assess_many",
     "evaluate_path",
+    "paper_experiment",
     "place_mover",
     "plan",
     "random_kinds",

@@ -1,5 +1,6 @@
-"""``python -m bumpsurf_rs``: a look at a scenario's world, and planning its path.
+"""``python -m bumpsurf_rs``: the paper's experiment, a scenario's world, its path, its run.
 
+    python -m bumpsurf_rs demo [--out demo] [--seed N]
     python -m bumpsurf_rs info scenarios/paper_like.json
     python -m bumpsurf_rs plan scenarios/paper_like.json [--seed N] [-o plan.json]
     python -m bumpsurf_rs simulate scenarios/head_on.json [-o sim.json]
@@ -49,15 +50,7 @@ def info(scenario: bs.Scenario) -> None:
 
 def plan(scenario: bs.Scenario, output: Path | None) -> int:
     result = bs.plan(scenario)
-    print(
-        f"{result.status}: length {result.length:.3f} "
-        f"({result.surface_length:.3f} on the surface), "
-        f"max curvature {result.max_curvature:.3f} of {result.curvature_limit:.3f}, "
-        f"min clearance {result.min_clearance:.3f} (d_safe {result.d_safe:g}), "
-        f"{result.generations} generations in {result.elapsed_s:.2f} s"
-    )
-    if result.reason:
-        print(result.reason)
+    print(result.summary())
     if output is not None:
         output.write_text(result.to_json())
     return 0 if result.feasible else 1
@@ -65,21 +58,54 @@ def plan(scenario: bs.Scenario, output: Path | None) -> int:
 
 def simulate(scenario: bs.Scenario, output: Path | None) -> int:
     result = bs.simulate(scenario)
-    for e in result.events:
-        who = "robot" if e["obstacle"] is None else f"obstacle {e['obstacle']}"
-        ttc = "" if e["ttc"] is None else f" ttc {e['ttc']:.2f} s"
-        p = "" if e["probability"] is None else f" P {e['probability']:.2f}"
-        print(f"t {e['t']:6.2f}  {who:<11} {e['kind']:<16}{ttc}{p}  {e['detail']}")
-    arrival = "-" if result.time_to_goal is None else f"{result.time_to_goal:.2f} s"
-    print(
-        f"{result.outcome}: collided {result.collided}, time to goal {arrival}, "
-        f"min separation {result.min_separation:.3f}, {len(result.local_paths)} detour(s)"
-    )
-    if result.unavoidable:
-        print(f"unavoidable: {result.unavoidable}")
+    print(result.report())
     if output is not None:
         output.write_text(result.to_json())
     return 0 if result.reached_goal and not result.collided else 1
+
+
+def _moments(sim: bs.SimResult) -> list[float]:
+    """Snapshot times: each change of speed, each obstacle cleared, two moments of each
+    detour, and the end; six at most."""
+    kinds = ("accelerate", "decelerate", "replan", "emergency_brake", "cleared")
+    times = [e["t"] for e in sim.events if e["kind"] in kinds]
+    times += [lp["t"] + dt for lp in sim.local_paths for dt in (1.0, 2.0)]
+    end = float(sim.trajectory["t"][-1])
+    picked = sorted({round(t, 2) for t in times if t < end})
+    return [*picked[:5], end]
+
+
+def demo(out: Path, seed: int) -> int:
+    """The paper's experiment: plan, place the two movers, simulate, report, draw."""
+    print(f"bumpsurf demo: the paper's experiment (Xidias 2021, Figures 10-14), seed {seed}")
+    scenario, global_plan = bs.paper_experiment(seed)
+    sim = bs.simulate(scenario, global_plan)
+    print(sim.report())
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "scenario.json").write_text(scenario.to_json())
+    (out / "plan.json").write_text(global_plan.to_json())
+    (out / "sim.json").write_text(sim.to_json())
+    written = ["scenario.json", "plan.json", "sim.json"]
+    try:
+        from bumpsurf_rs import plot
+    except ImportError:
+        print("matplotlib is missing: no pictures (pip install 'bumpsurf_rs[plot]')")
+    else:
+        figures = {
+            "world.png": plot.world(scenario, global_plan),
+            "bump_surface.png": plot.bump_surface(scenario, global_plan),
+            "convergence.png": plot.convergence(global_plan),
+            "speed_profile.png": plot.speed_profile(sim),
+            "ttc_profile.png": plot.ttc_profile(sim, scenario),
+            "snapshots.png": plot.snapshots(sim, scenario, _moments(sim)),
+        }
+        for name, fig in figures.items():
+            plot.save(fig, out / name)
+            written.append(name)
+        plot.animate(sim, scenario, out / "animation.gif")
+        written.append("animation.gif")
+    print(f"wrote {', '.join(written)} to {out}")
+    return 0 if sim.reached_goal and not sim.collided else 1
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -87,6 +113,9 @@ def main(argv: list[str] | None = None) -> int:
         prog="python -m bumpsurf_rs", description=__doc__.splitlines()[0]
     )
     sub = parser.add_subparsers(dest="command", required=True)
+    demo_p = sub.add_parser("demo", help="the paper's experiment, with its pictures")
+    demo_p.add_argument("--out", type=Path, default=Path("demo"), help="folder for the files")
+    demo_p.add_argument("--seed", type=int, default=bs.DEMO_SEED, help="the planner's seed")
     info_p = sub.add_parser("info", help="the static world as the planner sees it")
     info_p.add_argument("file", type=Path)
     plan_p = sub.add_parser("plan", help="plan the global path")
@@ -98,6 +127,8 @@ def main(argv: list[str] | None = None) -> int:
     sim_p.add_argument("-o", "--output", type=Path)
     args = parser.parse_args(argv)
     try:
+        if args.command == "demo":
+            return demo(args.out, args.seed)
         scenario = bs.Scenario.load(args.file)
         if args.command == "info":
             info(scenario)

@@ -9,7 +9,7 @@ core does not already report: footprints come from ``World.footprints``, heights
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -194,34 +194,53 @@ def convergence(plan: bs.PlanResult | Mapping[str, Any]) -> Figure:
     return fig
 
 
-def _frame(ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any], k: int) -> None:
-    ax.clear()
+def _scene(
+    ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any]
+) -> Callable[[int], None]:
+    """Draws the still parts of a simulation picture (world, global path) once and
+    returns `show(k)`, which moves the robot, its sensor circle and the obstacles to
+    step `k` and reveals the detours planned by then."""
     _draw_world(ax, w)
     tr = d["trajectory"]
     g = np.asarray(d["global_path"]["poses"], dtype=float)
     if len(g):
         ax.plot(g[:, 0], g[:, 1], color=PATH, lw=1.2)
+    detours = []
     for lp in d["local_paths"]:
-        if lp["t"] <= tr["t"][k]:
-            poses = np.asarray(lp["poses"], dtype=float)
-            ax.plot(poses[:, 0], poses[:, 1], color=DETOUR, lw=1.5)
-            ax.add_patch(Polygon(lp["lane"], color=DETOUR, alpha=0.2))
-    pose = np.array([[tr["x"][k], tr["y"][k], tr["theta"][k]]])
-    ax.add_patch(Polygon(w.footprints(pose)[0], color=ROBOT))
-    ax.add_patch(
-        Circle(
-            (tr["x"][k], tr["y"][k]), scenario.robot["sensor_range"], fill=False, ls="--", lw=0.8
-        )
+        poses = np.asarray(lp["poses"], dtype=float)
+        (line,) = ax.plot(poses[:, 0], poses[:, 1], color=DETOUR, lw=1.5, visible=False)
+        lane = ax.add_patch(Polygon(lp["lane"], color=DETOUR, alpha=0.2, visible=False))
+        detours.append((lp["t"], line, lane))
+    poses = np.c_[tr["x"], tr["y"], tr["theta"]]
+    robot_corners = w.footprints(poses)
+    robot = ax.add_patch(Polygon(robot_corners[0], color=ROBOT))
+    sensor = ax.add_patch(
+        Circle((tr["x"][0], tr["y"][0]), scenario.robot["sensor_range"], fill=False, ls="--", lw=0.8)
     )
-    t = tr["t"][k]
+    movers = []
     for track in d["obstacles"]:
         times = np.asarray(track["t"], dtype=float)
-        if len(times) and times[0] <= t + 1e-9:
-            j = int(np.searchsorted(times, t - 1e-9))
-            j = min(j, len(times) - 1)
-            o = np.array([[track["x"][j], track["y"][j], track["theta"][j]]])
-            ax.add_patch(Polygon(w.footprints(o)[0], color=MOVER))
-    ax.set_title(f"t = {t:.2f} s")
+        corners = w.footprints(np.c_[track["x"], track["y"], track["theta"]]) if len(times) else []
+        patch = ax.add_patch(Polygon(np.zeros((4, 2)), color=MOVER, visible=False))
+        movers.append((times, corners, patch))
+    title = ax.set_title("")
+
+    def show(k: int) -> None:
+        t = tr["t"][k]
+        for planned, line, lane in detours:
+            line.set_visible(planned <= t)
+            lane.set_visible(planned <= t)
+        robot.set_xy(robot_corners[k])
+        sensor.set_center((tr["x"][k], tr["y"][k]))
+        for times, corners, patch in movers:
+            present = bool(len(times)) and times[0] <= t + 1e-9
+            patch.set_visible(present)
+            if present:
+                j = min(int(np.searchsorted(times, t - 1e-9)), len(times) - 1)
+                patch.set_xy(corners[j])
+        title.set_text(f"t = {t:.2f} s")
+
+    return show
 
 
 def snapshots(
@@ -236,7 +255,7 @@ def snapshots(
     rows = math.ceil(len(times) / cols)
     fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 5 * rows), squeeze=False)
     for ax, when in zip(axes.ravel(), times, strict=False):
-        _frame(ax, w, scenario, d, int(np.clip(np.searchsorted(t, when), 0, len(t) - 1)))
+        _scene(ax, w, scenario, d)(int(np.clip(np.searchsorted(t, when), 0, len(t) - 1)))
     for ax in axes.ravel()[len(times) :]:
         ax.axis("off")
     return fig
@@ -247,7 +266,8 @@ def animate(
     scenario: bs.Scenario,
     path: str | Path,
     fps: int = 20,
-    max_frames: int = 150,
+    max_frames: int = 100,
+    dpi: int = 72,
 ) -> Path:
     """An animation of a simulation, at most `max_frames` frames: a GIF through Pillow, or
     an MP4 when the file name ends in .mp4 and ffmpeg is present. Returns the file."""
@@ -257,12 +277,15 @@ def animate(
     n = len(d["trajectory"]["t"])
     step = max(1, n // max_frames)
     frames = list(range(0, n, step))
-    anim = FuncAnimation(fig, lambda k: _frame(ax, w, scenario, d, k), frames=frames)
+    show = _scene(ax, w, scenario, d)
+    ax.set_axis_off()  # ticks and labels are most of the drawing time of a frame
+    fig.tight_layout()
+    anim = FuncAnimation(fig, show, frames=frames)
     out = Path(path)
     if out.suffix == ".mp4":
-        anim.save(out, fps=fps)
+        anim.save(out, fps=fps, dpi=dpi)
     else:
-        anim.save(out, writer=PillowWriter(fps=fps))
+        anim.save(out, writer=PillowWriter(fps=fps), dpi=dpi)
     plt.close(fig)
     return out
 

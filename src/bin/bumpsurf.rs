@@ -10,9 +10,11 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
+use bumpsurf::experiment::{paper_experiment, random_scenario};
 use bumpsurf::ga::GenerationStats;
 use bumpsurf::na::Point2;
 use bumpsurf::planner::{adopt_path, plan_with_observer, PlanResult};
+use bumpsurf::scenario::random::StaticKind;
 use bumpsurf::scenario::{json_schema, Scenario};
 use bumpsurf::sim::simulate_with_plan;
 use bumpsurf::world::World;
@@ -45,6 +47,48 @@ enum Command {
     Plan(PlanArgs),
     /// Drive the global path among the moving obstacles: decisions, detours, outcome.
     Simulate(SimulateArgs),
+    /// The paper's experiment: plan, place two movers on the path (one crossing, one
+    /// head-on), simulate; print a report and write scenario.json, plan.json, sim.json.
+    Demo(DemoArgs),
+    /// Generate scenarios.
+    #[command(subcommand)]
+    Scenario(ScenarioCommand),
+}
+
+#[derive(Subcommand)]
+enum ScenarioCommand {
+    /// A seeded random scenario: a static world of a kind, and moving obstacles placed
+    /// to conflict with its planned path (crossing, head-on or overtaking).
+    Random(RandomArgs),
+}
+
+#[derive(Args)]
+struct RandomArgs {
+    /// The seed: the same seed gives the same scenario.
+    #[arg(long)]
+    seed: u64,
+    /// The static world: sparse, cluttered, nonconvex, wall_gap, slalom or nonsquare.
+    #[arg(long, default_value = "sparse")]
+    kind: String,
+    /// Number of static obstacles (walls for wall_gap and slalom); the kind's own by default.
+    #[arg(long = "static")]
+    statics: Option<usize>,
+    /// Number of moving obstacles, placed on the planned path (which takes a plan).
+    #[arg(long, default_value_t = 0)]
+    moving: usize,
+    /// Write the scenario here (JSON).
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+#[derive(Args)]
+struct DemoArgs {
+    /// Write scenario.json, plan.json and sim.json into this folder.
+    #[arg(long, default_value = "demo")]
+    out: PathBuf,
+    /// The planner's seed (the movers are placed on the path it gives).
+    #[arg(long, default_value_t = bumpsurf::experiment::DEMO_SEED)]
+    seed: u64,
 }
 
 #[derive(Args)]
@@ -134,6 +178,8 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::Info { file } => info(&Scenario::load(&file)?)?,
         Command::Plan(args) => plan(args)?,
         Command::Simulate(args) => simulate(args)?,
+        Command::Demo(args) => demo(args)?,
+        Command::Scenario(ScenarioCommand::Random(args)) => random(args)?,
     }
     Ok(())
 }
@@ -208,7 +254,7 @@ fn plan(args: PlanArgs) -> Result<(), Failure> {
     if let Some(out) = &args.output {
         write_json(out, &result.to_value())?;
     }
-    println!("{}", summary(&result));
+    println!("{}", result.summary());
     if result.feasible() {
         Ok(())
     } else {
@@ -259,40 +305,49 @@ fn simulate(args: SimulateArgs) -> Result<(), Failure> {
         write_json(out, &result.to_value())?;
     }
     for e in &result.events {
-        let who = e
-            .obstacle
-            .map_or("robot".to_string(), |i| format!("obstacle {i}"));
-        let ttc = e
-            .ttc
-            .filter(|x| x.is_finite())
-            .map_or(String::new(), |x| format!(" ttc {x:.2} s"));
-        let p = e
-            .probability
-            .map_or(String::new(), |x| format!(" P {x:.2}"));
-        println!(
-            "t {:6.2}  {:<11} {:<16}{ttc}{p}  {}",
-            e.t, who, e.kind, e.detail
-        );
+        println!("{}", e.line());
     }
-    println!(
-        "{}: reached goal {}, collided {}, time to goal {}, min separation {:.3}, max path deviation {:.3}, {} detour(s), {:.2} s",
-        result.outcome,
-        result.reached_goal,
-        result.collided,
-        result.time_to_goal.map_or("-".to_string(), |t| format!("{t:.2} s")),
-        result.min_separation,
-        result.max_path_deviation,
-        result.local_paths.len(),
-        result.elapsed_s
-    );
-    if let Some(why) = &result.unavoidable {
-        println!("unavoidable: {why}");
-    }
+    println!("{}", result.outcome_line());
     if result.reached_goal && !result.collided {
         Ok(())
     } else {
         Err(Failure::Unsuccessful)
     }
+}
+
+fn demo(args: DemoArgs) -> Result<(), Failure> {
+    let (scenario, global) = paper_experiment(args.seed)?;
+    let result = simulate_with_plan(&scenario, global)?;
+    std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
+        path: args.out.display().to_string(),
+        source,
+    })?;
+    write_json(&args.out.join("scenario.json"), &scenario.to_value())?;
+    write_json(&args.out.join("plan.json"), &result.global_plan.to_value())?;
+    write_json(&args.out.join("sim.json"), &result.to_value())?;
+    println!("{}", result.report());
+    println!(
+        "wrote scenario.json, plan.json and sim.json to {}",
+        args.out.display()
+    );
+    if result.reached_goal && !result.collided {
+        Ok(())
+    } else {
+        Err(Failure::Unsuccessful)
+    }
+}
+
+fn random(args: RandomArgs) -> Result<(), Failure> {
+    let kind = StaticKind::from_name(&args.kind)?;
+    let (scenario, _) = random_scenario(kind, args.seed, args.statics, args.moving)?;
+    write_json(&args.output, &scenario.to_value())?;
+    println!(
+        "{}: {} static and {} moving obstacles",
+        args.output.display(),
+        scenario.static_obstacles.len(),
+        scenario.moving_obstacles.len()
+    );
+    Ok(())
 }
 
 fn progress_bar(g: &GenerationStats, total: usize) {
@@ -307,38 +362,4 @@ fn progress_bar(g: &GenerationStats, total: usize) {
         g.best_cost,
         g.feasible
     );
-}
-
-fn summary(r: &PlanResult) -> String {
-    match &r.path {
-        None => format!(
-            "{}: {}",
-            r.status.as_str(),
-            r.reason.as_deref().unwrap_or("")
-        ),
-        Some(path) => {
-            let e = &path.evaluation;
-            let mut text = format!(
-                "{}: path of {} control points, length {:.3} ({:.3} on the Bump-Surface), max curvature {:.3} of {:.3} allowed, min clearance {:.3} (d_safe {}); {} generations, {} evaluations in {:.2} s with {} thread(s), seed {}.",
-                r.status.as_str(),
-                path.control_points.len(),
-                e.length,
-                e.surface_length,
-                e.max_curvature,
-                r.limits.max_curvature,
-                e.min_clearance,
-                r.limits.d_safe,
-                r.generations(),
-                r.evaluations,
-                r.elapsed_s,
-                r.threads,
-                r.seed
-            );
-            if let Some(reason) = &r.reason {
-                text.push(' ');
-                text.push_str(reason);
-            }
-            text
-        }
-    }
 }

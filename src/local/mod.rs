@@ -56,6 +56,9 @@ pub enum Command {
     Decelerate(f64),
     /// Speed up at this rate.
     Accelerate(f64),
+    /// Keep the present speed: the obstacle is clear at this speed but would not be at
+    /// cruise speed, so the robot does not resume yet (hysteresis against chattering).
+    Hold,
     /// Drive at cruise speed.
     Cruise,
 }
@@ -64,10 +67,11 @@ impl Command {
     /// Higher is more restrictive.
     fn rank(&self) -> u8 {
         match self {
-            Command::EmergencyBrake => 4,
-            Command::Detour { .. } => 3,
-            Command::Decelerate(_) => 2,
-            Command::Accelerate(_) => 1,
+            Command::EmergencyBrake => 5,
+            Command::Detour { .. } => 4,
+            Command::Decelerate(_) => 3,
+            Command::Accelerate(_) => 2,
+            Command::Hold => 1,
             Command::Cruise => 0,
         }
     }
@@ -89,6 +93,7 @@ impl Command {
             Command::Detour { .. } => "replan",
             Command::Decelerate(_) => "decelerate",
             Command::Accelerate(_) => "accelerate",
+            Command::Hold => "hold",
             Command::Cruise => "resume",
         }
     }

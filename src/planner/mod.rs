@@ -127,6 +127,39 @@ impl PlanResult {
         self.path.as_ref().is_some_and(|p| p.evaluation.feasible)
     }
 
+    /// The result in one line: status, path figures against their bounds, search effort.
+    pub fn summary(&self) -> String {
+        let Some(path) = &self.path else {
+            return format!(
+                "{}: {}",
+                self.status.as_str(),
+                self.reason.as_deref().unwrap_or("")
+            );
+        };
+        let e = &path.evaluation;
+        let mut text = format!(
+            "{}: path of {} control points, length {:.3} ({:.3} on the Bump-Surface), max curvature {:.3} of {:.3} allowed, min clearance {:.3} (d_safe {}); {} generations, {} evaluations in {:.2} s with {} thread(s), seed {}.",
+            self.status.as_str(),
+            path.control_points.len(),
+            e.length,
+            e.surface_length,
+            e.max_curvature,
+            self.limits.max_curvature,
+            e.min_clearance,
+            self.limits.d_safe,
+            self.generations(),
+            self.evaluations,
+            self.elapsed_s,
+            self.threads,
+            self.seed
+        );
+        if let Some(reason) = &self.reason {
+            text.push(' ');
+            text.push_str(reason);
+        }
+        text
+    }
+
     /// Generations run after the initial population.
     pub fn generations(&self) -> usize {
         self.history.len().saturating_sub(1)

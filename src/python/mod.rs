@@ -16,10 +16,12 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _bumpsurf_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("DEMO_SEED", crate::experiment::DEMO_SEED)?;
     errors::register(m)?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_function(wrap_pyfunction!(scenario::scenario_schema, m)?)?;
-    m.add_function(wrap_pyfunction!(scenario::random_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::random_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::paper_experiment, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::random_kinds, m)?)?;
     m.add_class::<world::PyWorld>()?;
     m.add_class::<world::PyBumpSurface>()?;

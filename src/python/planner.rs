@@ -175,6 +175,11 @@ impl PyPlanResult {
 
 #[pymethods]
 impl PyPlanResult {
+    /// The result in one line (the CLI's text).
+    fn summary(&self) -> String {
+        self.inner.summary()
+    }
+
     /// `"exact"`, `"approximate"`, `"invalid_start"`, `"invalid_goal"` or `"timeout"`.
     #[getter]
     fn status(&self) -> &'static str {

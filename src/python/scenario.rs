@@ -172,20 +172,6 @@ pub fn scenario_schema(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     from_json(py, &scenario::json_schema())
 }
 
-/// A seeded random static scenario: `kind` is one of `"sparse"`, `"cluttered"`,
-/// `"nonconvex"`, `"wall_gap"`, `"slalom"`, `"nonsquare"`; `static_count` overrides the
-/// number of obstacles (or walls).
-#[pyfunction]
-#[pyo3(signature = (kind, seed, static_count = None))]
-pub fn random_scenario(kind: &str, seed: u64, static_count: Option<usize>) -> PyResult<PyScenario> {
-    guarded(|| {
-        let kind = scenario::random::StaticKind::from_name(kind)?;
-        Ok(PyScenario {
-            inner: scenario::random::random_static(kind, seed, static_count)?,
-        })
-    })
-}
-
 /// The names of the random world kinds.
 #[pyfunction]
 pub fn random_kinds() -> Vec<&'static str> {

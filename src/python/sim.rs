@@ -10,6 +10,7 @@ use super::errors::{argument_error, detached};
 use super::planner::{plan_result, PyPlanResult};
 use super::scenario::PyScenario;
 use crate::decision::{self, DecisionParams, Mover};
+use crate::experiment;
 use crate::geometry::{Footprint, Pose2};
 use crate::scenario::{random, Scenario};
 use crate::sim::{self, SimResult};
@@ -342,6 +343,11 @@ impl PySimResult {
         serde_json::to_string_pretty(&self.value).expect("results are JSON")
     }
 
+    /// A short report: the global plan, every event, the outcome (the CLI's text).
+    fn report(&self) -> String {
+        self.inner.report()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "SimResult(outcome={:?}, collided={}, time_to_goal={:?}, events={})",
@@ -382,41 +388,44 @@ pub fn place_mover(
     seed: u64,
 ) -> PyResult<PyScenario> {
     super::errors::guarded(|| {
-        let kind = crate::scenario::random::MoverKind::from_name(kind)?;
-        let result = plan.get().result();
-        let path = result
-            .path
-            .as_ref()
-            .ok_or_else(|| argument_error("plan", "has no path"))?;
-        let mut samples = Vec::with_capacity(path.samples.poses.len());
-        let mut arc = 0.0;
-        for (i, p) in path.samples.poses.iter().enumerate() {
-            if i > 0 {
-                let q = &path.samples.poses[i - 1];
-                arc += (p.x - q.x).hypot(p.y - q.y);
-            }
-            samples.push((arc, p.x, p.y, p.theta));
-        }
-        let mut s = scenario.inner.clone();
-        let world = crate::world::World::new(&s)?;
-        let room = |x: f64, y: f64| {
-            let p = parry2d_f64::na::Point2::new(x, y);
-            world
-                .planning_obstacles()
-                .distance_to_point(&p)
-                .min(world.bounds().inner_distance(&p))
-        };
-        let mover = crate::scenario::random::place_mover(
+        let kind = random::MoverKind::from_name(kind)?;
+        let inner = experiment::place_on_plan(
+            &scenario.inner,
+            plan.get().result(),
             kind,
-            &samples,
-            s.robot.speed,
-            s.robot.sensor_range,
-            &room,
-            (0.0, random::HEAD_ON_ROOM, random::HEAD_ON_TURN),
+            random::HeadOnPlacement::default(),
             seed,
         )?;
-        s.moving_obstacles.push(mover);
-        s.validate()?;
-        Ok(PyScenario { inner: s })
+        Ok(PyScenario { inner })
     })
+}
+
+/// The paper's experiment from `seed`: the scenario with its two movers and the plan
+/// they were placed on, the GIL released while planning.
+#[pyfunction]
+#[pyo3(signature = (seed = experiment::DEMO_SEED))]
+pub fn paper_experiment<'py>(
+    py: Python<'py>,
+    seed: u64,
+) -> PyResult<(PyScenario, Bound<'py, PyPlanResult>)> {
+    let (inner, global) = detached(py, move || experiment::paper_experiment(seed))?;
+    Ok((PyScenario { inner }, plan_result(py, global)?))
+}
+
+/// A random scenario of `kind` from `seed`; with `moving > 0`, its path is planned and
+/// that many movers are placed on it.
+#[pyfunction]
+#[pyo3(signature = (kind, seed, static_count = None, moving = 0))]
+pub fn random_scenario(
+    py: Python<'_>,
+    kind: &str,
+    seed: u64,
+    static_count: Option<usize>,
+    moving: usize,
+) -> PyResult<PyScenario> {
+    let kind = random::StaticKind::from_name(kind)?;
+    let (inner, _) = detached(py, move || {
+        experiment::random_scenario(kind, seed, static_count, moving)
+    })?;
+    Ok(PyScenario { inner })
 }

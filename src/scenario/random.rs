@@ -384,11 +384,41 @@ fn mover(x: f64, y: f64, theta: f64, speed: f64) -> super::types::MovingObstacle
     }
 }
 
-/// Free space a head-on encounter wants on both sides of the path (world units).
+/// Free space a head-on encounter wants on one side of the path (world units).
 pub const HEAD_ON_ROOM: f64 = 0.9;
 
-/// Largest sine of the path's turn over a head-on encounter in the random trials (4.6°).
+/// Largest sine of the path's turn from first sight to the meeting point of a head-on
+/// encounter in the random trials (4.6°).
 pub const HEAD_ON_TURN: f64 = 0.08;
+
+/// Where a head-on obstacle may be met: after the robot has driven `after` along the
+/// path, on a stretch that turns by less than `asin(max_turn)` before the point where
+/// they meet and has `min_room` free on one side.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadOnPlacement {
+    /// Arc length the robot drives before it first senses the obstacle.
+    pub after: f64,
+    /// Free room on one side of the path for the detour (world units).
+    pub min_room: f64,
+    /// Largest sine of the path's turn up to the meeting point.
+    pub max_turn: f64,
+    /// Which qualifying stretch: `None` a random one, `Some(k)` the one with the k-th most
+    /// room (0: the roomiest).
+    pub rank: Option<usize>,
+}
+
+impl Default for HeadOnPlacement {
+    /// The random trials' placement: anywhere, [`HEAD_ON_ROOM`], [`HEAD_ON_TURN`], a
+    /// random stretch among those that qualify.
+    fn default() -> Self {
+        HeadOnPlacement {
+            after: 0.0,
+            min_room: HEAD_ON_ROOM,
+            max_turn: HEAD_ON_TURN,
+            rank: None,
+        }
+    }
+}
 
 /// A moving obstacle of `kind` placed to conflict with a path the robot drives at
 /// `speed` from its start: `path` holds `(arc length, x, y, theta)` samples, increasing.
@@ -397,20 +427,18 @@ pub const HEAD_ON_TURN: f64 = 0.08;
 /// (the paper's) or, overtaking, 1.4 to 1.8, and it is placed so that the robot senses it
 /// with time to act (it starts at least `sensor_range` from the conflict).
 ///
-/// A head-on obstacle is met after the robot has driven `after` along the path, where the
-/// path has `min_room` ([`HEAD_ON_ROOM`] in the random trials) on both sides and turns by
-/// less than `asin(max_turn)` over the sensor range ([`HEAD_ON_TURN`]).
+/// A head-on obstacle is met where `placement` allows.
 /// `room(x, y)` is the distance from a point to the nearest static obstacle or the border:
-/// a head-on obstacle is placed only where the path is straight and has [`HEAD_ON_ROOM`]
-/// on both sides, so that a detour exists (the scenario is avoidable); where the path has
-/// no such stretch, a head-on placement is an error rather than an unavoidable scenario.
+/// a head-on obstacle is placed only where the path is straight and has room beside it,
+/// so that a detour exists (the scenario is avoidable); where the path has no such
+/// stretch, a head-on placement is an error rather than an unavoidable scenario.
 pub fn place_mover(
     kind: MoverKind,
     path: &[(f64, f64, f64, f64)],
     speed: f64,
     sensor_range: f64,
     room: &dyn Fn(f64, f64) -> f64,
-    (after, min_room, max_turn): (f64, f64, f64),
+    placement: &HeadOnPlacement,
     seed: u64,
 ) -> Result<super::types::MovingObstacle> {
     let length = path.last().map_or(0.0, |p| p.0);
@@ -438,34 +466,66 @@ pub fn place_mover(
         }
         MoverKind::HeadOn => {
             // Choose the arc `r` where the robot should first sense the obstacle: the path
-            // over the next sensor range (where they meet and the robot detours) must be
-            // nearly straight, so they share a lane, and have room on both sides. The
+            // up to where they meet and the robot detours must be
+            // nearly straight, so they share a lane, and have room on one side. The
             // obstacle is put on the tangent at `r` so that it is `sensor_range` ahead of
             // the robot when the robot gets there.
             let stretch = move |r: f64| {
                 path.iter()
                     .filter(move |p| p.0 >= r - 0.5 && p.0 <= r + 0.75 * sensor_range)
             };
-            let turn = |r: f64| (at(r + sensor_range).3 - at(r).3).sin().abs();
-            let space = |r: f64| {
+            // They meet about `meet` after `r` (the gap closes at speed + 1.4); the lane
+            // must hold that far and a robot length beyond.
+            let meet = sensor_range * speed / (speed + 1.4) + 0.5;
+            let turn = |r: f64| (at(r + meet).3 - at(r).3).sin().abs();
+            // Room on one side: a disc of radius `min_room / 2` beside every sample, touching
+            // the path, is free; so the strip from the path out to `min_room` is.
+            let half = 0.5 * placement.min_room;
+            let side_room = |r: f64, side: f64| {
                 stretch(r)
-                    .map(|p| room(p.1, p.2))
+                    .map(|p| {
+                        let (nx, ny) = (-p.3.sin() * side, p.3.cos() * side);
+                        room(p.1 + half * nx, p.2 + half * ny)
+                    })
                     .fold(f64::INFINITY, f64::min)
             };
+            let space = |r: f64| side_room(r, 1.0).max(side_room(r, -1.0));
             let last = length - sensor_range;
-            let good: Vec<f64> = (0..24)
+            let good: Vec<(f64, f64)> = (0..24)
                 .map(|k| 1.0 + (last - 1.0) * k as f64 / 23.0)
-                .filter(|&r| r > after && turn(r) < max_turn && space(r) >= min_room)
+                .filter(|&r| r > placement.after && turn(r) < placement.max_turn)
+                .map(|r| (r, space(r)))
+                .filter(|&(_, room)| room >= half)
                 .collect();
             if good.is_empty() {
                 return Err(Error::argument(
                     "kind",
                     format!(
-                        "head_on: no stretch of this path is straight with {min_room} of room on both sides for a detour"
+                        "head_on: no stretch of this path after arc {:.2} is straight with {} of room on one side for a detour",
+                        placement.after, placement.min_room
                     ),
                 ));
             }
-            let r = good[rng.random_range(0..good.len())];
+            let r = match placement.rank {
+                None => good[rng.random_range(0..good.len())].0,
+                Some(k) => {
+                    let mut by_room = good.clone();
+                    // stable: equal room keeps the earlier stretch first
+                    by_room.sort_by(|a, b| b.1.total_cmp(&a.1));
+                    by_room
+                        .get(k)
+                        .ok_or_else(|| {
+                            Error::argument(
+                                "rank",
+                                format!(
+                                    "only {} stretches qualify for a head-on, got {k}",
+                                    good.len()
+                                ),
+                            )
+                        })?
+                        .0
+                }
+            };
             let (_, x, y, heading) = at(r);
             let v = 1.4;
             let ahead = sensor_range + 0.1 + v * r / speed.max(1e-3);

@@ -35,6 +35,17 @@ const ROUTE_SPACING: f64 = 0.02;
 /// 1.5 world units, so the detour has room to leave the lane.
 const CLEAR_AHEAD_LENGTHS: f64 = 2.0;
 
+/// The detour attempts, in order: (passing buffer in world units, multiples of the
+/// configured generations, multiples of the configured population).
+const DETOUR_ATTEMPTS: [(f64, usize, usize); 6] = [
+    (1.0, 1, 1),
+    (1.0, 3, 1),
+    (1.0, 2, 2),
+    (2.0, 2, 2),
+    (1.0, 4, 2),
+    (3.0, 3, 1),
+];
+
 /// One thing that happened.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Event {
@@ -51,6 +62,26 @@ pub struct Event {
     pub probability: Option<f64>,
     /// A short explanation.
     pub detail: String,
+}
+
+impl Event {
+    /// The event as one line of a log: time, who, what, TTC and P when assessed, detail.
+    pub fn line(&self) -> String {
+        let who = self
+            .obstacle
+            .map_or("robot".to_string(), |i| format!("obstacle {i}"));
+        let ttc = self
+            .ttc
+            .filter(|x| x.is_finite())
+            .map_or(String::new(), |x| format!(" ttc {x:.2} s"));
+        let p = self
+            .probability
+            .map_or(String::new(), |x| format!(" P {x:.2}"));
+        format!(
+            "t {:6.2}  {:<11} {:<16}{ttc}{p}  {}",
+            self.t, who, self.kind, self.detail
+        )
+    }
 }
 
 /// A recorded motion: one row per step.
@@ -332,6 +363,7 @@ impl Stepper<'_> {
                 Command::EmergencyBrake => -self.limits.max_decel,
                 Command::Decelerate(d) => -d,
                 Command::Accelerate(a) => a,
+                Command::Hold => 0.0,
                 Command::Cruise | Command::Detour { .. } => ((self.limits.cruise - v) / dt)
                     .clamp(-self.limits.max_decel, self.limits.max_accel),
             };
@@ -425,13 +457,7 @@ impl Stepper<'_> {
                     format!("in sensor range at distance {d:.2}"),
                 );
             }
-            let a = match self.scenario.decision.mode {
-                DecisionMode::Paper => assess(&robot, m, &self.params),
-                DecisionMode::PathAware => {
-                    let future = |dt: f64| route.pose_at(s + v * dt);
-                    assess_along_path(&robot, &future, m, &self.params)
-                }
-            };
+            let a = self.assess_at(&robot, (route, s), m);
             let track = &mut self.result.assessments[i];
             track.t.push(t);
             track.ttc.push(a.ttc);
@@ -439,10 +465,28 @@ impl Stepper<'_> {
             track.action.push(a.action.as_str());
             if self.last_action[i] != Some(a.action) {
                 self.last_action[i] = Some(a.action);
-                let detail = format!("{}: {}", a.encounter.as_str(), a.action.as_str());
+                let mut detail = format!("{}: {}", a.encounter.as_str(), a.action.as_str());
+                if self.detour_for.is_some_and(|(o, _)| o == i) && a.action != Action::None {
+                    // the detour was checked against this obstacle in space and time
+                    detail.push_str(" (not taken: on the detour planned for it)");
+                }
                 self.event(t, Some(i), "assessed", Some(&a), detail);
             }
-            let clear = matches!(a.encounter, Encounter::Separating | Encounter::NoConflict);
+            // Clear means clear at cruise speed too: a robot that slowed down (or sped up)
+            // for this obstacle keeps its speed until resuming cannot bring the risk back.
+            let off_cruise = (v - self.limits.cruise).abs() > 1e-9;
+            let resume_risky = a.probability <= 0.0
+                && off_cruise
+                && self
+                    .assess_at(
+                        &Mover::new(*pose, self.limits.cruise, self.footprint),
+                        (route, s),
+                        m,
+                    )
+                    .probability
+                    > 0.0;
+            let clear = matches!(a.encounter, Encounter::Separating | Encounter::NoConflict)
+                && !resume_risky;
             if a.probability > 0.0 {
                 self.risky[i] = true;
             } else if self.risky[i] && clear {
@@ -460,6 +504,9 @@ impl Stepper<'_> {
                 continue;
             }
             let mut c = respond(i, &a, &robot, m, &self.limits, self.params.safety_margin);
+            if c == Command::Cruise && resume_risky {
+                c = Command::Hold;
+            }
             let speed_only = matches!(
                 c,
                 Command::EmergencyBrake | Command::Decelerate(_) | Command::Accelerate(_)
@@ -482,6 +529,19 @@ impl Stepper<'_> {
             command = command.most_restrictive(c);
         }
         command
+    }
+
+    /// The decision algorithm for `robot` and one obstacle, in the scenario's mode (the
+    /// path-aware mode drives `robot` along the route from arc `s` at its speed).
+    fn assess_at(&self, robot: &Mover, (route, s): (&Route, f64), m: &Mover) -> Assessment {
+        match self.scenario.decision.mode {
+            DecisionMode::Paper => assess(robot, m, &self.params),
+            DecisionMode::PathAware => {
+                let v = robot.speed;
+                let future = |dt: f64| route.pose_at(s + v * dt);
+                assess_along_path(robot, &future, m, &self.params)
+            }
+        }
     }
 
     /// Turns a detour command into a new route (or a brake when none can be planned), and
@@ -533,6 +593,7 @@ impl Stepper<'_> {
                 Command::Accelerate(a) => format!("a = {a:.3}"),
                 Command::Decelerate(d) => format!("a = -{d:.3}"),
                 Command::EmergencyBrake => format!("a = -{}", self.limits.max_decel),
+                Command::Hold => format!("keeps {:.2} until cruise speed is safe", self.last_speed),
                 _ => "back to cruise speed".into(),
             };
             self.event(t, None, command.kind(), None, detail);
@@ -577,8 +638,9 @@ impl Stepper<'_> {
             },
         };
         let mut why = String::from("too close to leave the obstacle's line");
-        // a wider passing buffer, then more generations, before giving up
-        for (buffer, generations) in [(1.0, 1), (1.0, 3), (3.0, 3)] {
+        // more generations, a larger population, a wider passing buffer, before giving up
+        // (each attempt with its own seed; the first usually succeeds)
+        for (k, &(buffer, generations, population)) in DETOUR_ATTEMPTS.iter().enumerate() {
             let Some(pass) = passing(&robot, &m, margin, clear_ahead, buffer) else {
                 break;
             };
@@ -589,7 +651,8 @@ impl Stepper<'_> {
             }
             let mut attempt = config.clone();
             attempt.ga.generations *= generations;
-            attempt.ga.seed = attempt.ga.seed.wrapping_add(generations as u64);
+            attempt.ga.population *= population;
+            attempt.ga.seed = attempt.ga.seed.wrapping_add(k as u64);
             let rejoin = global.pose_at(rejoin_s);
             let planned = plan_detour(self.world, *pose, rejoin, pass.lane.clone(), &attempt)?;
             let Some(path) = planned.path.as_ref().filter(|p| p.evaluation.feasible) else {
@@ -636,6 +699,35 @@ impl Stepper<'_> {
 }
 
 impl SimResult {
+    /// The outcome in one line.
+    pub fn outcome_line(&self) -> String {
+        let mut line = format!(
+            "{}: reached goal {}, collided {}, time to goal {}, min separation {:.3}, max path deviation {:.3}, {} detour(s), {:.2} s",
+            self.outcome,
+            self.reached_goal,
+            self.collided,
+            self.time_to_goal
+                .map_or("-".to_string(), |t| format!("{t:.2} s")),
+            self.min_separation,
+            self.max_path_deviation,
+            self.local_paths.len(),
+            self.elapsed_s
+        );
+        if let Some(why) = &self.unavoidable {
+            line.push_str("\nunavoidable: ");
+            line.push_str(why);
+        }
+        line
+    }
+
+    /// A short report of the run: the global plan, every event, the outcome.
+    pub fn report(&self) -> String {
+        let mut lines = vec![format!("plan      {}", self.global_plan.summary())];
+        lines.extend(self.events.iter().map(Event::line));
+        lines.push(self.outcome_line());
+        lines.join("\n")
+    }
+
     /// The result as JSON: the trajectory and tracks as columns.
     pub fn to_value(&self) -> Value {
         let finite = |x: f64| if x.is_finite() { Some(x) } else { None };

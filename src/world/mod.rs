@@ -129,6 +129,15 @@ impl World {
         &self.planning
     }
 
+    /// Free room around a point: its distance to the nearest obstacle (real or virtual)
+    /// or to the border; 0 inside an obstacle.
+    pub fn room_at(&self, x: f64, y: f64) -> f64 {
+        let p = Point2::new(x, y);
+        self.planning
+            .distance_to_point(&p)
+            .min(self.bounds().inner_distance(&p))
+    }
+
     /// The Bump-Surface.
     pub fn bump_surface(&self) -> &BumpSurface {
         &self.bump
