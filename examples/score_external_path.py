@@ -12,8 +12,9 @@ start and the last at the goal, turned into the same quadratic B-spline the plan
   how far the curvature bound is exceeded, relative (max(0, kappa / limit - 1)); the
   largest shortfall of clearance below ``d_safe``; how many samples are too close.
 
-It does *not* check that the polygon begins at the start pose and ends at the goal pose
-(with their headings): ``joins_start_and_goal`` below does that.
+A polygon that does not solve the scenario's problem (its first point is not the start,
+its last not the goal, or its first or last leg not along their headings) is refused with
+a ``bs.ArgumentError`` naming the control point.
 
 Writes ``scores.json`` (one entry per path) and, with matplotlib, one ``path_<name>.png``
 per path.
@@ -23,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 from pathlib import Path
@@ -80,7 +80,7 @@ HAND_DRAWN: dict[str, list[list[float]]] = {
         [8.6, 8.6],
         [9.3, 9.3],
     ],
-    # drivable and clear, but it stops short of the goal, facing the wrong way
+    # drivable and clear, but it stops short of the goal, facing the wrong way: refused
     "stops_short": [
         [0.7, 0.7],
         [1.4, 1.4],
@@ -122,18 +122,7 @@ def candidates(scenario: bs.Scenario, planned: bs.PlanResult) -> dict[str, npt.N
     return paths
 
 
-def joins_start_and_goal(scenario: bs.Scenario, path: bs.PathEvaluation) -> bool:
-    """Whether the sampled path begins at the start pose and ends at the goal pose, each
-    with its heading (``poses`` are [x, y, theta] rows, theta along the tangent)."""
-    ends = [(path.poses[0], scenario.start), (path.poses[-1], scenario.goal)]
-    for (x, y, theta), target in ends:
-        turn = math.remainder(float(theta) - target["theta"], math.tau)
-        if math.hypot(x - target["x"], y - target["y"]) > 1e-6 or abs(turn) > 1e-6:
-            return False
-    return True
-
-
-def describe(name: str, e: bs.PathEvaluation, joined: bool) -> None:
+def describe(name: str, e: bs.PathEvaluation) -> None:
     curvature_excess, shortfall, too_close = e.violations
     verdict = "FEASIBLE" if e.feasible else "INFEASIBLE"
     print(f"{name:<14} {verdict:<10} length {e.length:6.2f}")
@@ -145,8 +134,6 @@ def describe(name: str, e: bs.PathEvaluation, joined: bool) -> None:
         f"{'':<14} clearance min {e.min_clearance:7.4f} (d_safe {e.d_safe}, shortfall "
         f"{shortfall:.3f}, {too_close} of {len(e.poses)} samples too close)"
     )
-    if not joined:
-        print(f"{'':<14} does NOT join the start and goal poses")
 
 
 def save_pictures(
@@ -179,14 +166,18 @@ def main(argv: list[str] | None = None) -> int:
     scored: dict[str, bs.PathEvaluation] = {}
     report: list[dict[str, Any]] = []
     for name, points in candidates(scenario, planned).items():
-        evaluation = bs.evaluate_path(scenario, points)
-        joined = joins_start_and_goal(scenario, evaluation)
-        describe(name, evaluation, joined)
+        try:
+            evaluation = bs.evaluate_path(scenario, points)
+        except bs.ArgumentError as e:  # not a path from the start pose to the goal pose
+            print(f"{name:<14} {'REFUSED':<10} {e}")
+            report.append({"name": name, "refused": str(e)})
+            continue
+        describe(name, evaluation)
         scored[name] = evaluation
         # to_dict() also holds the per-sample arrays (poses, curvature, clearance): keep
         # the scalars, the control polygon, and the violations, which to_dict() names.
         d = evaluation.to_dict()
-        report.append({"name": name, "joins_ends": joined, **{k: d[k] for k in REPORTED}})
+        report.append({"name": name, **{k: d[k] for k in REPORTED}})
 
     # evaluate_path is strict about its input: fewer than 3 points is an ArgumentError
     # (a ValueError too), whose message starts with the argument's name.
@@ -197,7 +188,7 @@ def main(argv: list[str] | None = None) -> int:
 
     (out / "scores.json").write_text(json.dumps(report, indent=1))
     save_pictures(scenario, scored, out)
-    usable = [r["name"] for r in report if r["feasible"] and r["joins_ends"]]
+    usable = [r["name"] for r in report if r.get("feasible")]
     print(f"usable paths: {', '.join(usable) or 'none'}; scores in {out / 'scores.json'}")
     return 0
 

@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
-# Installs bumpsurf into .venv and runs the main job: the paper-like world as the planner
-# sees it and its global path, then the head-on encounter driven with its detour.
+# Installs bumpsurf (with the plot extra) into .venv and runs the paper's experiment: plan,
+# a crossing mover the robot accelerates past, a head-on mover it detours around; prints
+# the report and writes the JSON files and every picture into DIR (default: demo/).
+#   bash scripts/demo.sh [DIR] [--seed N]
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 python -m pip install --quiet ".[plot]"
-python -m bumpsurf_rs info scenarios/paper_like.json
-python -m bumpsurf_rs plan scenarios/paper_like.json -o plan.json
-python -m bumpsurf_rs simulate scenarios/head_on.json -o sim.json
-echo "wrote plan.json and sim.json"
+python -m bumpsurf_rs demo --out "${1:-demo}" "${@:2}"

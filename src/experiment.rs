@@ -249,6 +249,7 @@ pub fn paper_experiment(seed: u64) -> Result<(Scenario, PlanResult)> {
         let head_on = HeadOnPlacement {
             after: s_cross + HEAD_ON_AFTER_CROSSING,
             rank: Some(rank),
+            both_sides: false,
             ..HeadOnPlacement::default()
         };
         let candidate = match place_on_plan(&scenario, &global, MoverKind::HeadOn, head_on, seed) {

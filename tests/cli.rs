@@ -96,3 +96,71 @@ fn a_bad_override_is_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("planner.threads: must be >= 1, got 0"));
 }
+
+#[test]
+fn demo_reproduces_the_papers_experiment_and_writes_its_files() {
+    let dir = std::env::temp_dir().join(format!("bumpsurf-demo-{}", std::process::id()));
+    let out = bumpsurf(&["demo", "--out", dir.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    // the paper's sequence: accelerate for the crossing mover, a 5-point detour for the
+    // head-on one, then the goal without a collision
+    let accelerate = stdout
+        .find("robot       accelerate")
+        .expect("an acceleration");
+    let detour = stdout
+        .find("replan            detour of 5 control points")
+        .expect("a 5-point detour");
+    assert!(accelerate < detour, "{stdout}");
+    assert!(stdout.contains("reached_goal: reached goal true, collided false"));
+    let sim: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("sim.json")).unwrap()).unwrap();
+    assert_eq!(sim["local_paths"][0]["obstacle"], 1);
+    assert_eq!(
+        sim["local_paths"][0]["control_points"]
+            .as_array()
+            .unwrap()
+            .len(),
+        5
+    );
+    let scenario = bumpsurf(&["validate", dir.join("scenario.json").to_str().unwrap()]);
+    assert!(scenario.status.success());
+    assert!(dir.join("plan.json").exists());
+}
+
+#[test]
+fn scenario_random_is_seeded_and_places_movers_on_the_path() {
+    let dir = std::env::temp_dir().join(format!("bumpsurf-random-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let (a, b) = (file("a.json"), file("b.json"));
+    for out in [&a, &b] {
+        let run = bumpsurf(&[
+            "scenario",
+            "random",
+            "--seed",
+            "3",
+            "--kind",
+            "cluttered",
+            "--moving",
+            "2",
+            "-o",
+            out,
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&a).unwrap()).unwrap();
+    assert_eq!(s["moving_obstacles"].as_array().unwrap().len(), 2);
+    assert!(bumpsurf(&["validate", &a]).status.success());
+
+    let bad = bumpsurf(&[
+        "scenario", "random", "--seed", "1", "--kind", "maze", "-o", &a,
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("kind: must be one of"));
+}

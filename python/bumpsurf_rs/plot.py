@@ -124,18 +124,21 @@ def speed_profile(sim: bs.SimResult | Mapping[str, Any]) -> Figure:
     tr = d["trajectory"]
     fig, ax = plt.subplots(figsize=(8, 4))
     ax.plot(tr["t"], tr["v"], color=ROBOT, lw=2)
-    marks = {
-        "accelerate": "^",
-        "decelerate": "v",
-        "replan": "s",
-        "emergency_brake": "X",
-        "resume": "o",
+    marks = {  # one marker and colour per kind of event
+        "accelerate": ("^", "tab:blue"),
+        "decelerate": ("v", "tab:purple"),
+        "hold": ("D", "tab:olive"),
+        "replan": ("s", "tab:green"),
+        "emergency_brake": ("X", "black"),
+        "resume": ("o", "tab:orange"),
     }
     t = np.asarray(tr["t"], dtype=float)
     v = np.asarray(tr["v"], dtype=float)
     for e in d["events"]:
         if e["kind"] in marks:
-            ax.plot(e["t"], np.interp(e["t"], t, v), marks[e["kind"]], ms=9, label=e["kind"])
+            marker, colour = marks[e["kind"]]
+            at = (e["t"], np.interp(e["t"], t, v))
+            ax.plot(*at, marker, color=colour, ms=9, label=e["kind"])
     handles, labels = ax.get_legend_handles_labels()
     unique = dict(zip(labels, handles, strict=True))
     if unique:
@@ -175,7 +178,9 @@ def ttc_profile(sim: bs.SimResult | Mapping[str, Any], scenario: bs.Scenario) ->
 
 
 def convergence(plan: bs.PlanResult | Mapping[str, Any]) -> Figure:
-    """The GA's convergence: best and mean fitness per generation, and the feasible share."""
+    """The GA's convergence: best and mean fitness per generation, the feasible share of
+    the population, and the generation of the first feasible path (before it, the best
+    is the least infeasible, whose fitness is not 1/L)."""
     d = _as_dict(plan)
     fig, ax = plt.subplots(figsize=(8, 4))
     gens = np.arange(len(d["history"]))
@@ -185,18 +190,21 @@ def convergence(plan: bs.PlanResult | Mapping[str, Any]) -> Figure:
     ax.set_ylabel("fitness")
     share = ax.twinx()
     counts = np.asarray(d["feasible_count"], dtype=float)
-    population = max(counts.max(), 1.0) if len(counts) else 1.0
+    population = d["evaluations"] / max(len(counts), 1)
     share.plot(gens, counts / population, color="green", lw=1, alpha=0.7, label="feasible share")
     share.set_ylim(0, 1.05)
     share.set_ylabel("feasible share")
-    ax.legend(loc="lower right")
+    feasible = np.flatnonzero(np.asarray(d.get("best_feasible", []), dtype=bool))
+    if len(feasible):
+        ax.axvline(feasible[0], color="grey", ls=":", label="first feasible path")
+    lines = ax.get_legend_handles_labels()
+    more = share.get_legend_handles_labels()
+    ax.legend(lines[0] + more[0], lines[1] + more[1], loc="lower right")
     ax.set_title("Static/GA convergence")
     return fig
 
 
-def _scene(
-    ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any]
-) -> Callable[[int], None]:
+def _scene(ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any]) -> Callable[[int], None]:
     """Draws the still parts of a simulation picture (world, global path) once and
     returns `show(k)`, which moves the robot, its sensor circle and the obstacles to
     step `k` and reveals the detours planned by then."""
@@ -214,13 +222,14 @@ def _scene(
     poses = np.c_[tr["x"], tr["y"], tr["theta"]]
     robot_corners = w.footprints(poses)
     robot = ax.add_patch(Polygon(robot_corners[0], color=ROBOT))
-    sensor = ax.add_patch(
-        Circle((tr["x"][0], tr["y"][0]), scenario.robot["sensor_range"], fill=False, ls="--", lw=0.8)
-    )
+    reach = scenario.robot["sensor_range"]
+    sensor = ax.add_patch(Circle((tr["x"][0], tr["y"][0]), reach, fill=False, ls="--", lw=0.8))
     movers = []
     for track in d["obstacles"]:
         times = np.asarray(track["t"], dtype=float)
-        corners = w.footprints(np.c_[track["x"], track["y"], track["theta"]]) if len(times) else []
+        corners = (
+            w.footprints(np.c_[track["x"], track["y"], track["theta"]]) if len(times) else None
+        )
         patch = ax.add_patch(Polygon(np.zeros((4, 2)), color=MOVER, visible=False))
         movers.append((times, corners, patch))
     title = ax.set_title("")
@@ -233,9 +242,9 @@ def _scene(
         robot.set_xy(robot_corners[k])
         sensor.set_center((tr["x"][k], tr["y"][k]))
         for times, corners, patch in movers:
-            present = bool(len(times)) and times[0] <= t + 1e-9
+            present = corners is not None and times[0] <= t + 1e-9
             patch.set_visible(present)
-            if present:
+            if present and corners is not None:
                 j = min(int(np.searchsorted(times, t - 1e-9)), len(times) - 1)
                 patch.set_xy(corners[j])
         title.set_text(f"t = {t:.2f} s")

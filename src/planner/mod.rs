@@ -17,7 +17,7 @@ use crate::geometry::Pose2;
 use crate::path::{EvaluatedPath, Evaluation, PathEncoding, PathEvaluator, PathLimits, Scratch};
 use crate::scenario::{InitKind, Scenario};
 use crate::world::World;
-use crate::Result;
+use crate::{Error, Result};
 
 /// What a plan is worth, after OMPL's `PlannerStatus`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -184,6 +184,7 @@ impl PlanResult {
             "history": self.history.iter().map(|h| h.best_fitness).collect::<Vec<_>>(),
             "mean_fitness": self.history.iter().map(|h| h.mean_fitness).collect::<Vec<_>>(),
             "feasible_count": self.history.iter().map(|h| h.feasible).collect::<Vec<_>>(),
+            "best_feasible": self.history.iter().map(|h| h.best_feasible).collect::<Vec<_>>(),
             "generations": self.generations(),
             "evaluations": self.evaluations,
             "elapsed_s": self.elapsed_s,
@@ -267,11 +268,71 @@ impl Problem for PathProblem<'_> {
 }
 
 /// Evaluates a control polygon (world units) in a scenario's world under its limits, as
-/// the planner would: for scoring paths from other planners.
+/// the planner would: for scoring paths from other planners. The polygon must solve the
+/// scenario's problem: it starts at the start and ends at the goal, with their headings
+/// (the tangent of a clamped B-spline at an end is along its first or last leg); an
+/// [`Error::Argument`] naming the control point says where it does not.
 pub fn evaluate_path(scenario: &Scenario, control_points: &[Point2<f64>]) -> Result<EvaluatedPath> {
+    check_ends(scenario, control_points)?;
     let world = World::new(scenario)?;
     let request = PlanRequest::from_scenario(scenario);
     PathEvaluator::new(&world, request.limits, request.samples).evaluate_path(control_points)
+}
+
+/// How far an end of a control polygon may be from the scenario's pose (world units,
+/// radians): rounding only.
+const END_TOLERANCE: f64 = 1e-6;
+
+fn check_ends(scenario: &Scenario, points: &[Point2<f64>]) -> Result<()> {
+    let n = points.len();
+    if n < 3 {
+        return Err(Error::argument(
+            "control_points",
+            format!("needs at least 3 points, got {n}"),
+        ));
+    }
+    let ends = [
+        (
+            "control_points[0]",
+            "start",
+            &scenario.start,
+            points[0],
+            points[1] - points[0],
+        ),
+        (
+            "control_points[-1]",
+            "goal",
+            &scenario.goal,
+            points[n - 1],
+            points[n - 1] - points[n - 2],
+        ),
+    ];
+    for (field, name, pose, point, leg) in ends {
+        let gap = (point.x - pose.x).hypot(point.y - pose.y);
+        if !(gap <= END_TOLERANCE) {
+            return Err(Error::argument(
+                field,
+                format!(
+                    "must be the {name} ({}, {}), got ({}, {})",
+                    pose.x, pose.y, point.x, point.y
+                ),
+            ));
+        }
+        let heading = leg.y.atan2(leg.x);
+        let turn = (heading - pose.theta)
+            .sin()
+            .atan2((heading - pose.theta).cos());
+        if leg.norm() <= END_TOLERANCE || !(turn.abs() <= END_TOLERANCE) {
+            return Err(Error::argument(
+                field,
+                format!(
+                    "its end leg must point along the {name} heading {:.6}, but points along {heading:.6}",
+                    pose.theta
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A global path from elsewhere (a saved plan, another planner) as a [`PlanResult`]:

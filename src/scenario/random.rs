@@ -393,7 +393,7 @@ pub const HEAD_ON_TURN: f64 = 0.08;
 
 /// Where a head-on obstacle may be met: after the robot has driven `after` along the
 /// path, on a stretch that turns by less than `asin(max_turn)` before the point where
-/// they meet and has `min_room` free on one side.
+/// they meet and has `min_room` free beside it (on one side, or on both).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeadOnPlacement {
     /// Arc length the robot drives before it first senses the obstacle.
@@ -402,19 +402,23 @@ pub struct HeadOnPlacement {
     pub min_room: f64,
     /// Largest sine of the path's turn up to the meeting point.
     pub max_turn: f64,
+    /// Whether the room must be on both sides (then `min_room` around the path itself),
+    /// as in the random trials, or on one side.
+    pub both_sides: bool,
     /// Which qualifying stretch: `None` a random one, `Some(k)` the one with the k-th most
     /// room (0: the roomiest).
     pub rank: Option<usize>,
 }
 
 impl Default for HeadOnPlacement {
-    /// The random trials' placement: anywhere, [`HEAD_ON_ROOM`], [`HEAD_ON_TURN`], a
-    /// random stretch among those that qualify.
+    /// The random trials' placement: anywhere, [`HEAD_ON_ROOM`] on both sides,
+    /// [`HEAD_ON_TURN`], a random stretch among those that qualify.
     fn default() -> Self {
         HeadOnPlacement {
             after: 0.0,
             min_room: HEAD_ON_ROOM,
             max_turn: HEAD_ON_TURN,
+            both_sides: true,
             rank: None,
         }
     }
@@ -489,7 +493,16 @@ pub fn place_mover(
                     })
                     .fold(f64::INFINITY, f64::min)
             };
-            let space = |r: f64| side_room(r, 1.0).max(side_room(r, -1.0));
+            let space = |r: f64| {
+                if placement.both_sides {
+                    // scaled so that `half` is the threshold either way
+                    0.5 * stretch(r)
+                        .map(|p| room(p.1, p.2))
+                        .fold(f64::INFINITY, f64::min)
+                } else {
+                    side_room(r, 1.0).max(side_room(r, -1.0))
+                }
+            };
             let last = length - sensor_range;
             let good: Vec<(f64, f64)> = (0..24)
                 .map(|k| 1.0 + (last - 1.0) * k as f64 / 23.0)
@@ -501,8 +514,10 @@ pub fn place_mover(
                 return Err(Error::argument(
                     "kind",
                     format!(
-                        "head_on: no stretch of this path after arc {:.2} is straight with {} of room on one side for a detour",
-                        placement.after, placement.min_room
+                        "head_on: no stretch of this path after arc {:.2} is straight with {} of room on {} for a detour",
+                        placement.after,
+                        placement.min_room,
+                        if placement.both_sides { "both sides" } else { "one side" }
                     ),
                 ));
             }

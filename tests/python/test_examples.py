@@ -152,18 +152,19 @@ def test_score_external_path_tells_feasible_from_infeasible(scores: tuple[Path, 
     assert kink["max_curvature"] > kink["curvature_limit"]
 
     for name in ("hand_drawn", "planned"):
-        assert by_name[name]["feasible"] and by_name[name]["joins_ends"], name
+        assert by_name[name]["feasible"], name
         assert by_name[name]["min_clearance"] >= by_name[name]["d_safe"]
-    # evaluate_path calls it feasible; the example's own check sees it misses the goal
-    assert by_name["stops_short"]["feasible"] and not by_name["stops_short"]["joins_ends"]
+    # not a path to the goal: evaluate_path refuses it, naming the control point
+    assert by_name["stops_short"]["refused"].startswith("control_points[-1]: must be the goal")
     assert "usable paths: hand_drawn, planned" in printed
     assert "two points are refused: control_points" in printed
 
 
 def test_score_external_path_pictures(scores: tuple[Path, str]) -> None:
     pytest.importorskip("matplotlib")
-    for name in ("straight_line", "hand_drawn", "sharp_kink", "stops_short", "planned"):
+    for name in ("straight_line", "hand_drawn", "sharp_kink", "planned"):
         assert_png(scores[0] / f"path_{name}.png")
+    assert not (scores[0] / "path_stops_short.png").exists()
 
 
 def test_monte_carlo_study_tabulates_every_placement(monte_carlo: tuple[Path, str]) -> None:

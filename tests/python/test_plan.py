@@ -170,6 +170,19 @@ def test_evaluate_path_scores_an_external_path() -> None:
         bs.evaluate_path(s, np.zeros((2, 2)))
 
 
+def test_evaluate_path_refuses_a_path_that_misses_the_start_or_goal_pose() -> None:
+    s = bs.Scenario.load(SCENARIOS / "narrow_gap.json")
+    straight = np.linspace([0.8, 3.0], [9.2, 3.0], 6)  # start and goal poses, heading 0
+    short = straight.copy()
+    short[-1] = [8.9, 3.0]
+    with pytest.raises(bs.ArgumentError, match=r"control_points\[-1\]: must be the goal"):
+        bs.evaluate_path(s, short)
+    askew = straight.copy()
+    askew[1] = [2.0, 3.5]  # leaves the start at an angle to its heading
+    with pytest.raises(bs.ArgumentError, match=r"control_points\[0\]: its end leg"):
+        bs.evaluate_path(s, askew)
+
+
 def test_random_batch_feasible_rate() -> None:
     """50 random worlds of every kind; every feasible path passes the shapely oracle. The
     rate asserted here is the one the README reports for this configuration."""

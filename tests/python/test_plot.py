@@ -51,3 +51,21 @@ def test_animation_gif(tmp_path: Path, head_on: tuple[bs.Scenario, bs.SimResult]
     assert out.exists() and out.stat().st_size > 20_000
     with Image.open(out) as gif:
         assert getattr(gif, "n_frames", 1) > 10
+
+
+def test_demo_writes_the_report_files_and_every_picture(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from bumpsurf_rs.__main__ import main
+
+    assert main(["demo", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    for words in ("plan      exact", "crossing: accelerate", "head_on: replan", "reached_goal"):
+        assert words in out
+    for name in ("scenario.json", "plan.json", "sim.json"):
+        assert (tmp_path / name).stat().st_size > 100
+    for name in ("world", "bump_surface", "convergence", "speed_profile", "ttc_profile"):
+        assert_picture(tmp_path / f"{name}.png")
+    assert_picture(tmp_path / "snapshots.png")
+    with Image.open(tmp_path / "animation.gif") as gif:
+        assert getattr(gif, "n_frames", 1) > 50

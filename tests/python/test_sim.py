@@ -10,7 +10,7 @@ import bumpsurf_rs as bs
 import numpy as np
 import pytest
 from conftest import SCENARIOS, footprint_polygon, rectangle
-from shapely.geometry import Polygon
+from shapely.geometry import LineString, Polygon
 
 
 def mover_polygon(m: dict[str, Any], robot: dict[str, float], t: float) -> Polygon | None:
@@ -175,3 +175,52 @@ def test_monte_carlo_batch_has_no_collision() -> None:
             runs += 1
     assert runs >= 200, (runs, refused)
     assert outcomes.get("reached_goal", 0) >= 0.95 * runs, outcomes
+
+
+def test_paper_experiment_accelerates_for_the_crossing_then_detours_head_on() -> None:
+    s, global_plan = bs.paper_experiment()
+    crossing, head_on = (dict(m) for m in s.moving_obstacles)
+    assert crossing["speed"] == head_on["speed"] == 1.4 and s.robot["speed"] == 1.0
+    # shapely: the first mover's line meets the planned path at right angles, and the
+    # robot, at cruise speed, gets there more than a second before the mover does
+    path = LineString(global_plan.poses[:, :2])
+    far = 40.0
+    line = LineString(
+        [
+            (crossing["x"], crossing["y"]),
+            (
+                crossing["x"] + far * math.cos(crossing["theta"]),
+                crossing["y"] + far * math.sin(crossing["theta"]),
+            ),
+        ]
+    )
+    meet = path.intersection(line)
+    first = min(getattr(meet, "geoms", [meet]), key=lambda p: path.project(p))
+    s_robot = path.project(first)
+    ahead = path.interpolate(s_robot + 0.05)
+    heading = math.atan2(ahead.y - first.y, ahead.x - first.x)
+    assert abs(math.cos(heading - crossing["theta"])) < 0.1
+    t_mover = math.hypot(first.x - crossing["x"], first.y - crossing["y"]) / 1.4
+    assert t_mover - s_robot / 1.0 > 1.0
+
+    r = bs.simulate(s, global_plan)
+    assessed = [e for e in r.events if e["kind"] == "assessed"]
+    first_on = {i: next(e for e in assessed if e["obstacle"] == i) for i in (0, 1)}
+    assert first_on[0]["detail"] == "crossing: accelerate"
+    assert first_on[1]["detail"] == "head_on: replan"
+    assert r.trajectory["v"].max() > 1.1  # it sped up
+    assert [lp["obstacle"] for lp in r.local_paths] == [1]
+    assert len(r.local_paths[0]["control_points"]) == 5
+    assert r.reached_goal and not r.collided
+    assert shapely_collisions(s, r) == []
+
+
+def test_resuming_waits_until_cruise_speed_is_safe() -> None:
+    # paper_like.json's crossing mover keeps level with the robot for a while: the robot
+    # slows down once and holds that speed, rather than braking and resuming every step
+    s = bs.Scenario.load(SCENARIOS / "paper_like.json")
+    r = bs.simulate(s)
+    robot_resumes = [e for e in r.events if e["kind"] == "resume" and e["obstacle"] is None]
+    assert 1 <= len(robot_resumes) <= 3
+    assert "hold" in kinds(r)
+    assert r.reached_goal and shapely_collisions(s, r) == []
