@@ -309,7 +309,7 @@ fn check_ends(scenario: &Scenario, points: &[Point2<f64>]) -> Result<()> {
     ];
     for (field, name, pose, point, leg) in ends {
         let gap = (point.x - pose.x).hypot(point.y - pose.y);
-        if !(gap <= END_TOLERANCE) {
+        if gap.is_nan() || gap > END_TOLERANCE {
             return Err(Error::argument(
                 field,
                 format!(
@@ -322,7 +322,7 @@ fn check_ends(scenario: &Scenario, points: &[Point2<f64>]) -> Result<()> {
         let turn = (heading - pose.theta)
             .sin()
             .atan2((heading - pose.theta).cos());
-        if leg.norm() <= END_TOLERANCE || !(turn.abs() <= END_TOLERANCE) {
+        if leg.norm() <= END_TOLERANCE || turn.is_nan() || turn.abs() > END_TOLERANCE {
             return Err(Error::argument(
                 field,
                 format!(
