@@ -6,7 +6,7 @@
 //! that every caller (the CLI, Python, the tests, the Monte-Carlo benchmark) places movers
 //! the same way.
 
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -15,7 +15,7 @@ use crate::na::Point2;
 use crate::path::EvaluatedPath;
 use crate::planner::{plan, PlanResult};
 use crate::scenario::random::{
-    crossing_at, place_mover, random_static, HeadOnPlacement, MoverKind, StaticKind,
+    crossing_at, place_mover, random_static, MoverKind, Placement, StaticKind,
 };
 use crate::scenario::{MovingObstacle, Scenario};
 use crate::sim::simulate_with_plan;
@@ -63,7 +63,7 @@ pub fn place_on_plan(
     scenario: &Scenario,
     plan: &PlanResult,
     kind: MoverKind,
-    head_on: HeadOnPlacement,
+    placement: Placement,
     seed: u64,
 ) -> Result<Scenario> {
     let samples = path_samples(feasible_path(plan)?);
@@ -75,7 +75,7 @@ pub fn place_on_plan(
         scenario.robot.speed,
         scenario.robot.sensor_range,
         &room,
-        &head_on,
+        &placement,
         seed,
     )?;
     let mut out = scenario.clone();
@@ -107,13 +107,7 @@ pub fn random_scenario(
     for k in 0..moving {
         let drawn = MoverKind::ALL[rng.random_range(0..MoverKind::ALL.len())];
         let mover_seed = seed.wrapping_mul(1000).wrapping_add(k as u64);
-        let placed = place_on_plan(
-            &scenario,
-            &global,
-            drawn,
-            HeadOnPlacement::default(),
-            mover_seed,
-        );
+        let placed = place_on_plan(&scenario, &global, drawn, Placement::default(), mover_seed);
         scenario = match placed {
             Ok(s) => {
                 kinds.push(drawn.name().to_string());
@@ -125,7 +119,7 @@ pub fn random_scenario(
                     &scenario,
                     &global,
                     MoverKind::Crossing,
-                    HeadOnPlacement::default(),
+                    Placement::default(),
                     mover_seed,
                 )?
             }
@@ -147,11 +141,23 @@ pub const DEMO_SEED: u64 = 6;
 /// Where the first mover of the paper's experiment may cross, as shares of the path, in
 /// order of preference.
 const CROSSING_SHARES: [f64; 7] = [0.25, 0.2, 0.3, 0.15, 0.35, 0.4, 0.45];
+/// The angles the first mover may cross at, in order of preference: right angles, as
+/// in the paper's Figure 10, then 60° either way.
+const CROSSING_ANGLES: [f64; 6] = [
+    FRAC_PI_2,
+    -FRAC_PI_2,
+    FRAC_PI_3,
+    -FRAC_PI_3,
+    2.0 * FRAC_PI_3,
+    -2.0 * FRAC_PI_3,
+];
 /// How far a mover's track keeps off the static obstacles (world units).
 const TRACK_ROOM: f64 = 0.3;
 /// How much earlier than the first mover the robot reaches the crossing (s): the robot
 /// is first, TTC 2.5 s, so it accelerates (paper, Figures 10-11).
 const CROSSING_LEAD: f64 = 2.5;
+/// How many crossings (in order of preference) the experiment tries a head-on mover after.
+const MAX_CROSSINGS_TRIED: usize = 4;
 /// How far past the crossing the robot drives before it senses the head-on mover.
 const HEAD_ON_AFTER_CROSSING: f64 = 1.0;
 
@@ -184,9 +190,11 @@ fn track_is_clear(world: &World, m: &MovingObstacle, to: (f64, f64), beyond: f64
 /// points) from `seed`, and two movers at 1.4 placed on that path: the first crosses it
 /// at right angles where the robot arrives 2.5 s earlier, so the robot accelerates; the
 /// second comes head-on along it after the crossing, on a straight stretch with room
-/// beside it, so the robot detours with a 5-control-point B-spline. Of the stretches that
-/// qualify, the roomiest one where the detour is found is taken (each is tried by
-/// simulating it); when there is none, the roomiest, and the run shows the failure.
+/// beside it, so the robot detours with a 5-control-point B-spline. The first mover's
+/// line must keep off the static obstacles (a fair player does not turn); of the
+/// stretches that qualify for the second, the roomiest one where the detour is found is
+/// taken (each is tried by simulating it), over the first few crossings that qualify;
+/// when there is none, the first crossing's roomiest, and the run shows the failure.
 ///
 /// Returns the scenario with its movers and the plan they were placed on (drive that plan
 /// with [`crate::sim::simulate_with_plan`] to reproduce the run without planning twice).
@@ -210,9 +218,11 @@ pub fn paper_experiment(seed: u64) -> Result<(Scenario, PlanResult)> {
     // static obstacles: the first crossing, nearest the nominal place, whose track from
     // its start to past the path keeps off them.
     let world = World::new(&scenario)?;
-    let candidates = CROSSING_SHARES
-        .iter()
-        .flat_map(|&share| [FRAC_PI_2, -FRAC_PI_2].map(|angle| (share * length, angle)));
+    let candidates = CROSSING_ANGLES.iter().flat_map(|&angle| {
+        CROSSING_SHARES
+            .iter()
+            .map(move |&share| (share * length, angle))
+    });
     let candidates: Vec<(MovingObstacle, f64, (f64, f64))> = candidates
         .map(|(s, angle)| {
             let m = crossing_at(&samples, r.speed, r.sensor_range, s, angle, CROSSING_LEAD);
@@ -220,48 +230,53 @@ pub fn paper_experiment(seed: u64) -> Result<(Scenario, PlanResult)> {
             (m, s, (samples[i].1, samples[i].2))
         })
         .collect();
-    // best a track clear all the way through the world, else one clear until it has
-    // crossed the path
-    let chosen = [f64::INFINITY, 2.0].iter().find_map(|&beyond| {
-        candidates
-            .iter()
-            .find(|(m, _, at)| track_is_clear(&world, m, *at, beyond))
-            .map(|(m, s, _)| (m.clone(), *s))
-    });
-    let (crossing, s_cross) = chosen.unwrap_or_else(|| {
-        let s = CROSSING_SHARES[0] * length;
-        let m = crossing_at(
-            &samples,
-            r.speed,
-            r.sensor_range,
-            s,
-            FRAC_PI_2,
-            CROSSING_LEAD,
-        );
-        (m, s)
-    });
-    scenario.moving_obstacles.push(crossing);
-    // The head-on mover: on the stretch with the most room after the crossing that the
-    // 5-point detour can use (tried by simulating, roomiest first); if none can, the
-    // roomiest, and the run reports the failure.
-    let mut first = None;
-    for rank in 0.. {
-        let head_on = HeadOnPlacement {
-            after: s_cross + HEAD_ON_AFTER_CROSSING,
-            rank: Some(rank),
-            both_sides: false,
-            ..HeadOnPlacement::default()
-        };
-        let candidate = match place_on_plan(&scenario, &global, MoverKind::HeadOn, head_on, seed) {
-            Ok(c) => c,
-            Err(e) if rank == 0 => return Err(e),
-            Err(_) => break,
-        };
-        let run = simulate_with_plan(&candidate, global.clone())?;
-        if run.reached_goal && !run.collided && !run.local_paths.is_empty() {
-            return Ok((candidate, global));
+    // Crossings whose track is clear all the way through the world first, then those
+    // clear until they have crossed the path, then the nominal one.
+    let mut crossings: Vec<(MovingObstacle, f64)> = Vec::new();
+    for beyond in [f64::INFINITY, 6.0, 4.0, 2.0] {
+        for (m, s, at) in &candidates {
+            let known = crossings.iter().any(|(c, _)| c == m);
+            if !known && track_is_clear(&world, m, *at, beyond) {
+                crossings.push((m.clone(), *s));
+            }
         }
-        first.get_or_insert(candidate);
     }
-    Ok((first.expect("rank 0 placed"), global))
+    if crossings.is_empty() {
+        crossings.push((candidates[0].0.clone(), candidates[0].1));
+    }
+    // The head-on mover, after the crossing: on the roomiest stretch where the 5-point
+    // detour is found (each tried by simulating it); else, on the first crossing's
+    // roomiest stretch, and the run shows the failure.
+    let mut fallback = None;
+    let mut refusal = None;
+    for (crossing, s_cross) in crossings.into_iter().take(MAX_CROSSINGS_TRIED) {
+        let mut with_crossing = scenario.clone();
+        with_crossing.moving_obstacles.push(crossing);
+        for rank in 0.. {
+            let head_on = Placement {
+                after: s_cross + HEAD_ON_AFTER_CROSSING,
+                rank: Some(rank),
+                both_sides: false,
+                ..Placement::default()
+            };
+            let candidate =
+                match place_on_plan(&with_crossing, &global, MoverKind::HeadOn, head_on, seed) {
+                    Ok(c) => c,
+                    Err(e) => {
+                        refusal.get_or_insert(e);
+                        break;
+                    }
+                };
+            let run = simulate_with_plan(&candidate, global.clone())?;
+            if run.reached_goal && !run.collided && !run.local_paths.is_empty() {
+                return Ok((candidate, global));
+            }
+            fallback.get_or_insert(candidate);
+        }
+    }
+    match (fallback, refusal) {
+        (Some(scenario), _) => Ok((scenario, global)),
+        (None, Some(e)) => Err(e),
+        (None, None) => unreachable!("at least one crossing is tried"),
+    }
 }

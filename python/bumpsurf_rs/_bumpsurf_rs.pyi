@@ -265,6 +265,12 @@ def place_mover(
     plan: PlanResult,
     kind: Literal["crossing", "head_on", "overtaking"],
     seed: int,
+    *,
+    at: float | None = None,
+    angle: float | None = None,
+    offset: float | None = None,
+    min_room: float = ...,
+    both_sides: bool = True,
 ) -> Scenario: ...
 
 DEMO_SEED: int

@@ -38,6 +38,7 @@ PATH = "#1f77b4"
 ROBOT = "#d62728"
 MOVER = "#17becf"
 DETOUR = "#e377c2"
+AREA = "#ff7f0e"
 
 
 def _as_dict(result: Any) -> dict[str, Any]:
@@ -224,6 +225,14 @@ def _scene(ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any]) -> Ca
     robot = ax.add_patch(Polygon(robot_corners[0], color=ROBOT))
     reach = scenario.robot["sensor_range"]
     sensor = ax.add_patch(Circle((tr["x"][0], tr["y"][0]), reach, fill=False, ls="--", lw=0.8))
+    areas = []  # per obstacle: assessment times, collision areas, probabilities, patch
+    for a in d["assessments"]:
+        patch = ax.add_patch(
+            Polygon(np.zeros((4, 2)), fc=AREA, ec=AREA, alpha=0.45, hatch="///", visible=False)
+        )
+        areas.append(
+            (np.asarray(a["t"], dtype=float), a["collision_area"], a["probability"], patch)
+        )
     movers = []
     for track in d["obstacles"]:
         times = np.asarray(track["t"], dtype=float)
@@ -247,6 +256,13 @@ def _scene(ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any]) -> Ca
             if present and corners is not None:
                 j = min(int(np.searchsorted(times, t - 1e-9)), len(times) - 1)
                 patch.set_xy(corners[j])
+        for times, corners, probability, patch in areas:
+            # the area of the latest assessment, while it carries a risk
+            j = int(np.searchsorted(times, t + 1e-9)) - 1
+            risky = j >= 0 and t - times[j] < 0.2 and corners[j] is not None and probability[j] > 0
+            patch.set_visible(risky)
+            if risky:
+                patch.set_xy(corners[j])
         title.set_text(f"t = {t:.2f} s")
 
     return show
@@ -256,7 +272,8 @@ def snapshots(
     sim: bs.SimResult | Mapping[str, Any], scenario: bs.Scenario, times: Sequence[float]
 ) -> Figure:
     """Snapshots of a simulation at the given times (Fig. 10, 12-14): robot, obstacles,
-    sensor circle, detours and the lanes they avoided."""
+    sensor circle, the collision area of each obstacle that carries a risk (hatched),
+    detours and the lanes they avoided."""
     d = _as_dict(sim)
     w = bs.World(scenario)
     t = np.asarray(d["trajectory"]["t"], dtype=float)

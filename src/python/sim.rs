@@ -380,22 +380,54 @@ pub fn simulate(
 
 /// A copy of `scenario` with one more moving obstacle of `kind` (`"crossing"`,
 /// `"head_on"`, `"overtaking"`) placed, from `seed`, to conflict with `plan`'s path.
+/// A crossing's `at` (share of the path), `angle` and arrival `offset` are drawn from the
+/// seed unless given; a head-on needs `min_room` beside a straight stretch, on both sides
+/// unless `both_sides` is false.
 #[pyfunction]
+#[pyo3(signature = (scenario, plan, kind, seed, *, at = None, angle = None, offset = None, min_room = random::HEAD_ON_ROOM, both_sides = true))]
+#[allow(clippy::too_many_arguments)]
 pub fn place_mover(
     scenario: &PyScenario,
     plan: &Bound<'_, PyPlanResult>,
     kind: &str,
     seed: u64,
+    at: Option<f64>,
+    angle: Option<f64>,
+    offset: Option<f64>,
+    min_room: f64,
+    both_sides: bool,
 ) -> PyResult<PyScenario> {
     super::errors::guarded(|| {
         let kind = random::MoverKind::from_name(kind)?;
-        let inner = experiment::place_on_plan(
-            &scenario.inner,
-            plan.get().result(),
-            kind,
-            random::HeadOnPlacement::default(),
-            seed,
-        )?;
+        for (name, value) in [
+            ("at", at),
+            ("angle", angle),
+            ("offset", offset),
+            ("min_room", Some(min_room)),
+        ] {
+            if value.is_some_and(|v| !v.is_finite()) {
+                return Err(argument_error(
+                    name,
+                    format!("must be finite, got {}", value.unwrap_or(0.0)),
+                ));
+            }
+        }
+        if let Some(share) = at.filter(|s| !(0.0..=1.0).contains(s)) {
+            return Err(argument_error(
+                "at",
+                format!("must be in [0, 1], got {share}"),
+            ));
+        }
+        let placement = random::Placement {
+            at,
+            angle,
+            offset,
+            min_room,
+            both_sides,
+            ..random::Placement::default()
+        };
+        let inner =
+            experiment::place_on_plan(&scenario.inner, plan.get().result(), kind, placement, seed)?;
         Ok(PyScenario { inner })
     })
 }

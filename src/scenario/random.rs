@@ -391,11 +391,23 @@ pub const HEAD_ON_ROOM: f64 = 0.9;
 /// encounter in the random trials (4.6°).
 pub const HEAD_ON_TURN: f64 = 0.08;
 
-/// Where a head-on obstacle may be met: after the robot has driven `after` along the
-/// path, on a stretch that turns by less than `asin(max_turn)` before the point where
-/// they meet and has `min_room` free beside it (on one side, or on both).
+/// Where a generated mover meets the path. A crossing mover crosses at `at` (a share of
+/// the path's length), at `angle` from the path's heading, `offset` seconds after the
+/// robot would arrive; each is drawn from the seed when `None`. A head-on mover is met
+/// after the robot has driven `after` along the path, on a stretch that turns by less
+/// than `asin(max_turn)` before the point where they meet and has `min_room` free beside
+/// it (on one side, or on both): the paper's assumption that the encounter is avoidable;
+/// `min_room = 0` and `max_turn = 1` ask for any stretch.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HeadOnPlacement {
+pub struct Placement {
+    /// Crossing: where, as a share of the path's length (drawn in [0.35, 0.75)).
+    pub at: Option<f64>,
+    /// Crossing: the angle from the path's heading, positive from the right (drawn in
+    /// ±[30°, 150°]).
+    pub angle: Option<f64>,
+    /// Crossing: seconds after the robot the mover reaches the crossing (drawn in
+    /// [-3, 3)).
+    pub offset: Option<f64>,
     /// Arc length the robot drives before it first senses the obstacle.
     pub after: f64,
     /// Free room on one side of the path for the detour (world units).
@@ -410,11 +422,15 @@ pub struct HeadOnPlacement {
     pub rank: Option<usize>,
 }
 
-impl Default for HeadOnPlacement {
-    /// The random trials' placement: anywhere, [`HEAD_ON_ROOM`] on both sides,
-    /// [`HEAD_ON_TURN`], a random stretch among those that qualify.
+impl Default for Placement {
+    /// The random trials' placement: crossings drawn from the seed; head-on anywhere,
+    /// [`HEAD_ON_ROOM`] on both sides, [`HEAD_ON_TURN`], a random stretch among those
+    /// that qualify.
     fn default() -> Self {
-        HeadOnPlacement {
+        Placement {
+            at: None,
+            angle: None,
+            offset: None,
             after: 0.0,
             min_room: HEAD_ON_ROOM,
             max_turn: HEAD_ON_TURN,
@@ -431,7 +447,7 @@ impl Default for HeadOnPlacement {
 /// (the paper's) or, overtaking, 1.4 to 1.8, and it is placed so that the robot senses it
 /// with time to act (it starts at least `sensor_range` from the conflict).
 ///
-/// A head-on obstacle is met where `placement` allows.
+/// The mover meets the path where `placement` says.
 /// `room(x, y)` is the distance from a point to the nearest static obstacle or the border:
 /// a head-on obstacle is placed only where the path is straight and has room beside it,
 /// so that a detour exists (the scenario is avoidable); where the path has no such
@@ -442,7 +458,7 @@ pub fn place_mover(
     speed: f64,
     sensor_range: f64,
     room: &dyn Fn(f64, f64) -> f64,
-    placement: &HeadOnPlacement,
+    placement: &Placement,
     seed: u64,
 ) -> Result<super::types::MovingObstacle> {
     let length = path.last().map_or(0.0, |p| p.0);
@@ -456,16 +472,18 @@ pub fn place_mover(
     };
     Ok(match kind {
         MoverKind::Crossing => {
-            let s = rng.random_range(0.35..0.75) * length;
+            // always drawn, so that a chosen value leaves the others as they were
+            let share = rng.random_range(0.35..0.75);
             let side = if rng.random::<bool>() { 1.0 } else { -1.0 };
             let angle = side * rng.random_range(PI / 6.0..5.0 * PI / 6.0);
+            let offset = rng.random_range(-3.0..3.0);
             crossing_at(
                 path,
                 speed,
                 sensor_range,
-                s,
-                angle,
-                rng.random_range(-3.0..3.0),
+                placement.at.unwrap_or(share) * length,
+                placement.angle.unwrap_or(angle),
+                placement.offset.unwrap_or(offset),
             )
         }
         MoverKind::HeadOn => {
@@ -512,9 +530,9 @@ pub fn place_mover(
                 .collect();
             if good.is_empty() {
                 return Err(Error::argument(
-                    "kind",
+                    "path",
                     format!(
-                        "head_on: no stretch of this path after arc {:.2} is straight with {} of room on {} for a detour",
+                        "no stretch of this path after arc {:.2} is straight with {} of room on {} for a head-on mover's detour",
                         placement.after,
                         placement.min_room,
                         if placement.both_sides { "both sides" } else { "one side" }

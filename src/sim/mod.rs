@@ -117,6 +117,8 @@ pub struct AssessmentTrack {
     pub probability: Vec<f64>,
     /// Action for this obstacle alone.
     pub action: Vec<&'static str>,
+    /// The collision area (four corners) when there is one.
+    pub collision_area: Vec<Option<[Point2<f64>; 4]>>,
 }
 
 /// A detour the robot planned and drove.
@@ -463,6 +465,7 @@ impl Stepper<'_> {
             track.ttc.push(a.ttc);
             track.probability.push(a.probability);
             track.action.push(a.action.as_str());
+            track.collision_area.push(a.collision_area);
             if self.last_action[i] != Some(a.action) {
                 self.last_action[i] = Some(a.action);
                 let mut detail = format!("{}: {}", a.encounter.as_str(), a.action.as_str());
@@ -750,6 +753,7 @@ impl SimResult {
                 "t": a.t,
                 "ttc": a.ttc.iter().map(|&x| finite(x)).collect::<Vec<_>>(),
                 "probability": a.probability, "action": a.action,
+                "collision_area": a.collision_area.iter().map(|c| c.map(|c| c.map(|p| [p.x, p.y]))).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
             "events": self.events.iter().map(|e| json!({
                 "t": e.t, "obstacle": e.obstacle, "kind": e.kind,

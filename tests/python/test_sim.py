@@ -224,3 +224,26 @@ def test_resuming_waits_until_cruise_speed_is_safe() -> None:
     assert 1 <= len(robot_resumes) <= 3
     assert "hold" in kinds(r)
     assert r.reached_goal and shapely_collisions(s, r) == []
+
+
+def test_a_crossing_can_be_placed_at_a_chosen_place_angle_and_offset() -> None:
+    s = bs.Scenario.load(SCENARIOS / "narrow_gap.json").replace(
+        {"moving_obstacles": [], "planner": {"population": 80, "generations": 60}}
+    )
+    plan = bs.plan(s)
+    assert plan.feasible
+    placed = bs.place_mover(s, plan, "crossing", seed=5, at=0.5, angle=math.pi / 3, offset=2.0)
+    m = dict(placed.moving_obstacles[-1])
+    path = LineString(plan.poses[:, :2])
+    far = (m["x"] + 60 * math.cos(m["theta"]), m["y"] + 60 * math.sin(m["theta"]))
+    meet = path.intersection(LineString([(m["x"], m["y"]), far]))
+    first = min(getattr(meet, "geoms", [meet]), key=lambda p: path.project(p))
+    arc = path.project(first)
+    assert arc == pytest.approx(0.5 * path.length, abs=0.15)  # where asked (samples apart)
+    ahead = path.interpolate(arc + 0.05)
+    heading = math.atan2(ahead.y - first.y, ahead.x - first.x)
+    assert math.remainder(m["theta"] - heading, math.tau) == pytest.approx(math.pi / 3, abs=0.05)
+    arrival = math.hypot(first.x - m["x"], first.y - m["y"]) / m["speed"]
+    assert arrival - arc / s.robot["speed"] == pytest.approx(2.0, abs=0.15)
+    with pytest.raises(bs.ArgumentError, match="at: must be in"):
+        bs.place_mover(s, plan, "crossing", seed=5, at=1.5)
