@@ -301,11 +301,11 @@ def animate(
     w = bs.World(scenario)
     fig, ax = plt.subplots(figsize=(6, 6))
     n = len(d["trajectory"]["t"])
-    step = max(1, n // max_frames)
+    step = max(1, math.ceil(n / max_frames))
     frames = list(range(0, n, step))
     show = _scene(ax, w, scenario, d)
     ax.set_axis_off()  # ticks and labels are most of the drawing time of a frame
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.02, top=0.93)
     anim = FuncAnimation(fig, show, frames=frames)
     out = Path(path)
     if out.suffix == ".mp4":

@@ -50,7 +50,7 @@ def test_animation_gif(tmp_path: Path, head_on: tuple[bs.Scenario, bs.SimResult]
     out = plot.animate(sim, s, tmp_path / "sim.gif", fps=10, max_frames=24)
     assert out.exists() and out.stat().st_size > 20_000
     with Image.open(out) as gif:
-        assert getattr(gif, "n_frames", 1) > 10
+        assert 10 < getattr(gif, "n_frames", 1) <= 24  # at most max_frames
 
 
 def test_demo_writes_the_report_files_and_every_picture(
@@ -68,4 +68,4 @@ def test_demo_writes_the_report_files_and_every_picture(
         assert_picture(tmp_path / f"{name}.png")
     assert_picture(tmp_path / "snapshots.png")
     with Image.open(tmp_path / "animation.gif") as gif:
-        assert getattr(gif, "n_frames", 1) > 50
+        assert 50 < getattr(gif, "n_frames", 1) <= 100
