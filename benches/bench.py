@@ -9,7 +9,9 @@
   rate and median planning time;
 - World.clearance on 10^5 poses from Python: time per pose;
 - assess from Python, one obstacle and a batch of 100;
-- simulate of the example encounters, planning included.
+- simulate of the example encounters, planning included;
+- the demo: building the paper's experiment (planning, placing and trying the movers),
+  its simulation, and every picture.
 """
 
 from __future__ import annotations
@@ -103,6 +105,28 @@ def simulations() -> None:
         print(f"simulate {name}: median {statistics.median(runs):.3f} s (planning included)")
 
 
+def demo() -> None:
+    import contextlib
+    import io
+    import tempfile
+
+    from bumpsurf_rs.__main__ import demo as run_demo
+
+    build, whole = [], []
+    for _ in range(3):
+        started = time.perf_counter()
+        bs.paper_experiment()
+        build.append(time.perf_counter() - started)
+        with tempfile.TemporaryDirectory() as out, contextlib.redirect_stdout(io.StringIO()):
+            started = time.perf_counter()
+            run_demo(Path(out), bs.DEMO_SEED)
+            whole.append(time.perf_counter() - started)
+    print(
+        f"paper_experiment (plan, place, try the movers): median {statistics.median(build):.2f} s"
+    )
+    print(f"demo, every file and picture: median {statistics.median(whole):.2f} s")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="fewer seeds and worlds")
@@ -112,6 +136,7 @@ def main() -> None:
     clearance_from_python()
     decision_from_python()
     simulations()
+    demo()
 
 
 if __name__ == "__main__":
