@@ -247,3 +247,25 @@ def test_a_crossing_can_be_placed_at_a_chosen_place_angle_and_offset() -> None:
     assert arrival - arc / s.robot["speed"] == pytest.approx(2.0, abs=0.15)
     with pytest.raises(bs.ArgumentError, match="at: must be in"):
         bs.place_mover(s, plan, "crossing", seed=5, at=1.5)
+
+
+def test_random_scenario_with_movers_is_seeded_and_every_mover_meets_the_path() -> None:
+    a = bs.random_scenario("sparse", 3, static_count=3, moving=3)
+    assert a == bs.random_scenario("sparse", 3, static_count=3, moving=3)
+    assert a != bs.random_scenario("sparse", 4, static_count=3, moving=3)
+    assert len(a.moving_obstacles) == 3 and len(a.static_obstacles) == 3
+    static = a.replace({"moving_obstacles": []})
+    path = LineString(bs.plan(static).poses[:, :2])
+    for m in a.moving_obstacles:
+        # each mover's line passes within a robot length of the planned path (shapely)
+        far = (m["x"] + 60 * math.cos(m["theta"]), m["y"] + 60 * math.sin(m["theta"]))
+        assert LineString([(m["x"], m["y"]), far]).distance(path) < s_len(a)
+        assert m["speed"] >= 1.4
+    r = bs.simulate(a)
+    assert not r.collided and shapely_collisions(a, r) == []
+    with pytest.raises(bs.ArgumentError, match="kind: must be one of"):
+        bs.random_scenario("maze", 1, moving=1)
+
+
+def s_len(s: bs.Scenario) -> float:
+    return float(s.robot["length"])
