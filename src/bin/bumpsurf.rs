@@ -70,7 +70,8 @@ struct RandomArgs {
     /// The static world: sparse, cluttered, nonconvex, wall_gap, slalom or nonsquare.
     #[arg(long, default_value = "sparse")]
     kind: String,
-    /// Number of static obstacles (walls for wall_gap and slalom); the kind's own by default.
+    /// Number of static obstacles (walls for slalom; wall_gap is always 2 pieces); the kind's
+    /// own by default.
     #[arg(long = "static")]
     statics: Option<usize>,
     /// Number of moving obstacles, placed on the planned path (which takes a plan).

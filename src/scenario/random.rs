@@ -91,8 +91,16 @@ pub fn standard_robot() -> Robot {
 }
 
 /// A random static scenario of `kind`; `count` overrides the kind's number of obstacles
-/// (blocks, or walls for `wall_gap`/`slalom`).
+/// (blocks, or walls for `slalom`; `wall_gap` is always one wall in two pieces).
 pub fn random_static(kind: StaticKind, seed: u64, count: Option<usize>) -> Result<Scenario> {
+    if kind == StaticKind::WallGap {
+        if let Some(n) = count.filter(|&n| n != 2) {
+            return Err(Error::argument(
+                "count",
+                format!("wall_gap is one wall with one gap, two pieces; got {n}"),
+            ));
+        }
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (world, start, goal) = layout(kind);
     let keep_clear = [(start.x, start.y), (goal.x, goal.y)];
