@@ -38,8 +38,10 @@ pub struct Passing {
 /// two meet near `x_m = G · v_r / (v_r + v_o)` (`G` the gap between their fronts). The
 /// robot may be back on the line at `x_r = x_m + L_o + L_r + 2 margin + buffer`: by then
 /// the obstacle's rear has passed it. So the robot keeps off the line from `clear_ahead`
-/// to just short of `x_r`; beyond, the obstacle has already gone. Returns `None` when the
-/// obstacle is already within `clear_ahead` (too late to leave its line).
+/// to just short of `x_r` for a buffer of 1; beyond, the obstacle has already gone. A
+/// wider buffer moves only the rejoin point, giving the detour more room to come back.
+/// Returns `None` when the obstacle is already within `clear_ahead` (too late to leave its
+/// line).
 pub fn passing(
     robot: &Mover,
     obstacle: &Mover,
@@ -63,8 +65,12 @@ pub fn passing(
     }
     let (v_r, v_o) = (robot.speed.max(0.1), obstacle.speed);
     let meet = gap * v_r / (v_r + v_o);
-    let back = meet + of.length + rf.length + 2.0 * margin + buffer;
-    let lane_end = (back - rf.length - margin - 0.5).max(clear_ahead + 0.5);
+    // the obstacle's rear has passed the robot's front here
+    let passed = meet + of.length + rf.length + 2.0 * margin;
+    // the lane ends where it always would (with the least buffer, 1); a wider buffer
+    // moves only the rejoin point, which leaves the detour more room to come back
+    let lane_end = (passed + LANE_BUFFER - rf.length - margin - 0.5).max(clear_ahead + 0.5);
+    let back = passed + buffer.max(LANE_BUFFER);
     let half = 0.5 * of.width + margin;
     let (a, b) = (on_line(clear_ahead), on_line(lane_end));
     Some(Passing {
@@ -72,6 +78,9 @@ pub fn passing(
         rejoin: on_line(back),
     })
 }
+
+/// The buffer (world units) beyond the passing point that fixes where the lane ends.
+const LANE_BUFFER: f64 = 1.0;
 
 /// Time step of [`keeps_clear`] (s).
 const CLEARANCE_STEP: f64 = 0.05;
@@ -120,7 +129,59 @@ pub struct DetourConfig {
     pub grid: usize,
 }
 
-/// Plans a detour from `start` to `rejoin` in `world` with `lane` as an extra obstacle.
+/// How far beside the lane the swerves' apex control points lie, beyond its half-width
+/// (world units), nearest first on each side. A quadratic B-spline passes about halfway
+/// to an interior control point, so these put the robot 0.25 to 0.75 off the lane.
+const SWERVE_OFFSETS: [f64; 4] = [0.8, 1.1, 0.5, 1.5];
+
+/// Starting guesses for the detour's search: control polygons that leave along the start
+/// heading, pass the lane on one side or the other with their interior points bowed out
+/// beside it, and come back along the rejoin heading. `K` points each.
+pub fn swerves(
+    start: &Pose2,
+    rejoin: &Pose2,
+    lane: &[Point2<f64>],
+    k: usize,
+) -> Vec<Vec<Point2<f64>>> {
+    if lane.len() != 4 || k < 5 {
+        return Vec::new();
+    }
+    let across = lane[3] - lane[0];
+    let half = 0.5 * across.norm();
+    let Some(normal) = across.try_normalize(1e-12) else {
+        return Vec::new();
+    };
+    let centre =
+        Point2::from((lane[0].coords + lane[1].coords + lane[2].coords + lane[3].coords) / 4.0);
+    let (a, b) = (start.position(), rejoin.position());
+    let reach = 0.35 * (b - a).norm();
+    let p1 = a + start.heading() * reach;
+    let p3 = b - rejoin.heading() * reach;
+    let mut out = Vec::new();
+    for offset in SWERVE_OFFSETS {
+        for side in [1.0, -1.0] {
+            let apex = normal * (side * (half + offset));
+            let mut polygon = vec![a, p1];
+            let inner = k - 4;
+            for i in 1..=inner {
+                // along p1 -> centre -> p3, bowed out most at the lane's centre
+                let t = i as f64 / (inner + 1) as f64;
+                let base = if t <= 0.5 {
+                    p1 + (centre - p1) * (2.0 * t)
+                } else {
+                    centre + (p3 - centre) * (2.0 * t - 1.0)
+                };
+                polygon.push(base + apex * (std::f64::consts::PI * t).sin());
+            }
+            polygon.extend([p3, b]);
+            out.push(polygon);
+        }
+    }
+    out
+}
+
+/// Plans a detour from `start` to `rejoin` in `world` with `lane` as an extra obstacle,
+/// the search started from the A* seeding and from [`swerves`] around the lane.
 pub fn plan_detour(
     world: &World,
     start: Pose2,
@@ -128,6 +189,7 @@ pub fn plan_detour(
     lane: Vec<Point2<f64>>,
     config: &DetourConfig,
 ) -> Result<PlanResult> {
+    let guesses = swerves(&start, &rejoin, &lane, config.control_points);
     let detour_world = world.with_extra_obstacles(&[lane], config.grid)?;
     let request = PlanRequest {
         start,
@@ -136,9 +198,72 @@ pub fn plan_detour(
         limits: config.limits,
         samples: None,
         init: InitKind::Seeded,
+        guesses,
         ga: config.ga.clone(),
     };
     plan_in(&detour_world, &request, &mut |_| {
         std::ops::ControlFlow::Continue(())
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn head_on_pair() -> (Mover, Mover) {
+        let fp = Footprint::new(0.5, 0.25, 0.075);
+        let robot = Mover::new(Pose2::new(0.0, 0.0, 0.0), 1.0, fp);
+        let obstacle = Mover::new(Pose2::new(10.0, 0.0, PI), 1.4, fp);
+        (robot, obstacle)
+    }
+
+    #[test]
+    fn a_wider_buffer_moves_the_rejoin_point_and_not_the_lane() {
+        let (robot, obstacle) = head_on_pair();
+        let one = passing(&robot, &obstacle, 0.1, 2.5, 1.0).unwrap();
+        let three = passing(&robot, &obstacle, 0.1, 2.5, 3.0).unwrap();
+        assert_eq!(one.lane, three.lane);
+        assert!((three.rejoin.x - one.rejoin.x - 2.0).abs() < 1e-12);
+        // the lane lies on the obstacle's line, from 2.5 ahead of the robot's front
+        let front = 0.5 - 0.075;
+        let xs: Vec<f64> = one.lane.iter().map(|p| p.x).collect();
+        assert!((xs.iter().cloned().fold(f64::INFINITY, f64::min) - (front + 2.5)).abs() < 1e-12);
+        assert!(one
+            .lane
+            .iter()
+            .all(|p| (p.y.abs() - (0.125 + 0.1)).abs() < 1e-12));
+        assert!(one.rejoin.x > xs.iter().cloned().fold(0.0, f64::max));
+    }
+
+    #[test]
+    fn swerves_hold_the_end_poses_and_bow_out_on_both_sides_of_the_lane() {
+        let (robot, obstacle) = head_on_pair();
+        let pass = passing(&robot, &obstacle, 0.1, 2.5, 1.0).unwrap();
+        let rejoin = Pose2::new(pass.rejoin.x, pass.rejoin.y, 0.0);
+        for k in [5, 7] {
+            let guesses = swerves(&robot.pose, &rejoin, &pass.lane, k);
+            assert_eq!(guesses.len(), 2 * SWERVE_OFFSETS.len());
+            let mut sides = (0, 0);
+            for g in &guesses {
+                assert_eq!(g.len(), k);
+                assert_eq!(g[0], robot.pose.position());
+                assert_eq!(g[k - 1], rejoin.position());
+                // the second and the last-but-one points on the heading rays (y = 0)
+                assert!(g[1].y.abs() < 1e-12 && g[1].x > 0.0);
+                assert!(g[k - 2].y.abs() < 1e-12 && g[k - 2].x < rejoin.x);
+                let apex = g[1..k - 1]
+                    .iter()
+                    .max_by(|a, b| a.y.abs().total_cmp(&b.y.abs()))
+                    .unwrap();
+                assert!(apex.y.abs() >= 0.225 + 0.5 - 1e-12, "{g:?}");
+                if apex.y > 0.0 {
+                    sides.0 += 1
+                } else {
+                    sides.1 += 1
+                }
+            }
+            assert_eq!(sides, (SWERVE_OFFSETS.len(), SWERVE_OFFSETS.len()));
+        }
+    }
 }

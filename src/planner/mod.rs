@@ -62,6 +62,10 @@ pub struct PlanRequest {
     pub samples: Option<usize>,
     /// How the first population is made.
     pub init: InitKind,
+    /// Control polygons (world units, `control_points` points from the start to the goal)
+    /// to start the search from as well: each enters the first population with a few
+    /// jittered copies. Only where the search begins, never what counts as feasible.
+    pub guesses: Vec<Vec<Point2<f64>>>,
     /// The genetic algorithm's settings.
     pub ga: GaConfig,
 }
@@ -81,6 +85,7 @@ impl PlanRequest {
             },
             samples: p.samples,
             init: p.init,
+            guesses: Vec::new(),
             ga: GaConfig {
                 population: p.population,
                 generations: p.generations,
@@ -454,10 +459,12 @@ pub fn plan_in(
         evaluator: PathEvaluator::new(world, request.limits, request.samples),
         d_ref: d_safe.max(0.1 * fp.width),
     };
-    let initial = match request.init {
+    let mut initial = match request.init {
         InitKind::Random => Vec::new(),
         InitKind::Seeded => seeded_population(world, request, &problem.encoding),
     };
+    initial.extend(guessed_population(world, request, &problem.encoding));
+    initial.truncate(request.ga.population);
     let mut ga_config = request.ga.clone();
     ga_config.threads = threads;
     let outcome = ga::run(&problem, &ga_config, initial, observer)?;
@@ -514,6 +521,42 @@ fn violation_text(e: &Evaluation, limits: &PathLimits) -> String {
 
 /// A quarter of the population around the A* route's control polygon, jittered; the
 /// rest is left to the random draw. Without a route, nothing is seeded.
+/// Each guessed control polygon as a chromosome, with jittered copies while there is
+/// room (a quarter of the population at most, the first guesses first).
+fn guessed_population(
+    world: &World,
+    request: &PlanRequest,
+    encoding: &PathEncoding,
+) -> Vec<Vec<f64>> {
+    let n = world.normalization();
+    let mut rng = ChaCha8Rng::seed_from_u64(request.ga.seed ^ 0x6E55);
+    let guesses: Vec<&Vec<Point2<f64>>> = request
+        .guesses
+        .iter()
+        .filter(|g| g.len() == request.control_points)
+        .collect();
+    let room = request.ga.population / 4;
+    let copies = (room / guesses.len().max(1)).max(1);
+    let jitter = 0.005;
+    let mut out = Vec::new();
+    for guess in guesses {
+        let unit: Vec<Point2<f64>> = guess.iter().map(|p| n.to_unit(p)).collect();
+        let centre = encoding.encode(&unit);
+        for copy in 0..copies {
+            out.push(if copy == 0 {
+                centre.clone()
+            } else {
+                centre
+                    .iter()
+                    .map(|g| g + jitter * (2.0 * rng.random::<f64>() - 1.0))
+                    .collect()
+            });
+        }
+    }
+    out.truncate(room);
+    out
+}
+
 fn seeded_population(
     world: &World,
     request: &PlanRequest,
