@@ -177,31 +177,27 @@ def test_monte_carlo_batch_has_no_collision() -> None:
     assert outcomes.get("reached_goal", 0) >= 0.95 * runs, outcomes
 
 
+def where_line_meets(path: LineString, m: dict[str, Any]) -> tuple[float, float, float]:
+    """Where a mover's line first meets the path (shapely): the path's arc length there,
+    the path's heading there, and the mover's distance to it."""
+    far = (m["x"] + 60 * math.cos(m["theta"]), m["y"] + 60 * math.sin(m["theta"]))
+    meet = path.intersection(LineString([(m["x"], m["y"]), far]))
+    first = min(getattr(meet, "geoms", [meet]), key=lambda p: path.project(p))
+    arc = path.project(first)
+    ahead = path.interpolate(arc + 0.05)
+    heading = math.atan2(ahead.y - first.y, ahead.x - first.x)
+    return arc, heading, math.hypot(first.x - m["x"], first.y - m["y"])
+
+
 def test_paper_experiment_accelerates_for_the_crossing_then_detours_head_on() -> None:
     s, global_plan = bs.paper_experiment()
     crossing, head_on = (dict(m) for m in s.moving_obstacles)
     assert crossing["speed"] == head_on["speed"] == 1.4 and s.robot["speed"] == 1.0
     # shapely: the first mover's line meets the planned path at right angles, and the
     # robot, at cruise speed, gets there more than a second before the mover does
-    path = LineString(global_plan.poses[:, :2])
-    far = 40.0
-    line = LineString(
-        [
-            (crossing["x"], crossing["y"]),
-            (
-                crossing["x"] + far * math.cos(crossing["theta"]),
-                crossing["y"] + far * math.sin(crossing["theta"]),
-            ),
-        ]
-    )
-    meet = path.intersection(line)
-    first = min(getattr(meet, "geoms", [meet]), key=lambda p: path.project(p))
-    s_robot = path.project(first)
-    ahead = path.interpolate(s_robot + 0.05)
-    heading = math.atan2(ahead.y - first.y, ahead.x - first.x)
+    s_robot, heading, reach = where_line_meets(LineString(global_plan.poses[:, :2]), crossing)
     assert abs(math.cos(heading - crossing["theta"])) < 0.1
-    t_mover = math.hypot(first.x - crossing["x"], first.y - crossing["y"]) / 1.4
-    assert t_mover - s_robot / 1.0 > 1.0
+    assert reach / 1.4 - s_robot / 1.0 > 1.0
 
     r = bs.simulate(s, global_plan)
     assessed = [e for e in r.events if e["kind"] == "assessed"]
@@ -235,16 +231,10 @@ def test_a_crossing_can_be_placed_at_a_chosen_place_angle_and_offset() -> None:
     placed = bs.place_mover(s, plan, "crossing", seed=5, at=0.5, angle=math.pi / 3, offset=2.0)
     m = dict(placed.moving_obstacles[-1])
     path = LineString(plan.poses[:, :2])
-    far = (m["x"] + 60 * math.cos(m["theta"]), m["y"] + 60 * math.sin(m["theta"]))
-    meet = path.intersection(LineString([(m["x"], m["y"]), far]))
-    first = min(getattr(meet, "geoms", [meet]), key=lambda p: path.project(p))
-    arc = path.project(first)
+    arc, heading, reach = where_line_meets(path, m)
     assert arc == pytest.approx(0.5 * path.length, abs=0.15)  # where asked (samples apart)
-    ahead = path.interpolate(arc + 0.05)
-    heading = math.atan2(ahead.y - first.y, ahead.x - first.x)
     assert math.remainder(m["theta"] - heading, math.tau) == pytest.approx(math.pi / 3, abs=0.05)
-    arrival = math.hypot(first.x - m["x"], first.y - m["y"]) / m["speed"]
-    assert arrival - arc / s.robot["speed"] == pytest.approx(2.0, abs=0.15)
+    assert reach / m["speed"] - arc / s.robot["speed"] == pytest.approx(2.0, abs=0.15)
     with pytest.raises(bs.ArgumentError, match="at: must be in"):
         bs.place_mover(s, plan, "crossing", seed=5, at=1.5)
 
