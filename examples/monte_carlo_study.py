@@ -8,7 +8,7 @@ are placed on a collision course with that path (``bs.place_mover``) and the run
 simulated with the same plan. The table counts, per kind of encounter, the runs that
 reached the goal, collided, made a detour, or were reported unavoidable, and the
 placements refused: a head-on encounter needs a straight stretch of path with room for
-a detour on both sides, and ``place_mover`` raises ``bs.ArgumentError`` where there is
+a detour beside it, and ``place_mover`` raises ``bs.ArgumentError`` where there is
 none. ``benches/monte_carlo.py`` is the bigger version, with an independent shapely
 collision check.
 

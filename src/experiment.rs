@@ -256,7 +256,6 @@ pub fn paper_experiment(seed: u64) -> Result<(Scenario, PlanResult)> {
             let head_on = Placement {
                 after: s_cross + HEAD_ON_AFTER_CROSSING,
                 rank: Some(rank),
-                both_sides: false,
                 ..Placement::default()
             };
             let candidate =

@@ -270,7 +270,7 @@ def place_mover(
     angle: float | None = None,
     offset: float | None = None,
     min_room: float = ...,
-    both_sides: bool = True,
+    both_sides: bool = False,
 ) -> Scenario: ...
 
 DEMO_SEED: int

@@ -381,10 +381,10 @@ pub fn simulate(
 /// A copy of `scenario` with one more moving obstacle of `kind` (`"crossing"`,
 /// `"head_on"`, `"overtaking"`) placed, from `seed`, to conflict with `plan`'s path.
 /// A crossing's `at` (share of the path), `angle` and arrival `offset` are drawn from the
-/// seed unless given; a head-on needs `min_room` beside a straight stretch, on both sides
-/// unless `both_sides` is false.
+/// seed unless given; a head-on needs `min_room` beside a straight stretch, on one side
+/// (on both with `both_sides`).
 #[pyfunction]
-#[pyo3(signature = (scenario, plan, kind, seed, *, at = None, angle = None, offset = None, min_room = random::HEAD_ON_ROOM, both_sides = true))]
+#[pyo3(signature = (scenario, plan, kind, seed, *, at = None, angle = None, offset = None, min_room = random::HEAD_ON_ROOM, both_sides = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn place_mover(
     scenario: &PyScenario,

@@ -432,8 +432,8 @@ pub struct Placement {
 
 impl Default for Placement {
     /// The random trials' placement: crossings drawn from the seed; head-on anywhere,
-    /// [`HEAD_ON_ROOM`] on both sides, [`HEAD_ON_TURN`], a random stretch among those
-    /// that qualify.
+    /// [`HEAD_ON_ROOM`] on one side, [`HEAD_ON_TURN`], a random stretch among those that
+    /// qualify.
     fn default() -> Self {
         Placement {
             at: None,
@@ -442,7 +442,7 @@ impl Default for Placement {
             after: 0.0,
             min_room: HEAD_ON_ROOM,
             max_turn: HEAD_ON_TURN,
-            both_sides: true,
+            both_sides: false,
             rank: None,
         }
     }
