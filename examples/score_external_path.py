@@ -54,44 +54,24 @@ REPORTED = (
 # (9.3, 9.3), both headings 45 degrees. A quadratic B-spline leaves its first point along
 # the first leg and arrives along the last one, so the second point and the one before
 # last sit on the diagonal to match those headings.
+# around the obstacles, every corner wide enough to steer through: feasible
+AROUND = [
+    [0.7, 0.7],
+    [1.4, 1.4],
+    [1.6, 2.9],
+    [3.2, 3.2],
+    [3.8, 5.8],
+    [5.8, 6.0],
+    [6.0, 8.6],
+    [8.6, 8.6],
+    [9.3, 9.3],
+]
 HAND_DRAWN: dict[str, list[list[float]]] = {
-    # around the obstacles, every corner wide enough to steer through: feasible
-    "hand_drawn": [
-        [0.7, 0.7],
-        [1.4, 1.4],
-        [1.6, 2.9],
-        [3.2, 3.2],
-        [3.8, 5.8],
-        [5.8, 6.0],
-        [6.0, 8.6],
-        [8.6, 8.6],
-        [9.3, 9.3],
-    ],
+    "hand_drawn": AROUND,
     # the same with a kink at (3.6, 3.0): clear of obstacles, but too sharp a turn
-    "sharp_kink": [
-        [0.7, 0.7],
-        [1.4, 1.4],
-        [1.6, 2.9],
-        [3.2, 3.2],
-        [3.6, 3.0],
-        [3.8, 5.8],
-        [5.8, 6.0],
-        [6.0, 8.6],
-        [8.6, 8.6],
-        [9.3, 9.3],
-    ],
+    "sharp_kink": [*AROUND[:4], [3.6, 3.0], *AROUND[4:]],
     # drivable and clear, but it stops short of the goal, facing the wrong way: refused
-    "stops_short": [
-        [0.7, 0.7],
-        [1.4, 1.4],
-        [1.6, 2.9],
-        [3.2, 3.2],
-        [3.8, 5.8],
-        [5.8, 6.0],
-        [6.0, 8.6],
-        [8.0, 8.6],
-        [8.6, 8.0],
-    ],
+    "stops_short": [*AROUND[:7], [8.0, 8.6], [8.6, 8.0]],
 }
 
 

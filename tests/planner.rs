@@ -2,15 +2,10 @@
 //! world is reported as such, and a seed fixes the result whatever the thread count.
 
 use bumpsurf::planner::{plan, PlanStatus};
-use bumpsurf::scenario::{InitKind, Scenario, StaticObstacle};
+use bumpsurf::scenario::{InitKind, StaticObstacle};
 
-fn example(name: &str) -> Scenario {
-    Scenario::load(format!(
-        "{}/scenarios/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
+mod common;
+use common::example;
 
 #[test]
 fn example_scenarios_plan_feasibly() {

@@ -1,16 +1,10 @@
 //! The dynamic phase on the example encounters: the actions the paper prescribes, and
 //! the robot at its goal without a collision.
 
-use bumpsurf::scenario::Scenario;
 use bumpsurf::sim::simulate;
 
-fn example(name: &str) -> Scenario {
-    Scenario::load(format!(
-        "{}/scenarios/{name}.json",
-        env!("CARGO_MANIFEST_DIR")
-    ))
-    .unwrap()
-}
+mod common;
+use common::example;
 
 #[test]
 fn crossing_robot_first_accelerates() {

@@ -56,28 +56,30 @@ def assert_png(path: Path) -> None:
     assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 5_000, path
 
 
+def run_in_tmp(example: str, factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    """Runs an example with --quick into a fresh folder: the folder and what it printed."""
+    out = factory.mktemp(example)
+    return out, run(example, out)
+
+
 @pytest.fixture(scope="module")
 def quick_start(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
-    out = tmp_path_factory.mktemp("quick_start")
-    return out, run("quick_start", out)
+    return run_in_tmp("quick_start", tmp_path_factory)
 
 
 @pytest.fixture(scope="module")
 def custom_world(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
-    out = tmp_path_factory.mktemp("custom_world")
-    return out, run("custom_world", out)
+    return run_in_tmp("custom_world", tmp_path_factory)
 
 
 @pytest.fixture(scope="module")
 def scores(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
-    out = tmp_path_factory.mktemp("score_external_path")
-    return out, run("score_external_path", out)
+    return run_in_tmp("score_external_path", tmp_path_factory)
 
 
 @pytest.fixture(scope="module")
 def monte_carlo(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
-    out = tmp_path_factory.mktemp("monte_carlo_study")
-    return out, run("monte_carlo_study", out)
+    return run_in_tmp("monte_carlo_study", tmp_path_factory)
 
 
 def test_quick_start_plans_and_reaches_the_goal(quick_start: tuple[Path, str]) -> None:
