@@ -136,7 +136,7 @@ pub fn random_scenario(
 
 /// The demo's default seed: one whose head-on detour the 5-point GA finds (the README
 /// says how often it does over seeds 1-10).
-pub const DEMO_SEED: u64 = 6;
+pub const DEMO_SEED: u64 = 1;
 
 /// Where the first mover of the paper's experiment may cross, as shares of the path, in
 /// order of preference.

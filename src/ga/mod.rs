@@ -83,6 +83,21 @@ pub trait Problem: Sync {
     fn groups(&self) -> &[usize];
     /// Scores a chromosome.
     fn score(&self, genes: &[f64], scratch: &mut Self::Scratch) -> Score;
+
+    /// Scores a whole generation on `pool`, in order. The default scores each chromosome
+    /// on its own; a problem whose chromosomes share parts may reuse work between them
+    /// (and across generations), as long as every score stays a pure function of its
+    /// chromosome, which keeps runs bit-identical whatever the thread count.
+    fn score_all(&self, population: &[Vec<f64>], pool: &rayon::ThreadPool) -> Vec<Score> {
+        pool.install(|| {
+            population
+                .par_iter()
+                .map_init(Self::Scratch::default, |scratch, genes| {
+                    self.score(genes, scratch)
+                })
+                .collect()
+        })
+    }
 }
 
 /// What one generation looked like.
@@ -155,16 +170,7 @@ pub fn run<P: Problem>(
         population.push(random_chromosome(lower, upper, &mut rng));
     }
 
-    let score_all = |population: &[Vec<f64>]| -> Vec<Score> {
-        pool.install(|| {
-            population
-                .par_iter()
-                .map_init(P::Scratch::default, |scratch, genes| {
-                    problem.score(genes, scratch)
-                })
-                .collect()
-        })
-    };
+    let score_all = |population: &[Vec<f64>]| problem.score_all(population, &pool);
 
     let mut scores = score_all(&population);
     let mut evaluations = population.len();

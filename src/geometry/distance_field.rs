@@ -1,57 +1,210 @@
-//! A sampled distance field of an obstacle set: a cheap, sound lower bound on the distance
-//! from a shape to the obstacles, so that exact queries are made only near them.
+//! A sampled signed distance field of an obstacle set: cheap, sound bounds on the distance
+//! from a point (and so from the robot's rectangle) to the obstacles, so that exact
+//! queries are made only where the bounds cannot decide.
 //!
-//! The distance to a set is 1-Lipschitz, so for any grid node `g` and any point `q`,
-//! `d(q) ≥ d(g) - |q - g|`; for a shape within radius `R` of a point `c`, its distance to
-//! the obstacles is at least `d(g) - |c - g| - R`. When that bound already reaches the
-//! distance one cares about, the exact query can be skipped without changing any answer.
+//! Each node of a regular grid holds a value `v` with two guarantees:
+//!
+//! * outside every obstacle, `v` is the exact distance to the nearest obstacle edge,
+//!   or the band radius `R` when no edge is within `R` (so `v ≤ d`);
+//! * inside an obstacle, `v = -r` where the disc of radius `r` around the node lies inside
+//!   that obstacle (`r` is the distance to the nearest edge of any obstacle, capped at `R`).
+//!
+//! The distance to a set is 1-Lipschitz, so for a point `q` and its nearest node `g`,
+//! which is at most half a cell diagonal `h` away, `d(q) ≥ v(g) - h`, and `q` lies inside
+//! an obstacle when `v(g) + h < 0`. (The exact offset `|q - g|` would be a little
+//! tighter; the constant saves a square root per lookup on the planner's hot path.)
+//! Values are stored as `f32`, rounded towards zero, which keeps both guarantees.
+//!
+//! The field is built edge by edge: every edge updates only the nodes within `R` of it
+//! (point-to-segment distances, no general query), and a scanline pass per row tells
+//! inside from outside, so building costs about the obstacles' perimeter times the band.
 
 use parry2d_f64::na::Point2;
 
 use super::{Bounds, ObstacleSet};
+
+/// The most nodes a field may have; a finer step is coarsened to fit (the field only
+/// saves exact queries, so any step is sound).
+pub const MAX_FIELD_NODES: usize = 1 << 24;
 
 /// Distances from the nodes of a regular grid to an obstacle set.
 #[derive(Debug, Clone)]
 pub struct DistanceField {
     origin: Point2<f64>,
     step: f64,
+    inverse_step: f64,
+    /// Half the cell diagonal, a little rounded up: no point is farther from its nearest
+    /// node.
+    half_diagonal: f64,
     nx: usize,
     ny: usize,
-    values: Vec<f64>,
+    /// The band radius `R`.
+    band: f64,
+    /// Row-major by `y`: node `(i, j)` at `j * nx + i`.
+    values: Vec<f32>,
 }
 
 impl DistanceField {
-    /// Samples the distance to `obstacles` over `bounds` with grid step `step`.
-    pub fn new(obstacles: &ObstacleSet, bounds: &Bounds, step: f64) -> Self {
+    /// Samples the signed distance to `obstacles` over `bounds` with grid step `step`
+    /// (coarsened to stay within [`MAX_FIELD_NODES`]), exact within `band` of the
+    /// obstacles' edges.
+    pub fn new(obstacles: &ObstacleSet, bounds: &Bounds, step: f64, band: f64) -> Self {
+        let area = bounds.width().max(step) * bounds.height().max(step);
+        let step = step.max((area / MAX_FIELD_NODES as f64).sqrt() * 1.01);
         let nx = (bounds.width() / step).ceil() as usize + 1;
         let ny = (bounds.height() / step).ceil() as usize + 1;
         let origin = Point2::new(bounds.xmin, bounds.ymin);
-        let mut values = Vec::with_capacity(nx * ny);
-        for i in 0..nx {
-            for j in 0..ny {
-                let p = origin + parry2d_f64::na::Vector2::new(i as f64, j as f64) * step;
-                values.push(obstacles.distance_to_point(&p));
+        let mut distance = vec![band; nx * ny];
+        for polygon in obstacles.polygons() {
+            for (k, &a) in polygon.iter().enumerate() {
+                let b = polygon[(k + 1) % polygon.len()];
+                update_near_segment(&mut distance, (origin, step, nx, ny), a, b, band);
             }
+        }
+        let mut values: Vec<f32> = distance.iter().map(|&d| toward_zero(d)).collect();
+        for polygon in obstacles.polygons() {
+            mark_inside(&mut values, &distance, (origin, step, nx, ny), polygon);
         }
         DistanceField {
             origin,
             step,
+            inverse_step: 1.0 / step,
+            half_diagonal: step * (0.5 * std::f64::consts::SQRT_2) * (1.0 + 1e-12),
             nx,
             ny,
+            band,
             values,
         }
+    }
+
+    /// The grid step.
+    pub fn step(&self) -> f64 {
+        self.step
+    }
+
+    /// The band radius: bounds never exceed it.
+    pub fn band(&self) -> f64 {
+        self.band
+    }
+
+    /// A lower bound on the distance from `point` to the obstacles (`-∞` outside the
+    /// grid), and whether `point` certainly lies inside one.
+    #[inline]
+    pub fn bounds_at(&self, point: &Point2<f64>) -> (f64, bool) {
+        // The nearest node, `floor(t + 1/2)` by truncation once `t + 1/2` is known to be
+        // non-negative (cheaper than `round`, a library call on baseline x86-64).
+        let local = (point - self.origin) * self.inverse_step;
+        let (ti, tj) = (local.x + 0.5, local.y + 0.5);
+        if !(ti >= 0.0 && tj >= 0.0 && ti < self.nx as f64 && tj < self.ny as f64) {
+            return (f64::NEG_INFINITY, false);
+        }
+        let (i, j) = (ti as usize, tj as usize);
+        let value = f64::from(self.values[j * self.nx + i]);
+        (value - self.half_diagonal, value + self.half_diagonal < 0.0)
     }
 
     /// A lower bound on the distance from `point` to the obstacles (`-∞` outside the grid).
     #[inline]
     pub fn lower_bound(&self, point: &Point2<f64>) -> f64 {
-        let local = (point - self.origin) / self.step;
-        let (i, j) = (local.x.round(), local.y.round());
-        if i < 0.0 || j < 0.0 || i >= self.nx as f64 || j >= self.ny as f64 {
-            return f64::NEG_INFINITY;
+        self.bounds_at(point).0
+    }
+}
+
+/// The `f32` nearest to `v` on the side of zero: `|result| ≤ |v|`, same sign.
+fn toward_zero(v: f64) -> f32 {
+    let f = v as f32;
+    if f64::from(f).abs() > v.abs() && f != 0.0 {
+        // For either sign, the next smaller bit pattern is nearer zero.
+        f32::from_bits(f.to_bits() - 1)
+    } else {
+        f
+    }
+}
+
+type Grid = (Point2<f64>, f64, usize, usize);
+
+/// Lowers every node within `band` of the segment `ab` to its distance from it.
+fn update_near_segment(
+    distance: &mut [f64],
+    (origin, step, nx, ny): Grid,
+    a: Point2<f64>,
+    b: Point2<f64>,
+    band: f64,
+) {
+    let to_index = |v: f64, n: usize| (v / step).clamp(0.0, (n - 1) as f64);
+    let (x0, x1) = (
+        a.x.min(b.x) - band - origin.x,
+        a.x.max(b.x) + band - origin.x,
+    );
+    let (y0, y1) = (
+        a.y.min(b.y) - band - origin.y,
+        a.y.max(b.y) + band - origin.y,
+    );
+    let (i0, i1) = (
+        to_index(x0, nx).floor() as usize,
+        to_index(x1, nx).ceil() as usize,
+    );
+    let (j0, j1) = (
+        to_index(y0, ny).floor() as usize,
+        to_index(y1, ny).ceil() as usize,
+    );
+    let ab = b - a;
+    let inverse_length_squared = if ab.norm_squared() > 0.0 {
+        1.0 / ab.norm_squared()
+    } else {
+        0.0
+    };
+    for j in j0..=j1 {
+        let y = origin.y + j as f64 * step;
+        let row = &mut distance[j * nx..(j + 1) * nx];
+        for (i, slot) in row.iter_mut().enumerate().take(i1 + 1).skip(i0) {
+            let p = Point2::new(origin.x + i as f64 * step, y);
+            let t = ((p - a).dot(&ab) * inverse_length_squared).clamp(0.0, 1.0);
+            let d = (p - (a + ab * t)).norm();
+            if d < *slot {
+                *slot = d;
+            }
         }
-        let offset = (local - parry2d_f64::na::Vector2::new(i, j)).norm() * self.step;
-        self.values[i as usize * self.ny + j as usize] - offset
+    }
+}
+
+/// Negates the values of the nodes strictly inside `polygon` (even-odd rule per row).
+fn mark_inside(
+    values: &mut [f32],
+    distance: &[f64],
+    (origin, step, nx, ny): Grid,
+    polygon: &[Point2<f64>],
+) {
+    let (ymin, ymax) = polygon
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.y), hi.max(p.y))
+        });
+    let j0 = (((ymin - origin.y) / step).ceil().max(0.0) as usize).min(ny);
+    let j1 = (((ymax - origin.y) / step).floor().max(-1.0) + 1.0) as usize;
+    let mut crossings = Vec::new();
+    for j in j0..j1.min(ny) {
+        let y = origin.y + j as f64 * step;
+        crossings.clear();
+        for (k, a) in polygon.iter().enumerate() {
+            let b = &polygon[(k + 1) % polygon.len()];
+            if (a.y > y) != (b.y > y) {
+                crossings.push(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+            }
+        }
+        crossings.sort_by(f64::total_cmp);
+        for pair in crossings.chunks_exact(2) {
+            let i0 = ((pair[0] - origin.x) / step).ceil().max(0.0) as usize;
+            let i1 = ((pair[1] - origin.x) / step).floor();
+            if i1 < 0.0 {
+                continue;
+            }
+            for i in i0..=(i1 as usize).min(nx - 1) {
+                let index = j * nx + i;
+                // Nodes on an edge have distance 0 either way.
+                values[index] = -toward_zero(distance[index]);
+            }
+        }
     }
 }
 
@@ -59,29 +212,59 @@ impl DistanceField {
 mod tests {
     use super::*;
 
-    #[test]
-    fn the_bound_never_exceeds_the_true_distance() {
-        let square = vec![
+    fn l_shape() -> ObstacleSet {
+        let l = vec![
             Point2::new(4.0, 4.0),
-            Point2::new(6.0, 4.0),
-            Point2::new(6.0, 6.0),
-            Point2::new(4.0, 6.0),
+            Point2::new(7.0, 4.0),
+            Point2::new(7.0, 5.0),
+            Point2::new(5.0, 5.0),
+            Point2::new(5.0, 7.0),
+            Point2::new(4.0, 7.0),
         ];
-        let set = ObstacleSet::new(vec![square]).unwrap();
-        let field = DistanceField::new(&set, &Bounds::new(0.0, 0.0, 10.0, 10.0), 0.3);
-        for k in 0..2000 {
+        let square = vec![
+            Point2::new(1.0, 1.0),
+            Point2::new(2.0, 1.2),
+            Point2::new(1.8, 2.0),
+            Point2::new(0.9, 1.9),
+        ];
+        ObstacleSet::new(vec![l, square]).unwrap()
+    }
+
+    #[test]
+    fn the_bounds_are_sound_and_tight() {
+        let set = l_shape();
+        let step = 0.05;
+        let field = DistanceField::new(&set, &Bounds::new(0.0, 0.0, 10.0, 10.0), step, 1.0);
+        let mut inside_found = 0;
+        for k in 0..20_000 {
             let p = Point2::new(
                 (k as f64 * 0.618_034).fract() * 10.0,
                 (k as f64 * 0.414_214).fract() * 10.0,
             );
             let exact = set.distance_to_point(&p);
-            let bound = field.lower_bound(&p);
-            assert!(bound <= exact + 1e-12);
-            // the nearest node is within step / √2, and the bound loses twice that at most
-            assert!(
-                bound >= exact - 0.3 * std::f64::consts::SQRT_2 - 1e-12,
-                "{bound} {exact}"
-            );
+            let (bound, inside) = field.bounds_at(&p);
+            assert!(bound <= exact + 1e-6, "{p} {bound} {exact}");
+            if exact < 0.9 && exact > 0.0 {
+                // the nearest node is within step / √2, and the bound loses twice that at most
+                assert!(bound >= exact - step * std::f64::consts::SQRT_2 - 1e-6);
+            }
+            if inside {
+                inside_found += 1;
+                assert!(set.contains_point(&p), "{p}");
+                assert!(set.depth(&p) > 0.0);
+            } else if set.depth(&p) > 2.0 * step {
+                panic!("{p} lies {} deep but is not marked inside", set.depth(&p));
+            }
+        }
+        assert!(inside_found > 1000);
+    }
+
+    #[test]
+    fn rounding_to_f32_never_grows_a_magnitude() {
+        for v in [0.1, 1.0 / 3.0, -1.0 / 3.0, 1e-30, -7.3e5, 0.0] {
+            let f = toward_zero(v);
+            assert!(f64::from(f).abs() <= v.abs());
+            assert!(f64::from(f).signum() * v.signum() >= 0.0);
         }
     }
 }

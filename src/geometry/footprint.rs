@@ -90,6 +90,27 @@ impl Footprint {
         0.5 * self.length.hypot(self.width)
     }
 
+    /// The largest distance from the reference point to a point of the rectangle (a rear
+    /// or front corner): no point of the rectangle moves faster than `1 + κ r` times the
+    /// reference point when it drives a path of curvature `κ`.
+    pub fn reach(&self) -> f64 {
+        let along = self.rear_overhang.max(self.length - self.rear_overhang);
+        along.hypot(0.5 * self.width)
+    }
+
+    /// Discs along the centre line whose union covers the rectangle: a distance bound
+    /// for the rectangle from distances at a few points.
+    pub fn disc_cover(&self) -> DiscCover {
+        let count = ((2.0 * self.length / self.width).ceil() as usize).clamp(1, DiscCover::MAX);
+        let piece = self.length / count as f64;
+        DiscCover {
+            count,
+            radius: (0.5 * piece).hypot(0.5 * self.width),
+            first: 0.5 * piece - self.rear_overhang,
+            spacing: piece,
+        }
+    }
+
     /// The four corners, counter-clockwise from the rear right.
     pub fn corners(&self, pose: &Pose2) -> [Point2<f64>; 4] {
         self.corners_at(&pose.position(), &pose.heading())
@@ -110,6 +131,36 @@ impl Footprint {
     }
 }
 
+/// Discs of one radius centred on the rectangle's centre line, covering it: the rectangle
+/// is cut across into `count` equal pieces, each inside the disc through its corners.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DiscCover {
+    /// How many discs.
+    pub count: usize,
+    /// Their common radius.
+    pub radius: f64,
+    /// Distance of the first centre ahead of the reference point (negative: behind it).
+    pub first: f64,
+    /// Distance between consecutive centres.
+    pub spacing: f64,
+}
+
+impl DiscCover {
+    /// The most discs a cover uses (a very long, thin robot is covered less tightly).
+    pub const MAX: usize = 8;
+
+    /// The centres for a robot at `position` facing the unit vector `heading`.
+    #[inline]
+    pub fn centres(
+        &self,
+        position: &Point2<f64>,
+        heading: &Vector2<f64>,
+    ) -> impl Iterator<Item = Point2<f64>> + '_ {
+        let (p, t) = (*position, *heading);
+        (0..self.count).map(move |i| p + t * (self.first + self.spacing * i as f64))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -120,6 +171,34 @@ mod tests {
         let c = fp.corners(&Pose2::new(1.0, 2.0, 0.0));
         assert!((c[0] - Point2::new(0.925, 1.875)).norm() < 1e-15);
         assert!((c[2] - Point2::new(1.425, 2.125)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn the_disc_cover_covers_the_rectangle() {
+        for fp in [
+            Footprint::new(0.5, 0.25, 0.075),
+            Footprint::new(4.5, 1.8, 0.9),
+            Footprint::new(0.3, 0.6, 0.15),
+        ] {
+            let cover = fp.disc_cover();
+            let pose = Pose2::new(1.0, -2.0, 0.4);
+            let (p, t) = (pose.position(), pose.heading());
+            let n = Vector2::new(-t.y, t.x);
+            let centres: Vec<_> = cover.centres(&p, &t).collect();
+            for a in 0..=20 {
+                for b in 0..=20 {
+                    let along = -fp.rear_overhang + fp.length * a as f64 / 20.0;
+                    let across = fp.width * (b as f64 / 20.0 - 0.5);
+                    let q = p + t * along + n * across;
+                    let nearest = centres
+                        .iter()
+                        .map(|c| (q - c).norm())
+                        .fold(f64::MAX, f64::min);
+                    assert!(nearest <= cover.radius + 1e-12, "{fp:?}");
+                }
+            }
+            assert!(fp.reach() >= fp.circumradius());
+        }
     }
 
     #[test]

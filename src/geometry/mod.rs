@@ -9,7 +9,7 @@ pub mod polygon;
 
 pub use bounds::Bounds;
 pub use distance_field::DistanceField;
-pub use footprint::{Footprint, Pose2};
+pub use footprint::{DiscCover, Footprint, Pose2};
 pub use obstacles::{DecompositionError, ObstacleSet};
 
 use parry2d_f64::na::{Point2, Vector2};
@@ -20,8 +20,9 @@ use parry2d_f64::na::{Point2, Vector2};
 pub struct Clearance<'a> {
     /// The obstacles.
     pub obstacles: &'a ObstacleSet,
-    /// A distance field of `obstacles`, to skip exact queries far from them.
-    pub field: Option<&'a DistanceField>,
+    /// A distance field of `obstacles` and the footprint's disc cover, to bound the
+    /// clearance without exact queries far from the obstacles (or deep inside them).
+    pub field: Option<(&'a DistanceField, &'a DiscCover)>,
     /// The world's rectangle, whose outside is an obstacle.
     pub bounds: &'a Bounds,
     /// The robot's rectangle.
@@ -38,19 +39,71 @@ impl Clearance<'_> {
 
     /// [`Clearance::at`] for a reference point and a unit heading vector (no angle needed).
     pub fn at_heading(&self, position: &Point2<f64>, heading: &Vector2<f64>, cutoff: f64) -> f64 {
-        let fp = self.footprint;
-        let border = self
-            .bounds
-            .border_distance(&fp.corners_at(position, heading));
-        let cutoff = cutoff.min(border);
-        if let Some(field) = self.field {
-            let centre = position + heading * fp.center_offset();
-            if field.lower_bound(&centre) - fp.circumradius() >= cutoff {
-                return cutoff;
-            }
+        let FieldBound {
+            bound,
+            border,
+            overlap,
+        } = self.field_bound(position, heading, cutoff);
+        if overlap || bound >= border.min(cutoff) {
+            return bound;
         }
+        let fp = self.footprint;
+        let cutoff = cutoff.min(border);
         self.obstacles
             .distance_below(&fp.isometry_at(position, heading), &fp.cuboid(), cutoff)
             .unwrap_or(cutoff)
     }
+
+    /// A sound lower bound of [`Clearance::at_heading`] with the same `cutoff`, from the
+    /// border (exact) and the distance field alone: never an exact obstacle query.
+    ///
+    /// Without a field it is the border distance capped at `cutoff` when there are no
+    /// obstacles, and 0 otherwise.
+    #[inline]
+    pub fn lower_bound(&self, position: &Point2<f64>, heading: &Vector2<f64>, cutoff: f64) -> f64 {
+        self.field_bound(position, heading, cutoff).bound
+    }
+
+    #[inline]
+    fn field_bound(
+        &self,
+        position: &Point2<f64>,
+        heading: &Vector2<f64>,
+        cutoff: f64,
+    ) -> FieldBound {
+        let fp = self.footprint;
+        let border = self
+            .bounds
+            .border_distance(&fp.corners_at(position, heading));
+        let cap = cutoff.min(border);
+        let answer = |bound, overlap| FieldBound {
+            bound,
+            border,
+            overlap,
+        };
+        if self.obstacles.is_empty() {
+            return answer(cap, false);
+        }
+        let Some((field, cover)) = self.field else {
+            return answer(0.0, false);
+        };
+        let mut lowest = f64::INFINITY;
+        for centre in cover.centres(position, heading) {
+            let (lower, inside) = field.bounds_at(&centre);
+            if inside {
+                return answer(0.0, true);
+            }
+            lowest = lowest.min(lower);
+        }
+        answer((lowest - cover.radius).clamp(0.0, cap), false)
+    }
+}
+
+/// What the distance field tells of a footprint: a lower bound of its clearance (capped by
+/// the border and the cutoff), the border distance, and whether the footprint certainly
+/// overlaps an obstacle (its clearance is then exactly 0).
+struct FieldBound {
+    bound: f64,
+    border: f64,
+    overlap: bool,
 }

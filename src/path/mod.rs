@@ -2,10 +2,13 @@
 //! control polygon is scored ([`evaluate`]), and a chosen path as the robot drives it
 //! ([`route`]).
 
+pub mod certify;
 pub mod encoding;
 pub mod evaluate;
 pub mod route;
 
 pub use encoding::PathEncoding;
-pub use evaluate::{EvaluatedPath, Evaluation, PathEvaluator, PathLimits, PathSamples, Scratch};
+pub use evaluate::{
+    EvaluatedPath, Evaluation, PathEvaluator, PathLimits, PathSamples, PieceFigures, Scratch,
+};
 pub use route::Route;

@@ -2,6 +2,7 @@
 //! [`PathEncoding`] and [`PathEvaluator`], and the [`ga`](crate::ga) together give a
 //! [`PlanResult`] whose [`PlanStatus`] always says what the path is worth.
 
+mod problem;
 pub mod seeding;
 
 use std::ops::ControlFlow;
@@ -12,12 +13,13 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
-use crate::ga::{self, GaConfig, GenerationStats, Problem, Score, StopReason, MAX_THREADS};
+use crate::ga::{self, GaConfig, GenerationStats, StopReason, MAX_THREADS};
 use crate::geometry::Pose2;
-use crate::path::{EvaluatedPath, Evaluation, PathEncoding, PathEvaluator, PathLimits, Scratch};
+use crate::path::{EvaluatedPath, Evaluation, PathEncoding, PathEvaluator, PathLimits};
 use crate::scenario::{InitKind, Scenario};
 use crate::world::World;
 use crate::{Error, Result};
+use problem::PathProblem;
 
 /// What a plan is worth, after OMPL's `PlannerStatus`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -204,74 +206,6 @@ impl PlanResult {
     }
 }
 
-/// The GA's view of a planning query.
-struct PathProblem<'w> {
-    encoding: PathEncoding,
-    evaluator: PathEvaluator<'w>,
-    /// Clearance shortfalls are measured in units of this distance.
-    d_ref: f64,
-}
-
-/// Per-thread buffers of [`PathProblem`].
-#[derive(Default)]
-struct PathScratch {
-    polygon: Vec<Point2<f64>>,
-    eval: Scratch,
-}
-
-impl PathProblem<'_> {
-    fn control_points(&self, genes: &[f64], out: &mut Vec<Point2<f64>>) {
-        self.encoding.decode_into(genes, out);
-        let n = self.evaluator.world().normalization();
-        for p in out.iter_mut() {
-            *p = n.to_world(p);
-        }
-    }
-}
-
-impl Problem for PathProblem<'_> {
-    type Scratch = PathScratch;
-
-    fn lower(&self) -> &[f64] {
-        self.encoding.lower()
-    }
-
-    fn upper(&self) -> &[f64] {
-        self.encoding.upper()
-    }
-
-    fn groups(&self) -> &[usize] {
-        self.encoding.groups()
-    }
-
-    fn score(&self, genes: &[f64], scratch: &mut PathScratch) -> Score {
-        self.control_points(genes, &mut scratch.polygon);
-        match self
-            .evaluator
-            .evaluate_fast(&scratch.polygon, &mut scratch.eval)
-        {
-            Ok((e, _)) if !e.surface_length.is_finite() => Score {
-                feasible: false,
-                cost: f64::MAX,
-            },
-            Ok((e, _)) if e.feasible => Score {
-                feasible: true,
-                cost: e.surface_length,
-            },
-            Ok((e, mean_shortfall)) => Score {
-                feasible: false,
-                cost: e.penalised_length(mean_shortfall, self.d_ref),
-            },
-            // Genes are finite and clamped, so the spline always builds; should it not,
-            // the candidate is simply the worst.
-            Err(_) => Score {
-                feasible: false,
-                cost: f64::MAX,
-            },
-        }
-    }
-}
-
 /// Evaluates a control polygon (world units) in a scenario's world under its limits, as
 /// the planner would: for scoring paths from other planners. The polygon must solve the
 /// scenario's problem: it starts at the start and ends at the goal, with their headings
@@ -454,11 +388,11 @@ pub fn plan_in(
         (0.01 * span, 0.5 * span),
     );
     let fp = world.footprint();
-    let problem = PathProblem {
+    let problem = PathProblem::new(
         encoding,
-        evaluator: PathEvaluator::new(world, request.limits, request.samples),
-        d_ref: d_safe.max(0.1 * fp.width),
-    };
+        PathEvaluator::new(world, request.limits, request.samples),
+        d_safe.max(0.1 * fp.width),
+    );
     let mut initial = match request.init {
         InitKind::Random => Vec::new(),
         InitKind::Seeded => seeded_population(world, request, &problem.encoding),

@@ -5,6 +5,7 @@ use nalgebra::{Point2, Vector2};
 use super::basis::{
     basis_funs, clamped_uniform_knots, ders_basis_funs, find_span, span_power_basis, MAX_DEGREE,
 };
+use super::piece::{cross, curvature_ratio};
 use super::{
     check_count, check_degree, check_finite, clamp_parameter, locate_uniform, SplineError,
 };
@@ -166,7 +167,7 @@ impl BSplineCurve {
     }
 
     /// The number of knot spans, `n - p`.
-    pub(super) fn span_count(&self) -> usize {
+    pub fn span_count(&self) -> usize {
         self.control_points.len() - self.degree
     }
 
@@ -178,6 +179,11 @@ impl BSplineCurve {
         } else {
             self.horner(self.degree, s)
         }
+    }
+
+    /// Every span's polynomial in power form (see the `power_form` field).
+    pub(super) fn power_coefficients(&self) -> &[Vector2<f64>] {
+        &self.power_form
     }
 
     /// `∫_a^b |C'|` by one Gauss-Legendre rule.
@@ -245,24 +251,12 @@ impl BSplineCurve {
         (Point2::from(value), slope * spans as f64)
     }
 
-    /// The closed form of [`Self::max_curvature`] for degree 2.
+    /// The closed form of [`Self::max_curvature`] for degree 2, span by span.
     fn max_curvature_quadratic(&self) -> (f64, f64) {
         let spans = self.span_count();
         let mut best = (f64::NEG_INFINITY, 0.0);
-        for (k, c) in self.power_form.chunks_exact(3).enumerate() {
-            let (c1, c2) = (c[1], c[2]);
-            let (cross, c2_squared) = (cross(&c1, &c2), c2.norm_squared());
-            let vertex = -c1.dot(&c2) / (2.0 * c2_squared);
-            let (x, speed_squared) = if vertex > 0.0 && vertex < 1.0 {
-                // Lagrange's identity: min |c1 + 2 c2 x|² = (c1 × c2)² / |c2|², free of the
-                // cancellation that computing c1 + 2 c2 x suffers near a cusp.
-                (vertex, cross * cross / c2_squared)
-            } else {
-                let x = if vertex >= 1.0 { 1.0 } else { 0.0 };
-                (x, (c1 + c2 * (2.0 * x)).norm_squared())
-            };
-            let curvature =
-                curvature_ratio(2.0 * cross.abs(), speed_squared * speed_squared.sqrt());
+        for k in 0..spans {
+            let (curvature, x) = self.quadratic_piece(k).max_curvature();
             if curvature > best.0 {
                 best = (curvature, (k as f64 + x) / spans as f64);
             }
@@ -327,23 +321,6 @@ fn power_form(knots: &[f64], degree: usize, control_points: &[Point2<f64>]) -> V
         }));
     }
     power_form
-}
-
-/// The 2D cross product `a.x b.y - a.y b.x`.
-fn cross(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
-    a.x * b.y - a.y * b.x
-}
-
-/// `cross / speed_cubed`, except where the speed vanishes: 0 if the cross product does
-/// too (the curve pauses without turning), ±infinity otherwise.
-fn curvature_ratio(cross: f64, speed_cubed: f64) -> f64 {
-    if speed_cubed > 0.0 {
-        cross / speed_cubed
-    } else if cross == 0.0 {
-        0.0
-    } else {
-        f64::INFINITY.copysign(cross)
-    }
 }
 
 /// Maximises `f` on `[a, b]` by golden-section search; returns `(argmax, max)`.

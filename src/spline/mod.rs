@@ -19,11 +19,13 @@
 
 pub mod basis;
 mod curve;
+mod piece;
 mod resample;
 mod surface;
 
 pub use basis::MAX_DEGREE;
 pub use curve::BSplineCurve;
+pub use piece::{QuadraticBasis, QuadraticPiece};
 pub use resample::Resampled;
 pub use surface::BSplineSurface;
 

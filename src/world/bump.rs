@@ -32,6 +32,10 @@ pub const DEPTH_RAMP: f64 = 0.05;
 pub struct BumpSurface {
     surface: BSplineSurface,
     ng: usize,
+    /// For each knot-span cell (row-major, `u` slow), whether the 3 × 3 net points that
+    /// shape it are all at height 0: the surface is exactly flat there, and
+    /// [`BumpSurface::height`] answers 0 without evaluating it.
+    flat: Vec<bool>,
 }
 
 impl BumpSurface {
@@ -59,9 +63,16 @@ impl BumpSurface {
                 net.push(Point3::new(u, v, z));
             }
         }
+        let spans = ng - 2;
+        let flat = (0..spans * spans)
+            .map(|cell| {
+                let (i, j) = (cell / spans, cell % spans);
+                (i..i + 3).all(|a| (j..j + 3).all(|b| net[a * ng + b].z == 0.0))
+            })
+            .collect();
         let surface =
             BSplineSurface::biquadratic(net, ng, ng).map_err(|e| Error::argument("grid", e))?;
-        Ok(BumpSurface { surface, ng })
+        Ok(BumpSurface { surface, ng, flat })
     }
 
     /// The grid size `Ng`.
@@ -80,9 +91,16 @@ impl BumpSurface {
         &self.surface
     }
 
-    /// The surface's height over the unit-square point `(u, v)`.
+    /// The surface's height over the unit-square point `(u, v)` (clamped to the square).
+    #[inline]
     pub fn height(&self, u: f64, v: f64) -> f64 {
-        self.surface.evaluate_z(u, v)
+        let spans = self.ng - 2;
+        let cell = |t: f64| ((t.clamp(0.0, 1.0) * spans as f64) as usize).min(spans - 1);
+        if self.flat[cell(u) * spans + cell(v)] {
+            0.0
+        } else {
+            self.surface.evaluate_z(u, v)
+        }
     }
 
     /// The width of one knot span, the "cell" of the grid, in unit-square units.

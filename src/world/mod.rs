@@ -15,13 +15,15 @@ pub use bump::BumpSurface;
 pub use narrow::{BorderSide, Side, VirtualObstacle};
 pub use normalize::Normalization;
 
-use crate::geometry::{Bounds, Clearance, DistanceField, Footprint, ObstacleSet, Pose2};
+use crate::geometry::{Bounds, Clearance, DiscCover, DistanceField, Footprint, ObstacleSet, Pose2};
 use crate::scenario::Scenario;
 use crate::{Error, Result};
 use parry2d_f64::na::Vector2;
 
-/// Grid step of the distance field, in robot widths.
-const FIELD_STEP: f64 = 0.5;
+/// Grid step of the distance field, in units of the robot's smaller side: fine enough that
+/// the field's bound is within a few percent of the robot's width of the truth, so exact
+/// clearance queries are needed only in a thin band around `d_safe`.
+const FIELD_STEP: f64 = 0.05;
 
 /// The static world of a scenario, with everything the planner derives from it.
 #[derive(Debug, Clone)]
@@ -36,6 +38,8 @@ pub struct World {
     planning: ObstacleSet,
     /// Distance field of `planning`, to skip exact clearance queries far from obstacles.
     field: DistanceField,
+    /// The robot's rectangle as discs, for bounds from `field`.
+    cover: DiscCover,
     bump: BumpSurface,
 }
 
@@ -53,7 +57,15 @@ impl World {
         } else {
             Vec::new()
         };
-        Self::assemble(bounds, footprint, real, virtuals, scenario.planner.grid)
+        let band = scenario.planner.d_safe + r.length + r.width;
+        Self::assemble(
+            bounds,
+            footprint,
+            real,
+            virtuals,
+            scenario.planner.grid,
+            band,
+        )
     }
 
     /// The same world with more obstacles that the planner must avoid (the collision
@@ -71,6 +83,7 @@ impl World {
             self.real.clone(),
             virtuals,
             grid,
+            self.field.band(),
         )
     }
 
@@ -80,13 +93,19 @@ impl World {
         real: ObstacleSet,
         virtuals: Vec<VirtualObstacle>,
         grid: usize,
+        field_band: f64,
     ) -> Result<Self> {
         let mut all: Vec<Vec<Point2<f64>>> = real.polygons().to_vec();
         all.extend(virtuals.iter().map(|v| v.polygon.clone()));
         let planning = ObstacleSet::new(all).map_err(|e| Error::argument("obstacles", e))?;
         let normalization = Normalization::of(&bounds);
         let bump = BumpSurface::build(grid, &normalization, &bounds, &planning)?;
-        let field = DistanceField::new(&planning, &bounds, FIELD_STEP * footprint.width);
+        let field = DistanceField::new(
+            &planning,
+            &bounds,
+            FIELD_STEP * footprint.width.min(footprint.length),
+            field_band,
+        );
         Ok(World {
             bounds,
             normalization,
@@ -95,6 +114,7 @@ impl World {
             virtuals,
             planning,
             field,
+            cover: footprint.disc_cover(),
             bump,
         })
     }
@@ -169,9 +189,15 @@ impl World {
             .at_heading(position, heading, cutoff)
     }
 
+    /// The clearance query over real and virtual obstacles: exact answers, and cheap
+    /// sound lower bounds ([`Clearance::lower_bound`]).
+    pub fn planning_clearance(&self) -> Clearance<'_> {
+        self.clearance_query(true)
+    }
+
     fn clearance_query(&self, include_virtual: bool) -> Clearance<'_> {
         let (obstacles, field) = if include_virtual {
-            (&self.planning, Some(&self.field))
+            (&self.planning, Some((&self.field, &self.cover)))
         } else {
             (&self.real, None)
         };

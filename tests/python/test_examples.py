@@ -142,7 +142,7 @@ def test_score_external_path_tells_feasible_from_infeasible(scores: tuple[Path, 
 
     straight = by_name["straight_line"]  # through obstacles: clearance violated
     assert not straight["feasible"]
-    assert straight["violations"]["clearance_samples"] > 0
+    assert straight["violations"]["clearance_stretches"] > 0
     assert straight["violations"]["curvature_excess"] == 0
     assert straight["min_clearance"] < straight["d_safe"]
     assert "straight_line  INFEASIBLE" in printed
@@ -150,7 +150,7 @@ def test_score_external_path_tells_feasible_from_infeasible(scores: tuple[Path, 
     kink = by_name["sharp_kink"]  # clear of obstacles, but too sharp
     assert not kink["feasible"]
     assert kink["violations"]["curvature_excess"] > 0
-    assert kink["violations"]["clearance_samples"] == 0
+    assert kink["violations"]["clearance_stretches"] == 0
     assert kink["max_curvature"] > kink["curvature_limit"]
 
     for name in ("hand_drawn", "planned"):

@@ -1,0 +1,211 @@
+//! The genetic algorithm's view of a planning query: chromosomes decoded into control
+//! polygons and scored by the path evaluation.
+//!
+//! A generation is scored piece by piece. A quadratic B-spline's knot span depends on
+//! three consecutive control points only, so a crossover child inherits most of its pieces
+//! from its parents, and a converging population repeats itself: each distinct piece of a
+//! generation is evaluated once (in parallel), and pieces seen in the previous generation
+//! not at all. A piece's figures are a pure function of its polynomial and the sample
+//! spacing, which is the key, so every score is exactly what scoring the chromosome alone
+//! would give, whatever the thread count.
+
+use std::sync::Mutex;
+
+use parry2d_f64::na::Point2;
+use rayon::prelude::*;
+use rustc_hash::FxHashMap as HashMap;
+
+use crate::ga::{Problem, Score};
+use crate::path::{Evaluation, PathEncoding, PathEvaluator, PieceFigures, Scratch};
+use crate::spline::{QuadraticBasis, QuadraticPiece};
+
+/// A piece's polynomial coefficients and the sample spacing, bit for bit.
+type PieceKey = [u64; 7];
+
+/// The GA's view of a planning query.
+pub(super) struct PathProblem<'w> {
+    pub(super) encoding: PathEncoding,
+    pub(super) evaluator: PathEvaluator<'w>,
+    /// Clearance shortfalls are measured in units of this distance.
+    d_ref: f64,
+    /// Turns control polygons into pieces.
+    basis: QuadraticBasis,
+    /// The figures of the pieces of the last generation scored.
+    cache: Mutex<HashMap<PieceKey, PieceFigures>>,
+}
+
+/// Per-thread buffers of [`PathProblem`].
+#[derive(Default)]
+pub(super) struct PathScratch {
+    polygon: Vec<Point2<f64>>,
+    eval: Scratch,
+}
+
+impl<'w> PathProblem<'w> {
+    pub(super) fn new(encoding: PathEncoding, evaluator: PathEvaluator<'w>, d_ref: f64) -> Self {
+        PathProblem {
+            basis: QuadraticBasis::new(encoding.control_points()),
+            encoding,
+            evaluator,
+            d_ref,
+            cache: Mutex::new(HashMap::default()),
+        }
+    }
+
+    /// The control polygon of a chromosome, in world units.
+    pub(super) fn control_points(&self, genes: &[f64], out: &mut Vec<Point2<f64>>) {
+        self.encoding.decode_into(genes, out);
+        let n = self.evaluator.world().normalization();
+        for p in out.iter_mut() {
+            *p = n.to_world(p);
+        }
+    }
+
+    /// The score of a path's figures: its surface length when feasible, penalised by its
+    /// violations when not, the worst possible when not finite.
+    fn score_of(&self, (e, mean_shortfall): (Evaluation, f64)) -> Score {
+        if !e.surface_length.is_finite() {
+            Score {
+                feasible: false,
+                cost: f64::MAX,
+            }
+        } else if e.feasible {
+            Score {
+                feasible: true,
+                cost: e.surface_length,
+            }
+        } else {
+            Score {
+                feasible: false,
+                cost: e.penalised_length(mean_shortfall, self.d_ref),
+            }
+        }
+    }
+
+    /// The pieces of a chromosome's curve, their keys and its sample spacing; `None`
+    /// where a coordinate is not finite (genes are finite and clamped, so never).
+    fn decode(&self, genes: &[f64], polygon: &mut Vec<Point2<f64>>) -> Option<Decoded> {
+        self.control_points(genes, polygon);
+        if !polygon.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
+            return None;
+        }
+        let mut pieces = Vec::with_capacity(self.basis.control_points() - 2);
+        self.basis.pieces_into(polygon, &mut pieces);
+        let spacing = self.evaluator.spacing(&pieces);
+        let keys = pieces.iter().map(|p| key(p, spacing)).collect();
+        Some(Decoded {
+            pieces,
+            keys,
+            spacing,
+        })
+    }
+}
+
+fn key(piece: &QuadraticPiece, spacing: f64) -> PieceKey {
+    [
+        piece.c0.x, piece.c0.y, piece.c1.x, piece.c1.y, piece.c2.x, piece.c2.y, spacing,
+    ]
+    .map(f64::to_bits)
+}
+
+const WORST: Score = Score {
+    feasible: false,
+    cost: f64::MAX,
+};
+
+impl Problem for PathProblem<'_> {
+    type Scratch = PathScratch;
+
+    fn lower(&self) -> &[f64] {
+        self.encoding.lower()
+    }
+
+    fn upper(&self) -> &[f64] {
+        self.encoding.upper()
+    }
+
+    fn groups(&self) -> &[usize] {
+        self.encoding.groups()
+    }
+
+    fn score(&self, genes: &[f64], scratch: &mut PathScratch) -> Score {
+        self.control_points(genes, &mut scratch.polygon);
+        self.evaluator
+            .evaluate_fast(&scratch.polygon, &mut scratch.eval)
+            .map_or(WORST, |figures| self.score_of(figures))
+    }
+
+    fn score_all(&self, population: &[Vec<f64>], pool: &rayon::ThreadPool) -> Vec<Score> {
+        // One trip to the pool per generation: handing work to it costs a thread wake-up.
+        pool.install(|| self.score_generation(population))
+    }
+}
+
+impl PathProblem<'_> {
+    fn score_generation(&self, population: &[Vec<f64>]) -> Vec<Score> {
+        // The pieces of every chromosome, with their keys.
+        let decoded: Vec<Option<Decoded>> = population
+            .par_iter()
+            .map_init(Vec::new, |polygon, genes| self.decode(genes, polygon))
+            .collect();
+        // Each distinct piece once: from the last generation's figures, or to evaluate.
+        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        let mut index: HashMap<PieceKey, usize> = HashMap::default();
+        index.reserve(cache.len());
+        let mut figures: Vec<Option<PieceFigures>> = Vec::new();
+        let mut fresh: Vec<(usize, QuadraticPiece, f64)> = Vec::new();
+        let slots: Vec<Option<Vec<usize>>> = decoded
+            .iter()
+            .map(|entry| {
+                let d = entry.as_ref()?;
+                Some(
+                    d.pieces
+                        .iter()
+                        .zip(&d.keys)
+                        .map(|(piece, key)| {
+                            *index.entry(*key).or_insert_with(|| {
+                                let slot = figures.len();
+                                let known = cache.get(key).copied();
+                                if known.is_none() {
+                                    fresh.push((slot, *piece, d.spacing));
+                                }
+                                figures.push(known);
+                                slot
+                            })
+                        })
+                        .collect(),
+                )
+            })
+            .collect();
+        let evaluated: Vec<PieceFigures> = fresh
+            .par_iter()
+            .map_init(Vec::new, |stations, (_, piece, spacing)| {
+                self.evaluator.search_piece(piece, *spacing, stations)
+            })
+            .collect();
+        for ((slot, ..), f) in fresh.iter().zip(evaluated) {
+            figures[*slot] = Some(f);
+        }
+        let figures: Vec<PieceFigures> = figures.into_iter().flatten().collect();
+        let scores = slots
+            .iter()
+            .map(|entry| match entry {
+                None => WORST,
+                Some(slots) => {
+                    let path: Vec<PieceFigures> = slots.iter().map(|&i| figures[i]).collect();
+                    self.score_of(self.evaluator.combine(&path, None))
+                }
+            })
+            .collect();
+        cache.clear();
+        cache.extend(index.into_iter().map(|(key, slot)| (key, figures[slot])));
+        scores
+    }
+}
+
+/// A chromosome's curve as the pieces the cache works with.
+struct Decoded {
+    pieces: Vec<QuadraticPiece>,
+    keys: Vec<PieceKey>,
+    spacing: f64,
+}
