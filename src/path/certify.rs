@@ -142,7 +142,8 @@ pub fn certify(
     target: &Target,
     checks: &mut usize,
 ) -> f64 {
-    certify_at_depth(probe, piece, a, b, lipschitz, target, target.depth, checks)
+    // A clearance is never negative.
+    certify_at_depth(probe, piece, a, b, lipschitz, target, target.depth, checks).max(0.0)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -183,8 +184,7 @@ fn certify_at_depth(
             }
         }
         if depth == 0 || below(a, b) || !lower.is_finite() {
-            // A clearance is never negative.
-            return lower.min(a.clearance).min(b.clearance).max(0.0);
+            return lower.min(a.clearance).min(b.clearance);
         }
     }
     let mut middle = probe.station(piece, 0.5 * (a.x + b.x), &a.heading);

@@ -7,6 +7,7 @@ import math
 import bumpsurf_rs as bs
 import numpy as np
 from conftest import footprint_polygon
+from continuous_oracle import assert_feasible_everywhere
 from shapely.geometry import Polygon, box
 
 
@@ -38,3 +39,9 @@ def assert_drivable_and_safe(scenario: bs.Scenario, result: bs.PathEvaluation) -
         assert world.contains(fp) and world.exterior.distance(fp) >= d_safe - 1e-9, pose
         for obstacle in obstacles:
             assert fp.distance(obstacle) >= d_safe - 1e-9, (pose, obstacle)
+
+    # Between the samples too: the continuous curve, every 5 mm, and the reported minimum
+    # is a lower bound of what is found there.
+    if result.feasible:
+        found = assert_feasible_everywhere(scenario, result.control_points)
+        assert result.min_clearance <= found * (1 + 1e-9), (result.min_clearance, found)

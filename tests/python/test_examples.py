@@ -22,6 +22,7 @@ import bumpsurf_rs as bs
 import numpy as np
 import pytest
 from conftest import ROOT
+from continuous_oracle import assert_feasible_everywhere
 
 EXAMPLES = ROOT / "examples"
 NAMES = ["quick_start", "custom_world", "score_external_path", "monte_carlo_study"]
@@ -87,6 +88,8 @@ def test_quick_start_plans_and_reaches_the_goal(quick_start: tuple[Path, str]) -
     plan = read_json(out / "plan.json")
     assert plan["status"] == "exact" and plan["feasible"]
     assert plan["min_clearance"] >= plan["d_safe"]
+    scenario = bs.Scenario.load(ROOT / "scenarios" / "paper_like.json")
+    assert_feasible_everywhere(scenario, np.array(plan["control_points"]))
     assert plan["max_curvature"] <= plan["curvature_limit"]
     scenario = bs.Scenario.load(ROOT / "scenarios" / "paper_like.json")
     start, goal = scenario.start, scenario.goal
@@ -119,6 +122,7 @@ def test_custom_world_scenario_round_trips_and_keeps_clearance(
     assert scenario.world == {"xmin": 0.0, "ymin": 0.0, "xmax": 12.0, "ymax": 8.0}
     plan = read_json(out / "plan.json")
     assert plan["feasible"]
+    assert_feasible_everywhere(scenario, np.array(plan["control_points"]))
     # the clearance the example printed, recomputed from the saved files
     clearance = bs.World(scenario).clearance(np.array(plan["poses"]))
     assert clearance.min() >= scenario.planner["d_safe"]
@@ -155,6 +159,8 @@ def test_score_external_path_tells_feasible_from_infeasible(scores: tuple[Path, 
 
     for name in ("hand_drawn", "planned"):
         assert by_name[name]["feasible"], name
+        scenario = bs.Scenario.load(ROOT / "scenarios" / "paper_like.json")
+        assert_feasible_everywhere(scenario, np.array(by_name[name]["control_points"]))
         assert by_name[name]["min_clearance"] >= by_name[name]["d_safe"]
     # not a path to the goal: evaluate_path refuses it, naming the control point
     assert by_name["stops_short"]["refused"].startswith("control_points[-1]: must be the goal")

@@ -10,6 +10,7 @@ import bumpsurf_rs as bs
 import numpy as np
 import pytest
 from conftest import SCENARIOS, footprint_polygon, rectangle
+from continuous_oracle import assert_feasible_everywhere
 from shapely.geometry import LineString, Polygon
 
 
@@ -161,6 +162,7 @@ def test_monte_carlo_batch_has_no_collision() -> None:
         )
         plan = bs.plan(base)
         assert plan.feasible, plan.reason
+        assert_feasible_everywhere(base, plan.control_points)
         for k in range(21):
             kind = ("crossing", "head_on", "overtaking")[k % 3]
             try:
@@ -228,6 +230,7 @@ def test_a_crossing_can_be_placed_at_a_chosen_place_angle_and_offset() -> None:
     )
     plan = bs.plan(s)
     assert plan.feasible
+    assert_feasible_everywhere(s, plan.control_points)
     placed = bs.place_mover(s, plan, "crossing", seed=5, at=0.5, angle=math.pi / 3, offset=2.0)
     m = dict(placed.moving_obstacles[-1])
     path = LineString(plan.poses[:, :2])
