@@ -33,7 +33,9 @@ def clamped_quadratic(control_points: NDArray[np.float64]) -> BSpline:
     return BSpline(knots, np.asarray(control_points, dtype=float), 2)
 
 
-def dense_poses(control_points: NDArray[np.float64], spacing: float = SPACING) -> NDArray[np.float64]:
+def dense_poses(
+    control_points: NDArray[np.float64], spacing: float = SPACING
+) -> NDArray[np.float64]:
     """Poses ``(x, y, theta)`` along the curve, consecutive ones at most ``spacing`` apart
     along the curve: the speed ``|C'|`` of a quadratic B-spline is largest at a knot or an
     end, so a parameter step of ``spacing / max|C'|`` is enough."""

@@ -1,4 +1,4 @@
-""""Feasible" means the continuous path: every pose of the curve keeps d_safe, checked by
+""" "Feasible" means the continuous path: every pose of the curve keeps d_safe, checked by
 rebuilding the curve with scipy and measuring footprints with shapely every 5 mm
 (tests/python/continuous_oracle.py), and ``min_clearance`` is a lower bound of what that
 check finds."""
