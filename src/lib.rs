@@ -20,6 +20,8 @@
 //! the random trials, and the paper's experiment.
 #![warn(missing_docs)]
 
+#[cfg(feature = "cli")]
+pub mod cli;
 pub mod decision;
 pub mod error;
 pub mod experiment;

@@ -164,3 +164,17 @@ fn scenario_random_is_seeded_and_places_movers_on_the_path() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("kind: must be one of"));
 }
+
+#[test]
+fn a_usage_error_is_one_line_and_exit_2_and_help_is_exit_0() {
+    for args in [&["frobnicate"][..], &["plan"], &[]] {
+        let out = bumpsurf(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(stderr.starts_with("bumpsurf: "), "{stderr}");
+    }
+    let help = bumpsurf(&["--help"]);
+    assert!(help.status.success());
+    assert!(String::from_utf8_lossy(&help.stdout).contains("Usage: bumpsurf <COMMAND>"));
+}

@@ -2,6 +2,7 @@
 
 import os
 from collections.abc import Callable, Mapping
+from pathlib import Path
 from typing import Any, Literal, final
 
 from numpy.typing import ArrayLike
@@ -276,3 +277,10 @@ def place_mover(
 DEMO_SEED: int
 
 def paper_experiment(seed: int = ...) -> tuple[Scenario, PlanResult]: ...
+def cli_main(
+    argv: list[str],
+    *,
+    prog: str = ...,
+    extra_commands: list[tuple[str, str]] = ...,
+    demo_pictures: Callable[[Scenario, PlanResult, SimResult, Path], list[str]] | None = None,
+) -> int: ...

@@ -3,6 +3,7 @@
 //! One file per exposed type. Every entry point converts errors through [`errors`] and
 //! catches panics, and every long call releases the GIL ([`errors::detached`]).
 
+mod cli;
 mod convert;
 mod errors;
 mod planner;
@@ -18,6 +19,7 @@ fn _bumpsurf_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("DEMO_SEED", crate::experiment::DEMO_SEED)?;
     errors::register(m)?;
+    m.add_function(wrap_pyfunction!(cli::cli_main, m)?)?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_function(wrap_pyfunction!(scenario::scenario_schema, m)?)?;
     m.add_function(wrap_pyfunction!(sim::random_scenario, m)?)?;

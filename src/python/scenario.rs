@@ -8,7 +8,7 @@ use super::convert::{from_json, to_json};
 use super::errors::guarded;
 use crate::scenario;
 
-/// A validated scenario (the JSON file format of the README).
+/// A validated scenario (the JSON file format; `bumpsurf schema` prints its JSON Schema).
 #[pyclass(name = "Scenario", module = "bumpsurf_rs", frozen)]
 #[derive(Clone)]
 pub struct PyScenario {

@@ -212,6 +212,14 @@ pub struct PySimResult {
     value: serde_json::Value,
 }
 
+impl PySimResult {
+    /// The Python face of a run.
+    pub fn new(inner: SimResult) -> Self {
+        let value = inner.to_value();
+        PySimResult { inner, value }
+    }
+}
+
 #[pymethods]
 impl PySimResult {
     /// Whether the robot reached the goal.
@@ -374,8 +382,7 @@ pub fn simulate(
         Some(p) => sim::simulate_with_plan(&s, p),
         None => sim::simulate(&s),
     })?;
-    let value = inner.to_value();
-    Ok(PySimResult { inner, value })
+    Ok(PySimResult::new(inner))
 }
 
 /// A copy of `scenario` with one more moving obstacle of `kind` (`"crossing"`,

@@ -11,7 +11,7 @@ use super::convert::{array1, array2, array3, rows, Matrix};
 use super::errors::{detached, guarded};
 use super::scenario::PyScenario;
 use crate::geometry::Pose2;
-use crate::world::{self, Side};
+use crate::world;
 
 /// The static world of a scenario: obstacles, virtual obstacles closing narrow passages,
 /// the normalisation and the Bump-Surface. Every figure is in world units.
@@ -27,14 +27,6 @@ fn polygons<'a, 'py>(
     polys
         .map(|p| array2(py, p.iter().flat_map(|q| [q.x, q.y]).collect(), 2))
         .collect()
-}
-
-fn side_name(side: &Side) -> String {
-    match side {
-        Side::Obstacle(i) => format!("obstacle {i}"),
-        Side::Border(b) => format!("border {}", format!("{b:?}").to_lowercase()),
-        Side::Extra => "extra".to_string(),
-    }
 }
 
 #[pymethods]
@@ -84,7 +76,13 @@ impl PyWorld {
         self.inner
             .virtual_obstacles()
             .iter()
-            .map(|v| (side_name(&v.between.0), side_name(&v.between.1), v.gap))
+            .map(|v| {
+                (
+                    crate::cli::side_name(&v.between.0),
+                    crate::cli::side_name(&v.between.1),
+                    v.gap,
+                )
+            })
             .collect()
     }
 

@@ -54,12 +54,12 @@ def test_animation_gif(tmp_path: Path, head_on: tuple[bs.Scenario, bs.SimResult]
 
 
 def test_demo_writes_the_report_files_and_every_picture(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, capfd: pytest.CaptureFixture[str]
 ) -> None:
     from bumpsurf_rs.__main__ import main
 
     assert main(["demo", "--out", str(tmp_path)]) == 0
-    out = capsys.readouterr().out
+    out = capfd.readouterr().out
     for words in ("plan      exact", "crossing: accelerate", "head_on: replan", "reached_goal"):
         assert words in out
     for name in ("scenario.json", "plan.json", "sim.json"):

@@ -1,0 +1,228 @@
+//! What each subcommand does: load, call the library, print its text, write its files.
+//! Every figure comes from the library; this file only chooses what to print.
+
+use std::io::IsTerminal;
+use std::ops::ControlFlow;
+
+use super::args::{DemoArgs, PlanArgs, RandomArgs, SimulateArgs};
+use super::files::{read_plan, write_json};
+use super::{Face, Failure};
+use crate::experiment::{paper_experiment, random_scenario};
+use crate::ga::GenerationStats;
+use crate::geometry::Pose2;
+use crate::planner::plan_with_observer;
+use crate::scenario::random::StaticKind;
+use crate::scenario::{json_schema, Scenario};
+use crate::sim::{simulate_with_plan, SimResult};
+use crate::world::{Side, World};
+use crate::Error;
+
+/// `validate FILE`: one line when the file is a valid scenario.
+pub fn validate(file: &std::path::Path) -> Result<(), Failure> {
+    let s = Scenario::load(file)?;
+    println!(
+        "{}: valid scenario {:?}: {} static and {} moving obstacles",
+        file.display(),
+        s.name.as_deref().unwrap_or(""),
+        s.static_obstacles.len(),
+        s.moving_obstacles.len()
+    );
+    Ok(())
+}
+
+/// `schema`: the JSON Schema of the scenario format.
+pub fn schema() {
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&json_schema()).expect("a schema is JSON")
+    );
+}
+
+/// A virtual obstacle's side as the `info` text names it (`obstacle 2`, `border top`).
+pub fn side_name(side: &Side) -> String {
+    match side {
+        Side::Obstacle(i) => format!("obstacle {i}"),
+        Side::Border(b) => format!("border {}", format!("{b:?}").to_lowercase()),
+        Side::Extra => "extra".to_string(),
+    }
+}
+
+/// `info FILE`: the static world as the planner sees it.
+pub fn info(s: &Scenario) -> Result<(), Failure> {
+    let world = World::new(s)?;
+    let b = world.bounds();
+    let bump = world.bump_surface();
+    let raised = bump.net().iter().filter(|p| p.z > 0.0).count();
+    println!("scenario    {}", s.name.as_deref().unwrap_or("(unnamed)"));
+    println!(
+        "world       [{}, {}] x [{}, {}], scale {}",
+        b.xmin,
+        b.xmax,
+        b.ymin,
+        b.ymax,
+        world.normalization().scale
+    );
+    println!(
+        "obstacles   {} static ({} convex pieces), {} moving",
+        world.obstacles().len(),
+        world.obstacles().pieces().count(),
+        s.moving_obstacles.len()
+    );
+    println!(
+        "virtual     {} (narrow passages < 2w = {})",
+        world.virtual_obstacles().len(),
+        2.0 * s.robot.width
+    );
+    for v in world.virtual_obstacles() {
+        println!(
+            "              between {} and {}, gap {:.3}",
+            side_name(&v.between.0),
+            side_name(&v.between.1),
+            v.gap
+        );
+    }
+    println!(
+        "surface     {0} x {0} net, {1} points raised ({2:.1}%)",
+        bump.ng(),
+        raised,
+        100.0 * raised as f64 / bump.net().len() as f64
+    );
+    for (name, p) in [("start", &s.start), ("goal", &s.goal)] {
+        let pose = Pose2::new(p.x, p.y, p.theta);
+        println!(
+            "{name:<11} ({}, {}, {:.3}) clearance {:.4} (d_safe {})",
+            p.x,
+            p.y,
+            p.theta,
+            world.clearance(&pose, true),
+            s.planner.d_safe
+        );
+    }
+    Ok(())
+}
+
+/// `plan FILE`: the global path, its summary, `-o` its JSON; exit 1 when infeasible.
+pub fn plan(args: PlanArgs, face: &mut Face<'_>) -> Result<(), Failure> {
+    let mut scenario = Scenario::load(&args.file)?;
+    let p = &mut scenario.planner;
+    p.seed = args.seed.unwrap_or(p.seed);
+    p.threads = args.threads.unwrap_or(p.threads);
+    p.population = args.population.unwrap_or(p.population);
+    p.generations = args.generations.unwrap_or(p.generations);
+    p.control_points = args.control_points.unwrap_or(p.control_points);
+    p.time_limit = args.time_limit.or(p.time_limit);
+    scenario.validate()?;
+
+    let generations = scenario.planner.generations;
+    let show = !args.quiet && std::io::stderr().is_terminal();
+    let interrupted = &mut face.interrupted;
+    let mut observer = |g: &GenerationStats| {
+        if interrupted() {
+            return ControlFlow::Break(());
+        }
+        if show {
+            progress_bar(g, generations);
+        }
+        ControlFlow::Continue(())
+    };
+    let result = plan_with_observer(&scenario, &mut observer);
+    if show {
+        eprintln!();
+    }
+    let result = result?;
+    for w in &result.warnings {
+        eprintln!("{}: warning: {w}", face.prog);
+    }
+    if let Some(out) = &args.output {
+        write_json(out, &result.to_value())?;
+    }
+    println!("{}", result.summary());
+    if result.feasible() {
+        Ok(())
+    } else {
+        Err(Failure::Unsuccessful)
+    }
+}
+
+/// Success of a run: the goal reached without a collision.
+fn succeeded(result: &SimResult) -> Result<(), Failure> {
+    if result.reached_goal && !result.collided {
+        Ok(())
+    } else {
+        Err(Failure::Unsuccessful)
+    }
+}
+
+/// `simulate FILE`: every event and the outcome; exit 1 unless the goal was reached safely.
+pub fn simulate(args: SimulateArgs) -> Result<(), Failure> {
+    let scenario = Scenario::load(&args.file)?;
+    let result = match &args.plan {
+        Some(file) => simulate_with_plan(&scenario, read_plan(&scenario, file)?)?,
+        None => crate::sim::simulate(&scenario)?,
+    };
+    if let Some(out) = &args.output {
+        write_json(out, &result.to_value())?;
+    }
+    for e in &result.events {
+        println!("{}", e.line());
+    }
+    println!("{}", result.outcome_line());
+    succeeded(&result)
+}
+
+/// `demo`: the paper's experiment, its report and files, and the caller's pictures.
+pub fn demo(args: DemoArgs, face: &mut Face<'_>) -> Result<(), Failure> {
+    println!(
+        "bumpsurf demo: the paper's experiment (Xidias 2021, Figures 10-14), seed {}",
+        args.seed
+    );
+    let (scenario, global) = paper_experiment(args.seed)?;
+    let result = simulate_with_plan(&scenario, global)?;
+    std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
+        path: args.out.display().to_string(),
+        source,
+    })?;
+    write_json(&args.out.join("scenario.json"), &scenario.to_value())?;
+    write_json(&args.out.join("plan.json"), &result.global_plan.to_value())?;
+    write_json(&args.out.join("sim.json"), &result.to_value())?;
+    println!("{}", result.report());
+    println!(
+        "wrote scenario.json, plan.json and sim.json to {}",
+        args.out.display()
+    );
+    if let Some(pictures) = face.pictures.as_mut() {
+        let written = pictures(&scenario, &result, &args.out)?;
+        if !written.is_empty() {
+            println!("wrote {} to {}", written.join(", "), args.out.display());
+        }
+    }
+    succeeded(&result)
+}
+
+/// `scenario random`: a seeded random scenario written to a file.
+pub fn random(args: RandomArgs) -> Result<(), Failure> {
+    let kind = StaticKind::from_name(&args.kind)?;
+    let (scenario, _) = random_scenario(kind, args.seed, args.statics, args.moving)?;
+    write_json(&args.output, &scenario.to_value())?;
+    println!(
+        "{}: {} static and {} moving obstacles",
+        args.output.display(),
+        scenario.static_obstacles.len(),
+        scenario.moving_obstacles.len()
+    );
+    Ok(())
+}
+
+fn progress_bar(g: &GenerationStats, total: usize) {
+    let width = 30;
+    let done = (g.generation * width).checked_div(total).unwrap_or(width);
+    eprint!(
+        "\r[{}{}] generation {}/{}  best {:.4}  feasible {}   ",
+        "#".repeat(done),
+        " ".repeat(width - done),
+        g.generation,
+        total,
+        g.best_cost,
+        g.feasible
+    );
+}

@@ -1,0 +1,161 @@
+//! The command line, implemented once: the `bumpsurf` binary is a shell over [`run`], and
+//! the Python package calls [`run_with`] for both its `bumpsurf` console script and
+//! `python -m bumpsurf_rs`, adding its own pictures and subcommands through a [`Face`].
+//!
+//! Exit codes: 0 success, 1 a plan or simulation that ran and did not succeed (infeasible,
+//! collision, goal not reached), 2 bad input (one line on stderr naming the field and the
+//! value, or the argument), 130 interrupted.
+//!
+//! # Example
+//!
+//! ```
+//! // `bumpsurf validate FILE` from a program: 0 for a valid scenario, 2 for a missing file
+//! let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/crossing.json");
+//! assert_eq!(bumpsurf::cli::run(["bumpsurf", "validate", file]), 0);
+//! assert_eq!(bumpsurf::cli::run(["bumpsurf", "validate", "no/such/file.json"]), 2);
+//! ```
+
+mod args;
+mod commands;
+mod files;
+
+use std::ffi::OsString;
+use std::path::Path;
+
+use clap::error::ErrorKind;
+use clap::{CommandFactory, FromArgMatches};
+
+use crate::scenario::Scenario;
+use crate::sim::SimResult;
+use crate::Error;
+use args::{Cli, Command, ScenarioCommand};
+
+pub use commands::side_name;
+
+/// Draws the demo's pictures into a folder and returns the names of the files written.
+pub type Pictures<'a> = dyn FnMut(&Scenario, &SimResult, &Path) -> Result<Vec<String>, Error> + 'a;
+
+/// How a caller presents the command line: its program name, the subcommands it
+/// implements itself, how it asks a long plan to stop, and the demo's pictures.
+pub struct Face<'a> {
+    /// The program name in usage lines and error messages (`bumpsurf`).
+    pub prog: &'a str,
+    /// Subcommands the caller implements itself, `(name, one-line help)`: listed in
+    /// `--help`; [`run_with`] never runs them (the caller handles them before).
+    pub extra_commands: &'a [(&'a str, &'a str)],
+    /// Asked once per generation of a `plan`; `true` stops it (exit 130).
+    pub interrupted: Box<dyn FnMut() -> bool + 'a>,
+    /// Called by `demo` after the JSON files are written; the names it returns are
+    /// reported on one more `wrote ...` line.
+    pub pictures: Option<Box<Pictures<'a>>>,
+}
+
+impl Default for Face<'_> {
+    /// The standalone binary: `bumpsurf`, no extra commands, never interrupted (Ctrl-C
+    /// ends the process), no pictures.
+    fn default() -> Self {
+        Face {
+            prog: "bumpsurf",
+            extra_commands: &[],
+            interrupted: Box::new(|| false),
+            pictures: None,
+        }
+    }
+}
+
+/// Why a subcommand did not succeed.
+pub(crate) enum Failure {
+    /// Bad input (or a file that could not be read or written): exit 2, one line.
+    Input(Error),
+    /// It ran and did not succeed: exit 1.
+    Unsuccessful,
+}
+
+impl From<Error> for Failure {
+    fn from(e: Error) -> Self {
+        Failure::Input(e)
+    }
+}
+
+/// Runs the command line `args` (the program name first, as in `std::env::args_os`) as
+/// the standalone `bumpsurf` binary does; returns the exit code.
+pub fn run<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    run_with(args, Face::default())
+}
+
+/// Runs the command line `args` (the program name first) as `face` presents it; returns
+/// the exit code. Help and version go to stdout (exit 0); a usage error is one line on
+/// stderr (exit 2).
+pub fn run_with<I, T>(args: I, mut face: Face<'_>) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let prog = face.prog.to_string();
+    let mut command = Cli::command().name(prog.clone()).bin_name(prog.clone());
+    for &(name, about) in face.extra_commands {
+        command = command.subcommand(clap::Command::new(name.to_string()).about(about.to_string()));
+    }
+    let matches = match command.try_get_matches_from(args) {
+        Ok(m) => m,
+        Err(e) => return usage_error(&prog, &e),
+    };
+    if let Some(name) = matches.subcommand_name() {
+        if face.extra_commands.iter().any(|&(extra, _)| extra == name) {
+            eprintln!("{prog}: {name}: handled by the caller, not by this command line");
+            return 2;
+        }
+    }
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(&prog, &e),
+    };
+    match dispatch(cli.command, &mut face) {
+        Ok(()) => 0,
+        Err(Failure::Unsuccessful) => 1,
+        Err(Failure::Input(Error::Interrupted)) => {
+            eprintln!("{prog}: interrupted");
+            130
+        }
+        Err(Failure::Input(e)) => {
+            eprintln!("{prog}: {e}");
+            2
+        }
+    }
+}
+
+/// Help and version on stdout (exit 0); any other clap error as one line (exit 2).
+fn usage_error(prog: &str, e: &clap::Error) -> i32 {
+    if !e.use_stderr() {
+        print!("{}", e.render());
+        return 0;
+    }
+    let line = if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        "a subcommand is required".to_string()
+    } else {
+        // clap's first paragraph, on one line: `error: ... not provided:\n  <FILE>`
+        let text = e.render().to_string();
+        let first = text.split("\n\n").next().unwrap_or("bad arguments");
+        let first = first.strip_prefix("error: ").unwrap_or(first);
+        first.split_whitespace().collect::<Vec<_>>().join(" ")
+    };
+    eprintln!("{prog}: {line} (see {prog} --help)");
+    2
+}
+
+fn dispatch(command: Command, face: &mut Face<'_>) -> Result<(), Failure> {
+    match command {
+        Command::Validate { file } => commands::validate(&file)?,
+        Command::Schema => commands::schema(),
+        Command::Info { file } => commands::info(&Scenario::load(&file)?)?,
+        Command::Plan(args) => commands::plan(args, face)?,
+        Command::Simulate(args) => commands::simulate(args)?,
+        Command::Demo(args) => commands::demo(args, face)?,
+        Command::Scenario(ScenarioCommand::Random(args)) => commands::random(args)?,
+    }
+    Ok(())
+}

@@ -1,0 +1,140 @@
+"""The two faces of the command line: the installed ``bumpsurf`` command and
+``python -m bumpsurf_rs`` run the same Rust code, so every subcommand prints the same
+text and exits with the same code through both."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from conftest import SCENARIOS, scenario_dict
+
+BUMPSURF = shutil.which("bumpsurf") or str(Path(sys.executable).with_name("bumpsurf"))
+PYTHON_M = [sys.executable, "-m", "bumpsurf_rs"]
+
+
+def run(command: list[str], args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [*command, *args], cwd=cwd, capture_output=True, text=True, timeout=600, check=False
+    )
+
+
+def subcommands(help_text: str) -> list[str]:
+    """The names under ``Commands:`` in a clap help text, ``help`` left out."""
+    block = help_text.split("Commands:", 1)[1].split("\n\n", 1)[0]
+    names = [line.split()[0] for line in block.splitlines() if line.strip()]
+    return [n for n in names if n != "help"]
+
+
+def without_timings(text: str) -> str:
+    """The text with its wall-clock times masked: planning and detour times, and the run's
+    duration at the end of the outcome line; every other figure is deterministic."""
+    text = re.sub(r"in \d+(\.\d+)? (ms|s)\b", "in <time>", text)
+    return re.sub(r", \d+\.\d+ s$", ", <time>", text, flags=re.MULTILINE)
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
+    """Small scenarios for quick runs: one that succeeds, one whose goal no path reaches."""
+    tmp = tmp_path_factory.mktemp("cli-files")
+    quick = json.loads((SCENARIOS / "crossing.json").read_text())
+    quick["planner"] = {**quick.get("planner", {}), "population": 40, "generations": 40}
+    walled = scenario_dict(
+        [[[4.8, 0.0], [5.2, 0.0], [5.2, 10.0], [4.8, 10.0]]],
+        planner={"population": 10, "generations": 5},
+    )
+    out = {"quick": tmp / "quick.json", "walled": tmp / "walled.json"}
+    out["quick"].write_text(json.dumps(quick))
+    out["walled"].write_text(json.dumps(walled))
+    return {k: str(v) for k, v in out.items()}
+
+
+def invocations(files: dict[str, str]) -> dict[str, list[list[str]]]:
+    """For each subcommand, the command lines the faces are compared on (outputs go to
+    relative paths, so that each face writes into its own folder)."""
+    return {
+        "validate": [["validate", files["quick"]], ["validate", "no/such/file.json"]],
+        "schema": [["schema"]],
+        "info": [["info", str(SCENARIOS / "paper_like.json")]],
+        "plan": [
+            ["plan", files["quick"], "--seed", "3", "-o", "plan.json"],
+            ["plan", files["walled"], "--quiet"],
+            ["plan", files["quick"], "--threads", "0"],
+        ],
+        "simulate": [["simulate", files["quick"], "-o", "sim.json"]],
+        "demo": [["demo", "--out", "demo"]],
+        "scenario": [
+            ["scenario", "random", "--seed", "3", "--kind", "slalom", "-o", "r.json"],
+            ["scenario", "random", "--seed", "3", "--kind", "maze", "-o", "r.json"],
+        ],
+    }
+
+
+def test_every_subcommand_of_bumpsurf_is_in_python_m_bumpsurf_rs(tmp_path: Path) -> None:
+    rust = run([BUMPSURF], ["--help"], tmp_path)
+    python = run(PYTHON_M, ["--help"], tmp_path)
+    assert rust.returncode == python.returncode == 0
+    rust_names, python_names = subcommands(rust.stdout), subcommands(python.stdout)
+    assert {"validate", "schema", "info", "plan", "simulate", "demo"} <= set(rust_names)
+    assert set(rust_names) <= set(python_names)
+    assert "plot" in python_names  # the pictures, Python's own
+
+
+def test_both_faces_print_the_same_and_exit_the_same(tmp_path: Path, files: dict[str, str]) -> None:
+    table = invocations(files)
+    listed = subcommands(run([BUMPSURF], ["--help"], tmp_path).stdout)
+    assert sorted(table) == sorted(listed), "a subcommand without a comparison"
+    codes = set()
+    for name, lines in table.items():
+        for args in lines:
+            (tmp_path / "rust").mkdir(exist_ok=True)
+            (tmp_path / "python").mkdir(exist_ok=True)
+            rust = run([BUMPSURF], args, tmp_path / "rust")
+            python = run(PYTHON_M, args, tmp_path / "python")
+            assert rust.returncode == python.returncode, (args, rust.stderr, python.stderr)
+            codes.add(rust.returncode)
+            expected = without_timings(rust.stdout).splitlines()
+            got = without_timings(python.stdout).splitlines()
+            if name == "demo":
+                # the same text, and one more line for the pictures
+                assert got[: len(expected)] == expected, args
+                assert len(got) == len(expected) + 1 and got[-1].startswith("wrote world.png")
+            else:
+                assert got == expected, args
+            if rust.returncode == 2:
+                assert len(rust.stderr.splitlines()) == 1, rust.stderr
+                assert len(python.stderr.splitlines()) == 1, python.stderr
+                # the same message, each naming its own program
+                assert rust.stderr.removeprefix("bumpsurf: ") == python.stderr.removeprefix(
+                    "python -m bumpsurf_rs: "
+                ).replace("python -m bumpsurf_rs --help", "bumpsurf --help")
+    # the written files are the same too (the plan's timing aside)
+    for rel in ("r.json", "demo/scenario.json"):
+        assert (tmp_path / "rust" / rel).read_text() == (tmp_path / "python" / rel).read_text()
+    assert codes == {0, 1, 2}
+
+
+def test_a_usage_error_is_one_line_and_exit_2(tmp_path: Path) -> None:
+    for command in ([BUMPSURF], PYTHON_M):
+        for args in (["frobnicate"], ["plan"], [], ["plan", "x.json", "--seed", "minus one"]):
+            out = run(command, args, tmp_path)
+            assert out.returncode == 2, (command, args)
+            assert len(out.stderr.splitlines()) == 1, out.stderr
+            assert out.stdout == ""
+
+
+def test_plot_draws_a_scenarios_pictures(tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    out = run(PYTHON_M, ["plot", str(SCENARIOS / "head_on.json"), "--out", "pics"], tmp_path)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("plan      exact")
+    assert "head_on: replan" in out.stdout
+    for name in ("world", "bump_surface", "convergence", "speed_profile", "ttc_profile"):
+        assert (tmp_path / "pics" / f"{name}.png").stat().st_size > 1000
+    missing = run(PYTHON_M, ["plot", "no/such/file.json"], tmp_path)
+    assert missing.returncode == 2 and len(missing.stderr.splitlines()) == 1
