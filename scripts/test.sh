@@ -4,4 +4,5 @@ set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 python -m pip install --quiet ".[test]"
 cargo test --release --all-targets
+cargo test --release --doc
 python -m pytest -q tests/python

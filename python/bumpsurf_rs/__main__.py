@@ -103,6 +103,12 @@ def plot_command(argv: list[str]) -> int:
     return 0 if sim.reached_goal and not sim.collided else 1
 
 
+def demo(out: Path, seed: int = bs.DEMO_SEED) -> int:
+    """``demo --out OUT --seed SEED``: the paper's experiment, its report, files and
+    pictures; returns the exit code."""
+    return main(["demo", "--out", str(out), "--seed", str(seed)])
+
+
 def main(argv: list[str] | None = None) -> int:
     """Runs ``python -m bumpsurf_rs ARGS...``; returns the exit code."""
     argv = sys.argv[1:] if argv is None else list(argv)
