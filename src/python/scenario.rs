@@ -175,7 +175,7 @@ pub fn scenario_schema(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 /// The names of the random world kinds.
 #[pyfunction]
 pub fn random_kinds() -> Vec<&'static str> {
-    scenario::random::StaticKind::ALL
+    crate::experiment::StaticKind::ALL
         .iter()
         .map(|k| k.name())
         .collect()

@@ -12,7 +12,7 @@ use super::scenario::PyScenario;
 use crate::decision::{self, DecisionParams, Mover};
 use crate::experiment;
 use crate::geometry::{Footprint, Pose2};
-use crate::scenario::{random, Scenario};
+use crate::scenario::Scenario;
 use crate::sim::{self, SimResult};
 
 fn params(s: &Scenario) -> DecisionParams {
@@ -391,7 +391,7 @@ pub fn simulate(
 /// seed unless given; a head-on needs `min_room` beside a straight stretch, on one side
 /// (on both with `both_sides`).
 #[pyfunction]
-#[pyo3(signature = (scenario, plan, kind, seed, *, at = None, angle = None, offset = None, min_room = random::HEAD_ON_ROOM, both_sides = false))]
+#[pyo3(signature = (scenario, plan, kind, seed, *, at = None, angle = None, offset = None, min_room = experiment::HEAD_ON_ROOM, both_sides = false))]
 #[allow(clippy::too_many_arguments)]
 pub fn place_mover(
     scenario: &PyScenario,
@@ -405,7 +405,7 @@ pub fn place_mover(
     both_sides: bool,
 ) -> PyResult<PyScenario> {
     super::errors::guarded(|| {
-        let kind = random::MoverKind::from_name(kind)?;
+        let kind = experiment::MoverKind::from_name(kind)?;
         for (name, value) in [
             ("at", at),
             ("angle", angle),
@@ -425,13 +425,13 @@ pub fn place_mover(
                 format!("must be in [0, 1], got {share}"),
             ));
         }
-        let placement = random::Placement {
+        let placement = experiment::Placement {
             at,
             angle,
             offset,
             min_room,
             both_sides,
-            ..random::Placement::default()
+            ..experiment::Placement::default()
         };
         let inner =
             experiment::place_on_plan(&scenario.inner, plan.get().result(), kind, placement, seed)?;
@@ -462,7 +462,7 @@ pub fn random_scenario(
     static_count: Option<usize>,
     moving: usize,
 ) -> PyResult<PyScenario> {
-    let kind = random::StaticKind::from_name(kind)?;
+    let kind = experiment::StaticKind::from_name(kind)?;
     let (inner, _) = detached(py, move || {
         experiment::random_scenario(kind, seed, static_count, moving)
     })?;

@@ -13,7 +13,6 @@
 //! The format is documented field by field on [`Scenario`] and its section types, and
 //! for other tools as a JSON Schema by [`json_schema`].
 
-pub mod random;
 mod schema;
 mod types;
 mod validate;

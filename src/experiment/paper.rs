@@ -1,141 +1,24 @@
-//! Experiments built on a planned path: moving obstacles placed to conflict with it, the
-//! random trials' scenarios, and the paper's experiment (the demo).
-//!
-//! [`crate::scenario::random`] knows how to place a mover against a list of path samples;
-//! this module supplies them from a [`PlanResult`] and the free room from a [`World`], so
-//! that every caller (the CLI, Python, the tests, the Monte-Carlo benchmark) places movers
-//! the same way.
+//! The paper's experiment (docs/method.md §5), the demo: the static world of
+//! `scenarios/paper_like.json`, a path planned with the paper's GA, and two movers placed on
+//! it, one crossing (the robot accelerates) and one head-on (the robot detours).
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
-
+use super::{place_on_plan, planned_track, MoverKind, Placement};
 use crate::na::Point2;
-use crate::path::EvaluatedPath;
 use crate::planner::{plan, PlanResult};
-use crate::scenario::random::{
-    crossing_at, place_mover, random_static, MoverKind, Placement, StaticKind,
-};
 use crate::scenario::{MovingObstacle, Scenario};
 use crate::sim::simulate_with_plan;
 use crate::world::World;
-use crate::{Error, Result};
+use crate::Result;
+
+use super::placement::crossing_at;
 
 /// The static world of the paper's experiment, as shipped in `scenarios/paper_like.json`.
-const PAPER_WORLD: &str = include_str!("../scenarios/paper_like.json");
+const PAPER_WORLD: &str = include_str!("../../scenarios/paper_like.json");
 
-/// The path's samples as `(arc length, x, y, heading)`, arc measured along the chords.
-pub fn path_samples(path: &EvaluatedPath) -> Vec<(f64, f64, f64, f64)> {
-    let poses = &path.samples.poses;
-    let mut arc = 0.0;
-    poses
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            if i > 0 {
-                arc += (p.x - poses[i - 1].x).hypot(p.y - poses[i - 1].y);
-            }
-            (arc, p.x, p.y, p.theta)
-        })
-        .collect()
-}
-
-/// The feasible path of a plan, or an argument error naming `plan`.
-fn feasible_path(plan: &PlanResult) -> Result<&EvaluatedPath> {
-    plan.path
-        .as_ref()
-        .filter(|p| p.evaluation.feasible)
-        .ok_or_else(|| {
-            Error::argument(
-                "plan",
-                format!(
-                    "has no feasible path to place moving obstacles on ({})",
-                    plan.status.as_str()
-                ),
-            )
-        })
-}
-
-/// A copy of `scenario` with one more moving obstacle of `kind` placed, from `seed`, to
-/// conflict with `plan`'s path (see [`place_mover`] for the kinds and their guarantees).
-pub fn place_on_plan(
-    scenario: &Scenario,
-    plan: &PlanResult,
-    kind: MoverKind,
-    placement: Placement,
-    seed: u64,
-) -> Result<Scenario> {
-    let samples = path_samples(feasible_path(plan)?);
-    let world = World::new(scenario)?;
-    let room = |x: f64, y: f64| world.room_at(x, y);
-    let mover = place_mover(
-        kind,
-        &samples,
-        scenario.robot.speed,
-        scenario.robot.sensor_range,
-        &room,
-        &placement,
-        seed,
-    )?;
-    let mut out = scenario.clone();
-    out.moving_obstacles.push(mover);
-    out.validate()?;
-    Ok(out)
-}
-
-/// A random scenario: a static world of `kind` from `seed` (`statics` obstacles, or the
-/// kind's number) and, when `moving > 0`, that many movers placed on its planned path,
-/// their kinds drawn from `seed`. A head-on draw on a path with no stretch for one (no
-/// room, no straight run) becomes a crossing, and the description says so.
-///
-/// Returns the scenario and, when movers were placed, the plan they were placed on.
-pub fn random_scenario(
-    kind: StaticKind,
-    seed: u64,
-    statics: Option<usize>,
-    moving: usize,
-) -> Result<(Scenario, Option<PlanResult>)> {
-    let mut scenario = random_static(kind, seed, statics)?;
-    if moving == 0 {
-        return Ok((scenario, None));
-    }
-    let global = plan(&scenario)?;
-    feasible_path(&global)?;
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6d6f_7665_7273);
-    let mut kinds = Vec::new();
-    for k in 0..moving {
-        let drawn = MoverKind::ALL[rng.random_range(0..MoverKind::ALL.len())];
-        let mover_seed = seed.wrapping_mul(1000).wrapping_add(k as u64);
-        let placed = place_on_plan(&scenario, &global, drawn, Placement::default(), mover_seed);
-        scenario = match placed {
-            Ok(s) => {
-                kinds.push(drawn.name().to_string());
-                s
-            }
-            Err(Error::Argument { .. }) if drawn == MoverKind::HeadOn => {
-                kinds.push("crossing (no stretch for a head-on)".into());
-                place_on_plan(
-                    &scenario,
-                    &global,
-                    MoverKind::Crossing,
-                    Placement::default(),
-                    mover_seed,
-                )?
-            }
-            Err(e) => return Err(e),
-        };
-    }
-    scenario.description = Some(format!(
-        "Random {} world, seed {seed}; moving obstacles placed on its planned path: {}.",
-        kind.name(),
-        kinds.join(", ")
-    ));
-    Ok((scenario, Some(global)))
-}
-
-/// The demo's default seed: one whose head-on detour the 5-point GA finds (the README
-/// says how often it does over seeds 1-10).
+/// The demo's default seed: one whose head-on detour the 5-point GA finds (docs/demo.md
+/// says how often that happens over seeds 1-10).
 pub const DEMO_SEED: u64 = 6;
 
 /// Where the first mover of the paper's experiment may cross, as shares of the path, in
@@ -161,7 +44,7 @@ const MAX_CROSSINGS_TRIED: usize = 4;
 /// How far past the crossing the robot drives before it senses the head-on mover.
 const HEAD_ON_AFTER_CROSSING: f64 = 1.0;
 
-/// Whether a mover's track inside the world, from its start to `beyond` past the point
+/// Whether a mover's line inside the world, from its start to `beyond` past the point
 /// `to` (or until it leaves the world), keeps [`TRACK_ROOM`] off every static (or
 /// virtual) obstacle.
 fn track_is_clear(world: &World, m: &MovingObstacle, to: (f64, f64), beyond: f64) -> bool {
@@ -184,7 +67,7 @@ fn track_is_clear(world: &World, m: &MovingObstacle, to: (f64, f64), beyond: f64
     true
 }
 
-/// The paper's experiment (section 5 of ALGORITHM.md): the static world of
+/// The paper's experiment (docs/method.md §5): the static world of
 /// `scenarios/paper_like.json`, robot speed 1, the path planned with the paper's GA
 /// parameters (population 250, 500 generations, crossover 0.75, mutation 0.004, 8 control
 /// points) from `seed`, and two movers at 1.4 placed on that path: the first crosses it
@@ -210,9 +93,8 @@ pub fn paper_experiment(seed: u64) -> Result<(Scenario, PlanResult)> {
          path after it (the robot detours)."
     ));
     let global = plan(&scenario)?;
-    let path = feasible_path(&global)?;
-    let samples = path_samples(path);
-    let length = samples.last().map_or(0.0, |p| p.0);
+    let track = planned_track(&global)?;
+    let length = track.length();
     let r = &scenario.robot;
     // A fair player keeps its line (Assumption 5), so it must have a line clear of the
     // static obstacles: the first crossing, nearest the nominal place, whose track from
@@ -225,9 +107,9 @@ pub fn paper_experiment(seed: u64) -> Result<(Scenario, PlanResult)> {
     });
     let candidates: Vec<(MovingObstacle, f64, (f64, f64))> = candidates
         .map(|(s, angle)| {
-            let m = crossing_at(&samples, r.speed, r.sensor_range, s, angle, CROSSING_LEAD);
-            let i = samples.partition_point(|p| p.0 < s).min(samples.len() - 1);
-            (m, s, (samples[i].1, samples[i].2))
+            let m = crossing_at(&track, r, s, angle, CROSSING_LEAD);
+            let at = track.at(s).pose;
+            (m, s, (at.x, at.y))
         })
         .collect();
     // Crossings whose track is clear all the way through the world first, then those
