@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +14,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"
 
+#: The robot of the scenarios built here (the example files' robot). The oracles never use
+#: it: they read each scenario's own robot.
 ROBOT: dict[str, float] = {
     "length": 0.5,
     "width": 0.25,
@@ -39,6 +42,32 @@ def scenario_dict(
     }
     d.update(sections)
     return d
+
+
+#: A robot of another size and shape than ``ROBOT``: longer, wider, a longer rear overhang.
+OTHER_ROBOT: dict[str, float] = {
+    "length": 0.9,
+    "width": 0.4,
+    "wheelbase": 0.6,
+    "rear_overhang": 0.2,
+    "max_steer": 0.5,
+}
+
+
+def other_robot_scenario() -> bs.Scenario:
+    """``OTHER_ROBOT`` in a world of three blocks (no gap narrower than its 2w = 0.8)."""
+    blocks = [
+        [[2.5, 3.0], [4.5, 2.5], [5.0, 4.5], [3.0, 5.0]],
+        [[6.0, 5.5], [8.0, 5.0], [8.5, 7.0], [6.5, 7.5]],
+        [[1.0, 6.5], [3.0, 6.5], [2.0, 8.5]],
+    ]
+    return make_scenario(
+        blocks,
+        start=(1.0, 1.0, math.pi / 4),
+        goal=(9.0, 9.0, math.pi / 4),
+        robot=dict(OTHER_ROBOT),
+        planner={"population": 80, "generations": 80, "seed": 1},
+    )
 
 
 def make_scenario(obstacles: list[list[list[float]]], **kw: Any) -> bs.Scenario:
@@ -68,7 +97,7 @@ def random_star(rng: np.random.Generator, center: np.ndarray, radius: float) -> 
 def rectangle(
     x: float, y: float, theta: float, length: float, width: float, rear_overhang: float
 ) -> Any:
-    """A vehicle's rectangle at a pose, built here from ALGORITHM.md section 0."""
+    """A vehicle's rectangle at a pose, built here from docs/method.md §0."""
     from shapely.geometry import Polygon
 
     t = np.array([math.cos(theta), math.sin(theta)])
@@ -84,10 +113,10 @@ def rectangle(
     return Polygon([tuple(c) for c in corners])
 
 
-def footprint_polygon(pose: np.ndarray) -> Any:
-    """The test robot's rectangle at a pose."""
+def footprint_polygon(pose: np.ndarray, robot: Mapping[str, float]) -> Any:
+    """The rectangle of ``robot`` (a scenario's ``robot`` section) at a pose."""
     x, y, th = pose
-    return rectangle(x, y, th, ROBOT["length"], ROBOT["width"], ROBOT["rear_overhang"])
+    return rectangle(x, y, th, robot["length"], robot["width"], robot["rear_overhang"])
 
 
 @pytest.fixture

@@ -12,7 +12,8 @@ from shapely.geometry import Polygon, box
 
 def assert_drivable_and_safe(scenario: bs.Scenario, result: bs.PathEvaluation) -> None:
     """The path starts and ends at the scenario's poses, turns no tighter than the steering
-    allows, and every footprint keeps d_safe from every obstacle and from the border."""
+    allows, and every footprint (the scenario's own robot's rectangle) keeps d_safe from
+    every obstacle and from the border."""
     poses = result.poses
     start, goal = scenario.start, scenario.goal
     np.testing.assert_allclose(poses[0], [start["x"], start["y"], start["theta"]], atol=1e-9)
@@ -34,7 +35,7 @@ def assert_drivable_and_safe(scenario: bs.Scenario, result: bs.PathEvaluation) -
     world = box(w["xmin"], w["ymin"], w["xmax"], w["ymax"])
     obstacles = [Polygon(o["polygon"]) for o in scenario.static_obstacles]
     for pose in poses:
-        fp = footprint_polygon(pose)
+        fp = footprint_polygon(pose, robot)
         assert world.contains(fp) and world.exterior.distance(fp) >= d_safe - 1e-9, pose
         for obstacle in obstacles:
             assert fp.distance(obstacle) >= d_safe - 1e-9, (pose, obstacle)

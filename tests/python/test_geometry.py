@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import bumpsurf_rs as bs
 import numpy as np
 from conftest import footprint_polygon, make_scenario, random_convex, random_star
 from shapely.geometry import Polygon, box
 
 
-def shapely_clearance(pose: np.ndarray, polygons: list[Polygon], world: Polygon) -> float:
-    fp = footprint_polygon(pose)
+def shapely_clearance(
+    pose: np.ndarray, robot: Mapping[str, float], polygons: list[Polygon], world: Polygon
+) -> float:
+    fp = footprint_polygon(pose, robot)
     border = world.exterior.distance(fp) if world.contains(fp) else 0.0
     return min([border] + [fp.distance(p) for p in polygons])
 
@@ -38,7 +42,9 @@ def test_clearance_agrees_with_shapely_on_random_worlds(rng: np.random.Generator
         poses = np.c_[rng.uniform(-0.5, 10.5, size=(200, 2)), rng.uniform(-np.pi, np.pi, 200)]
         ours = world.clearance(poses, include_virtual=False)
         shapes = [Polygon(p) for p in obstacles]
-        oracle = np.array([shapely_clearance(p, shapes, box(0, 0, 10, 10)) for p in poses])
+        oracle = np.array(
+            [shapely_clearance(p, scenario.robot, shapes, box(0, 0, 10, 10)) for p in poses]
+        )
         np.testing.assert_allclose(ours, oracle, rtol=1e-9, atol=1e-12)
         checked += len(poses)
         assert (oracle == 0).sum() > 10 and (oracle > 0).sum() > 50
@@ -55,7 +61,9 @@ def test_virtual_obstacles_count_in_clearance(rng: np.random.Generator) -> None:
     shapes = [Polygon(p) for p in world.obstacles + world.virtual_obstacles]
     poses = np.c_[rng.uniform(3.0, 7.0, size=(300, 2)), rng.uniform(-np.pi, np.pi, 300)]
     ours = world.clearance(poses)
-    oracle = np.array([shapely_clearance(p, shapes, box(0, 0, 10, 6)) for p in poses])
+    oracle = np.array(
+        [shapely_clearance(p, scenario.robot, shapes, box(0, 0, 10, 6)) for p in poses]
+    )
     np.testing.assert_allclose(ours, oracle, rtol=1e-9, atol=1e-12)
     # the pose in the middle of the gap is blocked only through the virtual obstacle
     mid = np.array([[4.8, 3.0, 0.0]])
@@ -64,12 +72,13 @@ def test_virtual_obstacles_count_in_clearance(rng: np.random.Generator) -> None:
 
 
 def test_footprints_match_the_documented_rectangle(rng: np.random.Generator) -> None:
-    world = bs.World(make_scenario([]))
+    scenario = make_scenario([])
+    world = bs.World(scenario)
     poses = np.c_[rng.uniform(0, 10, size=(50, 2)), rng.uniform(-np.pi, np.pi, 50)]
     corners = world.footprints(poses)
     assert corners.shape == (50, 4, 2)
     for pose, c in zip(poses, corners, strict=True):
-        expected = np.array(footprint_polygon(pose).exterior.coords)[:-1]
+        expected = np.array(footprint_polygon(pose, scenario.robot).exterior.coords)[:-1]
         np.testing.assert_allclose(c, expected, atol=1e-12)
 
 

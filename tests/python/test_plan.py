@@ -11,7 +11,14 @@ from typing import Any
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
-from conftest import SCENARIOS, make_scenario
+from conftest import (
+    OTHER_ROBOT,
+    ROBOT,
+    SCENARIOS,
+    footprint_polygon,
+    make_scenario,
+    other_robot_scenario,
+)
 from oracle import assert_drivable_and_safe
 from shapely.geometry import LineString, box
 
@@ -184,8 +191,9 @@ def test_evaluate_path_refuses_a_path_that_misses_the_start_or_goal_pose() -> No
 
 
 def test_random_batch_feasible_rate() -> None:
-    """50 random worlds of every kind; every feasible path passes the shapely oracle. The
-    rate asserted here is the one the README reports for this configuration."""
+    """50 random worlds of every kind; every feasible path passes the shapely oracle. With
+    this budget (population 100, 150 generations) at least 48 are feasible: only slalom
+    worlds, whose walls leave tight turns, may be missed."""
     kinds = bs.random_kinds()
     feasible = 0
     failures: list[Any] = []
@@ -201,3 +209,27 @@ def test_random_batch_feasible_rate() -> None:
         else:
             failures.append((kind, seed, result.status))
     assert feasible >= 48, failures
+
+
+def test_a_robot_of_another_shape_is_planned_for_its_own_size() -> None:
+    """A 0.9 x 0.4 robot with a rear overhang of 0.2: the planned path passes the oracle
+    for that robot, and the clearance the core reports at every sample is that
+    rectangle's (shapely), not the usual robot's."""
+    from shapely.geometry import Polygon, box
+
+    s = other_robot_scenario()
+    assert bs.World(s).virtual_obstacles == []
+    result = bs.plan(s)
+    assert result.feasible, result.summary()
+    assert_drivable_and_safe(s, result)
+    obstacles = [Polygon(o["polygon"]) for o in s.static_obstacles]
+    border = box(0, 0, 10, 10).exterior
+
+    def clearance(pose: np.ndarray, robot: dict[str, float]) -> float:
+        fp = footprint_polygon(pose, robot)
+        return min([border.distance(fp)] + [fp.distance(o) for o in obstacles])
+
+    own = np.array([clearance(p, OTHER_ROBOT) for p in result.poses])
+    usual = np.array([clearance(p, ROBOT) for p in result.poses])
+    np.testing.assert_allclose(result.clearance, own, atol=1e-9)
+    assert np.abs(result.clearance - usual).max() > 0.1  # the sizes do matter here

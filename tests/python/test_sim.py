@@ -9,12 +9,13 @@ from typing import Any
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
-from conftest import SCENARIOS, footprint_polygon, rectangle
+from conftest import SCENARIOS, footprint_polygon, other_robot_scenario, rectangle
 from shapely.geometry import LineString, Polygon
 
 
 def mover_polygon(m: dict[str, Any], robot: dict[str, float], t: float) -> Polygon | None:
-    """The obstacle's rectangle at time t from the file's numbers (Assumption 5)."""
+    """The obstacle's rectangle at time t from the file's numbers (Assumption 5): its own
+    size where the scenario gives one, else the robot's."""
     if t < m.get("t0", 0.0):
         return None
     d = m["speed"] * (t - m.get("t0", 0.0))
@@ -27,15 +28,15 @@ def mover_polygon(m: dict[str, Any], robot: dict[str, float], t: float) -> Polyg
 
 
 def shapely_collisions(scenario: bs.Scenario, result: bs.SimResult) -> list[tuple[float, int]]:
-    """(t, obstacle) of every step where the robot's rectangle meets a moving obstacle's or
-    a static obstacle's (index -1)."""
+    """(t, obstacle) of every step where the robot's rectangle (the scenario's robot) meets
+    a moving obstacle's or a static obstacle's (index -1)."""
     tr = result.trajectory
     robot = dict(scenario.robot)
     statics = [Polygon(o["polygon"]) for o in scenario.static_obstacles]
     movers = [dict(m) for m in scenario.moving_obstacles]
     hits = []
     for t, x, y, th in zip(tr["t"], tr["x"], tr["y"], tr["theta"], strict=True):
-        fp = footprint_polygon(np.array([x, y, th]))
+        fp = footprint_polygon(np.array([x, y, th]), robot)
         if any(fp.intersects(s) for s in statics):
             hits.append((float(t), -1))
         for i, m in enumerate(movers):
@@ -152,7 +153,7 @@ def test_monte_carlo_batch_has_no_collision() -> None:
     head-on, overtaking) on planned paths in random sparse worlds: no collision, by the
     shapely check. Head-on placements need a straight stretch of path with room for a
     detour; on paths that have none the generator refuses (ArgumentError), which keeps the
-    batch to avoidable scenarios as ALGORITHM.md 4.2 asks."""
+    batch to avoidable scenarios (docs/method.md §4.2)."""
     runs = refused = 0
     outcomes: dict[str, int] = {}
     for world_seed in range(16):
@@ -259,3 +260,24 @@ def test_random_scenario_with_movers_is_seeded_and_every_mover_meets_the_path() 
 
 def s_len(s: bs.Scenario) -> float:
     return float(s.robot["length"])
+
+
+def test_another_robot_and_a_mover_of_its_own_size_are_checked_at_their_sizes() -> None:
+    """A 0.9 x 0.4 robot and a 0.6 x 0.3 crossing mover: the run has no contact by shapely
+    with both rectangles built from the scenario, and the separation the core reports is
+    the one shapely measures between them."""
+    s = other_robot_scenario()
+    plan = bs.plan(s)
+    placed = bs.place_mover(s, plan, "crossing", seed=3).to_dict()
+    placed["moving_obstacles"][0].update({"length": 0.6, "width": 0.3, "rear_overhang": 0.1})
+    s = bs.Scenario.from_dict(placed)
+    r = bs.simulate(s, plan)
+    assert r.reached_goal and not r.collided
+    assert shapely_collisions(s, r) == []
+    tr, mover, robot = r.trajectory, dict(s.moving_obstacles[0]), dict(s.robot)
+    gaps = []
+    for t, x, y, th in zip(tr["t"], tr["x"], tr["y"], tr["theta"], strict=True):
+        poly = mover_polygon(mover, robot, float(t))
+        if poly is not None:
+            gaps.append(footprint_polygon(np.array([x, y, th]), robot).distance(poly))
+    assert r.min_separation == pytest.approx(min(gaps), abs=1e-9)
