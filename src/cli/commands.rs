@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::ops::ControlFlow;
 
 use super::args::{DemoArgs, PlanArgs, RandomArgs, SimulateArgs};
-use super::files::{read_plan, write_json};
+use super::files::{read_plan, write_json, write_scenario};
 use super::{Face, Failure};
 use crate::experiment::{paper_experiment, random_scenario, StaticKind};
 use crate::ga::GenerationStats;
@@ -181,7 +181,7 @@ pub fn demo(args: DemoArgs, face: &mut Face<'_>) -> Result<(), Failure> {
         path: args.out.display().to_string(),
         source,
     })?;
-    write_json(&args.out.join("scenario.json"), &scenario.to_value())?;
+    write_scenario(&args.out.join("scenario.json"), &scenario)?;
     write_json(&args.out.join("plan.json"), &result.global_plan.to_value())?;
     write_json(&args.out.join("sim.json"), &result.to_value())?;
     println!("{}", result.report());
@@ -202,7 +202,7 @@ pub fn demo(args: DemoArgs, face: &mut Face<'_>) -> Result<(), Failure> {
 pub fn random(args: RandomArgs) -> Result<(), Failure> {
     let kind = StaticKind::from_name(&args.kind)?;
     let (scenario, _) = random_scenario(kind, args.seed, args.statics, args.moving)?;
-    write_json(&args.output, &scenario.to_value())?;
+    write_scenario(&args.output, &scenario)?;
     println!(
         "{}: {} static and {} moving obstacles",
         args.output.display(),

@@ -17,6 +17,15 @@ pub fn write_json(out: &Path, value: &serde_json::Value) -> Result<(), Error> {
     })
 }
 
+/// Writes a scenario as [`Scenario::to_json`] does: its sections in the documented order,
+/// every default written out.
+pub fn write_scenario(out: &Path, scenario: &Scenario) -> Result<(), Error> {
+    std::fs::write(out, scenario.to_json()).map_err(|source| Error::Io {
+        path: out.display().to_string(),
+        source,
+    })
+}
+
 /// The plan saved by `bumpsurf plan -o` (only its `control_points` are read), evaluated
 /// again in `scenario`'s world, so that a plan from another scenario is scored honestly.
 pub fn read_plan(scenario: &Scenario, file: &Path) -> Result<PlanResult, Error> {
