@@ -1,4 +1,4 @@
-//! The decision algorithm and the dynamic phase: one `assess` call (issue target ≤ 1 µs),
+//! The decision algorithm and the dynamic phase: one `assess` call (target ≤ 1 µs),
 //! one local detour (≤ 50 ms), and a whole `simulate` of `head_on.json` and
 //! `paper_like.json` (planning included; ≤ 1 s).
 

@@ -1,4 +1,4 @@
-//! Clearance of one robot pose in `paper_like.json` (issue target: ≤ 1 µs median), for a
+//! Clearance of one robot pose in `paper_like.json` (target: ≤ 1 µs median), for a
 //! pose in open space, one near an obstacle, and one overlapping it.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};

@@ -1,4 +1,4 @@
-//! Building the world of `paper_like.json`: the Bump-Surface at Ng = 128 (issue target:
+//! Building the world of `paper_like.json`: the Bump-Surface at Ng = 128 (target:
 //! ≤ 5 ms) and the whole world (obstacles, narrow passages, surface, distance field).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};

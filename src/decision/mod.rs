@@ -1,5 +1,5 @@
 //! The decision algorithm of the dynamic phase (paper, section "Decision Algorithm",
-//! eqs. 8-9 and Figs. 7-9; ALGORITHM.md 4.1).
+//! eqs. 8-9 and Figs. 7-9; docs/method.md §4.1).
 //!
 //! When the robot senses a moving obstacle, [`assess`] decides whether the two are closing,
 //! where their paths conflict, how much time separates them there, how likely a collision
@@ -24,7 +24,7 @@
 //! 4. **TTC** (eq. 9): `TTC = |ct_r - ct_i|`; the two are said to collide when `TTC < δ`.
 //! 5. **Probability** (Fig. 8): 1 below `ttc_critical`, 0 from `ttc_warning` on, linear in
 //!    between (the paper's `(10 - TTC) / 9`), see [`probability_of_collision`].
-//! 6. **Action** (paper, "Local Motion Planner"; ALGORITHM.md 4.2): no risk → nothing;
+//! 6. **Action** (paper, "Local Motion Planner"; docs/method.md §4.2): no risk → nothing;
 //!    `TTC < ttc_critical` → emergency brake; in the warning band a head-on encounter
 //!    (Fig. 9) is re-planned around, a following one is resolved by a speed change, and a
 //!    crossing one by accelerating when the robot reaches the collision point first
@@ -33,7 +33,7 @@
 //!    which the two margin-grown rectangles overlap, from a swept separating-axis test on
 //!    their four edge normals ([`Assessment::contact`]).
 //!
-//! # Choices where the paper and ALGORITHM.md leave room
+//! # Choices where the paper leaves room
 //! - **Safety margin on every side.** A vehicle's footprint is grown by `safety_margin` on
 //!   all four sides: across (the strip's width, as above) and along (the windows use the
 //!   grown front and rear, and the head-on gap loses `2·safety_margin`). So "the rectangles
@@ -50,7 +50,7 @@
 //!   has already begun (entry 0: its grown front is in the obstacle's strip) is told to
 //!   accelerate even when the obstacle would reach the collision point first: stopping
 //!   there would leave it in the obstacle's way, and it can only clear the strip forward.
-//! - **Lanes** (ALGORITHM.md 4.1 item 2, the degenerate case). When the headings are
+//! - **Lanes** (docs/method.md §4.1, the shared lane). When the headings are
 //!   parallel or anti-parallel within [`LANE_ANGLE_TOLERANCE`] (10°), the four-point
 //!   construction is either impossible or gives an area many vehicle lengths long, whose
 //!   centre says little about when the two meet. There the two share a
@@ -63,10 +63,10 @@
 //!   grown footprints at first contact: the lane's width (the union of the two strips
 //!   across) times the stretch the two vehicles cover when they touch, which is what a
 //!   detour must avoid (4.2 B). Lanes that do not touch (parallel tracks far apart, or not
-//!   closing along the lane) are [`Encounter::NoConflict`]. The brief's exact-parallel test `|sin| <= 1e-9` is the
-//!   zero-tolerance limit of this rule; the tolerance exists because the robot follows a
-//!   curved path and is never exactly anti-parallel to an obstacle that comes head-on along
-//!   it (the paper's second experiment).
+//!   closing along the lane) are [`Encounter::NoConflict`]. An exact-parallel test
+//!   `|sin| <= 1e-9` is the zero-tolerance limit of this rule; the tolerance exists because
+//!   the robot follows a curved path and is never exactly anti-parallel to an obstacle that
+//!   comes head-on along it (the paper's second experiment).
 //! - **Following from behind.** In the warning band, a following encounter decelerates the
 //!   robot when the obstacle is ahead of it (slower, being caught up), but accelerates it
 //!   when the obstacle comes from behind: braking in front of a faster "fair player" that
@@ -191,7 +191,7 @@ impl Default for DecisionParams {
 }
 
 /// What the local planner should do about one obstacle (paper, "Local Motion Planner";
-/// ALGORITHM.md 4.2). With several obstacles the most restrictive action wins.
+/// docs/method.md §4.2). With several obstacles the most restrictive action wins.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Action {
     /// No risk (probability 0): keep driving the path at cruise speed.
@@ -279,7 +279,7 @@ pub struct Window {
 
 impl Window {
     /// Whether the two intervals share a moment: the local planner's test that the robot
-    /// is not in the area while the obstacle is (ALGORITHM.md 4.2 A).
+    /// is not in the area while the obstacle is (docs/method.md §4.2 A).
     pub fn overlaps(&self, other: &Window) -> bool {
         self.entry < other.exit && other.entry < self.exit
     }

@@ -1,4 +1,4 @@
-//! The head-on detour (ALGORITHM.md 4.2 B, paper Fig. 9 and 13): speed alone cannot avoid
+//! The head-on detour (docs/method.md §4.2 B, paper Fig. 9 and 13): speed alone cannot avoid
 //! an obstacle that comes along the robot's own path, so the robot re-plans a short path
 //! with the same Static/GA, the obstacle's lane turned into a virtual obstacle, from its
 //! current pose to a point of the global path beyond the obstacle, and rejoins there.

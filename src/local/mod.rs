@@ -1,4 +1,4 @@
-//! The local motion planner (ALGORITHM.md section 4.2): what the robot does about one
+//! The local motion planner (docs/method.md §4.2): what the robot does about one
 //! assessed obstacle, and how the answers for several obstacles combine.
 //!
 //! - Warning band, robot first: accelerate so that the robot's rear leaves the collision

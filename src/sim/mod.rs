@@ -1,4 +1,4 @@
-//! The dynamic phase (ALGORITHM.md sections 1 and 4): the robot drives its global path
+//! The dynamic phase (docs/method.md §1 and §4): the robot drives its global path
 //! among moving obstacles in fixed time steps, senses them, assesses each one with the
 //! decision algorithm and lets the local planner pick its speed or a detour.
 //!
@@ -173,6 +173,22 @@ pub struct SimResult {
 }
 
 /// Plans the global path of a scenario, then simulates it.
+///
+/// # Example
+///
+/// The crossing of `scenarios/crossing.json`: the robot reaches the crossing first and
+/// accelerates through it.
+///
+/// ```
+/// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/crossing.json");
+/// let mut scenario = bumpsurf::scenario::Scenario::load(file)?;
+/// scenario.planner.generations = 30; // a straight path needs few
+/// let run = bumpsurf::sim::simulate(&scenario)?;
+/// assert!(run.reached_goal && !run.collided);
+/// assert!(run.events.iter().any(|e| e.kind == "accelerate"));
+/// println!("{}", run.report()); // what `bumpsurf simulate` prints
+/// # Ok::<(), bumpsurf::Error>(())
+/// ```
 pub fn simulate(scenario: &Scenario) -> Result<SimResult> {
     let started = std::time::Instant::now();
     let global = plan(scenario)?;
