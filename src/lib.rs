@@ -16,8 +16,34 @@
 //!    picks an action that the [`local`] planner carries out (speed change, GA detour,
 //!    emergency brake) inside the fixed-step [`sim`]ulation.
 //!
-//! [`experiment`] builds scenarios on a planned path: movers placed to conflict with it,
-//! the random trials, and the paper's experiment.
+//! [`experiment`] builds scenarios for experiments: random worlds, movers placed to conflict
+//! with a planned path, and the paper's experiment. [`cli`] is the `bumpsurf` command line.
+//! The method, section by section, is `docs/method.md` in the repository.
+//!
+//! # Example
+//!
+//! A world with one block, planned with a small genetic algorithm:
+//!
+//! ```
+//! use bumpsurf::scenario::Scenario;
+//!
+//! let scenario = Scenario::from_json(
+//!     r#"{
+//!         "world": {"xmin": 0, "ymin": 0, "xmax": 10, "ymax": 10},
+//!         "robot": {"length": 0.5, "width": 0.25, "wheelbase": 0.35,
+//!                   "rear_overhang": 0.075, "max_steer": 0.5},
+//!         "start": {"x": 1, "y": 1, "theta": 0.785},
+//!         "goal": {"x": 9, "y": 9, "theta": 0.785},
+//!         "static_obstacles": [{"polygon": [[4, 4], [6, 4], [6, 6], [4, 6]]}],
+//!         "planner": {"population": 30, "generations": 30, "seed": 1}
+//!     }"#,
+//! )?;
+//! let result = bumpsurf::planner::plan(&scenario)?;
+//! assert_eq!(result.status.as_str(), "exact");
+//! let path = result.path.as_ref().expect("an exact plan has a path");
+//! assert!(path.evaluation.min_clearance >= scenario.planner.d_safe);
+//! # Ok::<(), bumpsurf::Error>(())
+//! ```
 #![warn(missing_docs)]
 
 #[cfg(feature = "cli")]

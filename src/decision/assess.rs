@@ -101,6 +101,26 @@ pub fn probability_of_collision(ttc: f64, params: &DecisionParams) -> f64 {
 /// probability (Fig. 8) and action. Swapping the two arguments swaps the per-vehicle
 /// numbers and keeps the TTC and the probability. No allocation; one `sin_cos` per
 /// vehicle.
+///
+/// # Example
+///
+/// A mover crossing the robot's line from the right: the robot reaches the collision
+/// point first, 1.19 s ahead (the warning band), so it accelerates.
+///
+/// ```
+/// use bumpsurf::decision::{assess, Action, DecisionParams, Encounter, Mover};
+/// use bumpsurf::geometry::{Footprint, Pose2};
+///
+/// let shape = Footprint::new(0.5, 0.25, 0.075);
+/// let robot = Mover::new(Pose2::new(0.0, 0.0, 0.0), 1.0, shape);
+/// let mover = Mover::new(Pose2::new(6.0, -10.0, std::f64::consts::FRAC_PI_2), 1.4, shape);
+/// let a = assess(&robot, &mover, &DecisionParams::default());
+/// assert_eq!(a.encounter, Encounter::Crossing);
+/// assert!(a.ct_robot < a.ct_obstacle);
+/// assert!((a.ttc - 1.193).abs() < 1e-3);
+/// assert!((a.probability - (10.0 - a.ttc) / 9.0).abs() < 1e-12); // Fig. 8
+/// assert_eq!(a.action, Action::Accelerate);
+/// ```
 pub fn assess(robot: &Mover, obstacle: &Mover, params: &DecisionParams) -> Assessment {
     let r = Track::new(robot, params.safety_margin);
     let o = Track::new(obstacle, params.safety_margin);
@@ -226,7 +246,7 @@ fn lane(
     })
 }
 
-/// The local planner's choice (paper, "Local Motion Planner"; ALGORITHM.md 4.2).
+/// The local planner's choice (paper, "Local Motion Planner"; docs/method.md §4.2).
 fn choose_action(a: &Assessment, r: &Track, o: &Track, params: &DecisionParams) -> Action {
     if a.probability <= 0.0 {
         return Action::None;

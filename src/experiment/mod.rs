@@ -88,6 +88,18 @@ pub fn place_on_plan(
 /// room, no straight run) becomes a crossing, and the description says so.
 ///
 /// Returns the scenario and, when movers were placed, the plan they were placed on.
+///
+/// # Example
+///
+/// ```
+/// use bumpsurf::experiment::{random_scenario, StaticKind};
+///
+/// let (a, plan) = random_scenario(StaticKind::Slalom, 3, None, 0)?;
+/// assert!(plan.is_none()); // no movers, no plan needed
+/// assert_eq!(a.static_obstacles.len(), 2); // the kind's two walls
+/// assert_eq!(a, random_scenario(StaticKind::Slalom, 3, None, 0)?.0); // seeded
+/// # Ok::<(), bumpsurf::Error>(())
+/// ```
 pub fn random_scenario(
     kind: StaticKind,
     seed: u64,

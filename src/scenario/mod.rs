@@ -35,6 +35,29 @@ const ROOT_PATH: &str = "<root>";
 
 impl Scenario {
     /// Parses and validates a scenario from JSON text.
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use bumpsurf::scenario::Scenario;
+    ///
+    /// let text = r#"{
+    ///     "world": {"xmin": 0, "ymin": 0, "xmax": 10, "ymax": 5},
+    ///     "robot": {"length": 0.5, "width": 0.25, "wheelbase": 0.35,
+    ///               "rear_overhang": 0.075, "max_steer": 0.5},
+    ///     "start": {"x": 1, "y": 2.5, "theta": 0},
+    ///     "goal": {"x": 9, "y": 2.5, "theta": 0}
+    /// }"#;
+    /// let s = Scenario::from_json(text)?;
+    /// assert_eq!(s.planner.population, 250); // the paper's, by default
+    /// assert_eq!(Scenario::from_json(&s.to_json())?, s); // every default written out
+    ///
+    /// // a bad value names its field
+    /// let bad = text.replace(r#""width": 0.25"#, r#""width": -1"#);
+    /// let e = Scenario::from_json(&bad).unwrap_err();
+    /// assert_eq!(e.to_string(), "robot.width: must be > 0, got -1");
+    /// # Ok::<(), bumpsurf::Error>(())
+    /// ```
     pub fn from_json(text: &str) -> Result<Scenario> {
         let mut deserializer = serde_json::Deserializer::from_str(text);
         let scenario = deserialize(&mut deserializer)?;
@@ -47,6 +70,21 @@ impl Scenario {
 
     /// Reads, parses and validates a scenario file. A file that cannot be read gives
     /// [`Error::Io`] with the file's path; a bad scenario gives [`Error::Scenario`].
+    ///
+    /// # Example
+    ///
+    /// ```
+    /// use bumpsurf::scenario::Scenario;
+    ///
+    /// let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/head_on.json");
+    /// let s = Scenario::load(file)?;
+    /// assert_eq!(s.moving_obstacles.len(), 1);
+    /// assert!(matches!(
+    ///     Scenario::load("no/such/file.json"),
+    ///     Err(bumpsurf::Error::Io { .. })
+    /// ));
+    /// # Ok::<(), bumpsurf::Error>(())
+    /// ```
     pub fn load(path: impl AsRef<std::path::Path>) -> Result<Scenario> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
