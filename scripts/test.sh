@@ -3,6 +3,8 @@
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 python -m pip install --quiet ".[test]"
-cargo test --release --all-targets
-cargo test --release --doc
+# unit, integration and doc tests in one run (--all-targets would leave the doctests out),
+# then each benchmark once as a test
+cargo test --release
+cargo test --release --benches
 python -m pytest -q tests/python
