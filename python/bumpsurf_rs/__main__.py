@@ -123,7 +123,7 @@ def main(argv: list[str] | None = None) -> int:
             demo_pictures=_demo_pictures,
         )
     except KeyboardInterrupt:
-        print("bumpsurf: interrupted", file=sys.stderr)
+        print(f"{PROG}: interrupted", file=sys.stderr)
         return 130
 
 

@@ -43,7 +43,8 @@ pub struct Face<'a> {
     /// Subcommands the caller implements itself, `(name, one-line help)`: listed in
     /// `--help`; [`run_with`] never runs them (the caller handles them before).
     pub extra_commands: &'a [(&'a str, &'a str)],
-    /// Asked once per generation of a `plan`; `true` stops it (exit 130).
+    /// Asked once per generation of a `plan`; `true` stops it (exit 130, nothing printed:
+    /// the caller reports it).
     pub interrupted: Box<dyn FnMut() -> bool + 'a>,
     /// Called by `demo` after the JSON files are written; the names it returns are
     /// reported on one more `wrote ...` line.
@@ -117,10 +118,9 @@ where
     match dispatch(cli.command, &mut face) {
         Ok(()) => 0,
         Err(Failure::Unsuccessful) => 1,
-        Err(Failure::Input(Error::Interrupted)) => {
-            eprintln!("{prog}: interrupted");
-            130
-        }
+        // only the caller's hooks stop a run, and the caller reports it (Python raises
+        // KeyboardInterrupt, or the exception its picture callback raised)
+        Err(Failure::Input(Error::Interrupted)) => 130,
         Err(Failure::Input(e)) => {
             eprintln!("{prog}: {e}");
             2

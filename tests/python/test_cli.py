@@ -138,3 +138,34 @@ def test_plot_draws_a_scenarios_pictures(tmp_path: Path) -> None:
         assert (tmp_path / "pics" / f"{name}.png").stat().st_size > 1000
     missing = run(PYTHON_M, ["plot", "no/such/file.json"], tmp_path)
     assert missing.returncode == 2 and len(missing.stderr.splitlines()) == 1
+
+
+def test_ctrl_c_stops_a_plan_run_in_process_within_a_generation(tmp_path: Path) -> None:
+    """``python -m bumpsurf_rs``'s ``main`` called in a Python process: SIGINT stops a long
+    plan at the next generation, exit code 130 and one line on stderr."""
+    import signal
+    import time
+
+    driver = (
+        "import sys\n"
+        "from bumpsurf_rs.__main__ import main\n"
+        "print('started', flush=True)\n"
+        f"code = main(['plan', {str(SCENARIOS / 'paper_like.json')!r}, '--generations', '20000',"
+        " '--quiet'])\n"
+        "print('code', code)\n"
+    )
+    p = subprocess.Popen(
+        [sys.executable, "-c", driver],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    assert p.stdout is not None and p.stdout.readline() == "started\n"
+    time.sleep(0.5)
+    sent = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert time.perf_counter() - sent < 5  # the full plan would take minutes
+    assert p.returncode == 0 and out == "code 130\n", (out, err)
+    assert err == "python -m bumpsurf_rs: interrupted\n"
