@@ -1,4 +1,4 @@
-//! The robot's rectangle at a pose (ALGORITHM.md section 0).
+//! The robot's rectangle at a pose (docs/method.md §0).
 //!
 //! The reference point of a pose is the middle of the rear axle; the rectangle spans
 //! `[-rear_overhang, length - rear_overhang]` along the heading and `[-width/2, width/2]`

@@ -1,4 +1,4 @@
-//! Chromosome ↔ control polygon (ALGORITHM.md section 3).
+//! Chromosome ↔ control polygon (docs/method.md §3).
 //!
 //! The path is a clamped quadratic B-spline with `K` control points `p_0 … p_{K-1}`,
 //! `p_0` the start and `p_{K-1}` the goal. The start and goal headings are honoured by

@@ -1,4 +1,4 @@
-//! `plan()`: the paper's global path (ALGORITHM.md section 3). A [`World`], a path
+//! `plan()`: the paper's global path (docs/method.md §3). A [`World`], a path
 //! [`PathEncoding`] and [`PathEvaluator`], and the [`ga`](crate::ga) together give a
 //! [`PlanResult`] whose [`PlanStatus`] always says what the path is worth.
 

@@ -8,7 +8,7 @@ use super::convert::{from_json, to_json};
 use super::errors::guarded;
 use crate::scenario;
 
-/// A validated scenario (the JSON file format of the README).
+/// A validated scenario (the JSON file format; `bumpsurf schema` prints its JSON Schema).
 #[pyclass(name = "Scenario", module = "bumpsurf_rs", frozen)]
 #[derive(Clone)]
 pub struct PyScenario {
@@ -175,7 +175,7 @@ pub fn scenario_schema(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 /// The names of the random world kinds.
 #[pyfunction]
 pub fn random_kinds() -> Vec<&'static str> {
-    scenario::random::StaticKind::ALL
+    crate::experiment::StaticKind::ALL
         .iter()
         .map(|k| k.name())
         .collect()

@@ -1,7 +1,7 @@
 //! Clamped uniform B-spline curves and surfaces, `f64` throughout, on the parameter
 //! domain `[0, 1]`.
 //!
-//! The planner needs two kinds of spline (see `ALGORITHM.md`, sections 2B and 3):
+//! The planner needs two kinds of spline (see docs/method.md §2B and §3):
 //!
 //! * a quadratic [`BSplineCurve`] in the plane, the global path, whose interior control
 //!   points are the genes of the genetic algorithm. It is evaluated once per candidate,

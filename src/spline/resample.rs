@@ -1,5 +1,5 @@
 //! Resampling a curve into points joined by equal chords: the planner's `C_1 … C_Np`
-//! (ALGORITHM.md, section 3), whose second differences over the squared chord estimate the
+//! (docs/method.md §3), whose second differences over the squared chord estimate the
 //! curvature.
 
 use nalgebra::{Point2, Vector2};

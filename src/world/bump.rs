@@ -1,4 +1,4 @@
-//! The Bump-Surface (ALGORITHM.md section 2B, after Azariadis & Aspragathos 2005).
+//! The Bump-Surface (docs/method.md §2B, after Azariadis & Aspragathos 2005).
 //!
 //! The unit square is covered by an `Ng × Ng` control net `p_ij = (u_ij, v_ij, z_ij)` of a
 //! bi-quadratic B-spline surface `S`. The net's `(u, v)` sit at the Greville abscissae of

@@ -1,4 +1,4 @@
-//! The static world exactly as the planner sees it (ALGORITHM.md sections 0 and 2).
+//! The static world exactly as the planner sees it (docs/method.md §0 and §2).
 //!
 //! A [`World`] is built from a validated [`Scenario`]: the static obstacles become parry
 //! shapes, the narrow passages are closed by virtual obstacles, the world is normalised to

@@ -1,4 +1,4 @@
-//! Narrow passages (ALGORITHM.md section 2A): every gap narrower than twice the robot's
+//! Narrow passages (docs/method.md §2A): every gap narrower than twice the robot's
 //! width, between two obstacles or between an obstacle and the world's border, is closed
 //! by a virtual obstacle so the planner never threads a passage the robot cannot use
 //! safely.

@@ -1,4 +1,4 @@
-//! The map from world units to the planner's unit square (ALGORITHM.md section 0).
+//! The map from world units to the planner's unit square (docs/method.md §0).
 //!
 //! One uniform scale, the larger side of the world, and one offset, the world's lower-left
 //! corner: the aspect ratio is kept, so a non-square world fills only part of `[0,1]²` and
