@@ -11,7 +11,11 @@
 - assess from Python, one obstacle and a batch of 100;
 - simulate of the example encounters, planning included;
 - the demo: building the paper's experiment (planning, placing and trying the movers),
-  its simulation, and every picture.
+  its simulation, and every picture;
+- scaling: plan time (paper configuration) against the number of static obstacles (10,
+  100, 1,000 convex octagons, the world grown to keep 0.1 obstacles per unit area, start
+  and goal the same 11.3 apart) and against their vertex count (10 polygons of 100 and
+  10,000 vertices), the world's build and the search apart, as a markdown table.
 """
 
 from __future__ import annotations
@@ -127,6 +131,59 @@ def demo() -> None:
     print(f"demo, every file and picture: median {statistics.median(whole):.2f} s")
 
 
+def scaling_world(count: int, vertices: int, seed: int = 0) -> bs.Scenario:
+    """``count`` convex polygons of ``vertices`` vertices (radius 0.45) on a jittered grid
+    at 0.1 per unit area, none near the start or the goal, which sit 8 apart in x and y
+    around the centre whatever the world's size."""
+    side = 10.0 * (count / 10) ** 0.5
+    cells = round(count**0.5)
+    cell = side / cells
+    centre = side / 2
+    start, goal = np.array([centre - 4, centre - 4]), np.array([centre + 4, centre + 4])
+    rng = np.random.default_rng(seed)
+    angles = np.linspace(0.0, 2 * np.pi, vertices, endpoint=False)
+    obstacles = []
+    for i in range(cells):
+        for j in range(cells):
+            c = (np.array([i, j]) + 0.5 + rng.uniform(-0.25, 0.25, 2)) * cell
+            if min(np.linalg.norm(c - start), np.linalg.norm(c - goal)) < 1.2:
+                continue
+            turn = rng.uniform(0, 2 * np.pi)
+            ring = np.c_[np.cos(angles + turn), np.sin(angles + turn)] * 0.45 + c
+            obstacles.append({"polygon": ring.tolist()})
+    base = bs.Scenario.load(ROOT / "scenarios" / "paper_like.json")
+    return base.replace(
+        {
+            "world": {"xmin": 0.0, "ymin": 0.0, "xmax": side, "ymax": side},
+            "start": {"x": start[0], "y": start[1], "theta": np.pi / 4},
+            "goal": {"x": goal[0], "y": goal[1], "theta": np.pi / 4},
+            "static_obstacles": obstacles,
+            "moving_obstacles": [],
+        }
+    )
+
+
+def scaling(runs: int) -> None:
+    print("| obstacles | vertices each | world build (s) | search (s) | plan (s) | feasible |")
+    print("|---|---|---|---|---|---|")
+    for count, vertices in [(10, 8), (100, 8), (1000, 8), (10, 100), (10, 10_000)]:
+        s = scaling_world(count, vertices)
+        builds, searches, totals, feasible = [], [], [], 0
+        for _ in range(runs):
+            started = time.perf_counter()
+            bs.World(s)
+            builds.append(time.perf_counter() - started)
+            r = bs.plan(s)
+            totals.append(r.elapsed_s)
+            searches.append(r.elapsed_s - builds[-1])
+            feasible += r.feasible
+        print(
+            f"| {len(s.static_obstacles)} | {vertices} | {statistics.median(builds):.3f} | "
+            f"{statistics.median(searches):.3f} | {statistics.median(totals):.3f} | "
+            f"{feasible}/{runs} |"
+        )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="fewer seeds and worlds")
@@ -137,6 +194,7 @@ def main() -> None:
     decision_from_python()
     simulations()
     demo()
+    scaling(1 if args.quick else 3)
 
 
 if __name__ == "__main__":

@@ -55,10 +55,25 @@ impl DistanceField {
         let ny = (bounds.height() / step).ceil() as usize + 1;
         let origin = Point2::new(bounds.xmin, bounds.ymin);
         let mut distance = vec![band; nx * ny];
-        for polygon in obstacles.polygons() {
-            for (k, &a) in polygon.iter().enumerate() {
-                let b = polygon[(k + 1) % polygon.len()];
-                update_near_segment(&mut distance, (origin, step, nx, ny), a, b, band);
+        let grid = (origin, step, nx, ny);
+        for (index, polygon) in obstacles.polygons().iter().enumerate() {
+            // Edge by edge costs each edge's box; node by node (a BVH query each) costs the
+            // polygon's box once: the second wins for polygons of many short edges.
+            let edge_nodes: f64 = polygon
+                .iter()
+                .zip(polygon.iter().cycle().skip(1))
+                .map(|(a, b)| ((a.x - b.x).abs() + 2.0 * band) * ((a.y - b.y).abs() + 2.0 * band))
+                .sum();
+            let aabb = obstacles.aabb(index);
+            let extent = aabb.extents();
+            let polygon_nodes = (extent.x + 2.0 * band) * (extent.y + 2.0 * band);
+            if edge_nodes <= NODE_QUERY_COST * polygon_nodes {
+                for (k, &a) in polygon.iter().enumerate() {
+                    let b = polygon[(k + 1) % polygon.len()];
+                    update_near_segment(&mut distance, grid, a, b, band);
+                }
+            } else {
+                update_near_polygon(&mut distance, grid, obstacles, index, band);
             }
         }
         let mut values: Vec<f32> = distance.iter().map(|&d| toward_zero(d)).collect();
@@ -122,6 +137,41 @@ fn toward_zero(v: f64) -> f32 {
 }
 
 type Grid = (Point2<f64>, f64, usize, usize);
+
+/// What one node's distance query to a polygon's boundary (through its BVH) costs, in
+/// point-to-segment distances.
+const NODE_QUERY_COST: f64 = 40.0;
+
+/// The index range of the nodes within `band` of the box `[lo, hi]` along one axis.
+fn node_range(lo: f64, hi: f64, origin: f64, step: f64, n: usize, band: f64) -> (usize, usize) {
+    let to_index = |v: f64| ((v - origin) / step).clamp(0.0, (n - 1) as f64);
+    (to_index(lo - band).floor() as usize, to_index(hi + band).ceil() as usize)
+}
+
+/// Lowers every node within `band` of polygon `index` to its distance from the polygon's
+/// boundary, one query per node.
+fn update_near_polygon(
+    distance: &mut [f64],
+    (origin, step, nx, ny): Grid,
+    obstacles: &ObstacleSet,
+    index: usize,
+    band: f64,
+) {
+    let aabb = obstacles.aabb(index);
+    let (i0, i1) = node_range(aabb.mins.x, aabb.maxs.x, origin.x, step, nx, band);
+    let (j0, j1) = node_range(aabb.mins.y, aabb.maxs.y, origin.y, step, ny, band);
+    for j in j0..=j1 {
+        let y = origin.y + j as f64 * step;
+        for i in i0..=i1 {
+            let p = Point2::new(origin.x + i as f64 * step, y);
+            let d = obstacles.boundary_distance(index, &p);
+            let slot = &mut distance[j * nx + i];
+            if d < *slot {
+                *slot = d;
+            }
+        }
+    }
+}
 
 /// Lowers every node within `band` of the segment `ab` to its distance from it.
 fn update_near_segment(
@@ -257,6 +307,33 @@ mod tests {
             }
         }
         assert!(inside_found > 1000);
+    }
+
+    #[test]
+    fn a_polygon_of_many_short_edges_is_measured_node_by_node_as_soundly() {
+        let n = 2000;
+        let circle: Vec<Point2<f64>> = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                Point2::new(5.0 + 2.0 * a.cos(), 5.0 + 2.0 * a.sin())
+            })
+            .collect();
+        let set = ObstacleSet::new(vec![circle]).unwrap();
+        let step = 0.05;
+        let field = DistanceField::new(&set, &Bounds::new(0.0, 0.0, 10.0, 10.0), step, 1.0);
+        for k in 0..5000 {
+            let p = Point2::new(
+                (k as f64 * 0.618_034).fract() * 10.0,
+                (k as f64 * 0.414_214).fract() * 10.0,
+            );
+            let exact = set.distance_to_point(&p);
+            let (bound, inside) = field.bounds_at(&p);
+            assert!(bound <= exact + 1e-6, "{p} {bound} {exact}");
+            if exact > 0.0 && exact < 0.9 {
+                assert!(bound >= exact - step * std::f64::consts::SQRT_2 - 1e-6);
+            }
+            assert!(!inside || set.contains_point(&p));
+        }
     }
 
     #[test]

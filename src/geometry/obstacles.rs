@@ -177,6 +177,11 @@ impl ObstacleSet {
         deepest
     }
 
+    /// Distance from `point` to the boundary of polygon `index` (inside or out).
+    pub fn boundary_distance(&self, index: usize, point: &Point2<f64>) -> f64 {
+        self.boundaries[index].distance_to_point(&Isometry2::identity(), point, false)
+    }
+
     /// The bounding box of polygon `index`.
     pub fn aabb(&self, index: usize) -> &Aabb {
         &self.aabbs[index]
@@ -193,17 +198,44 @@ fn counter_clockwise(polygon: Vec<Point2<f64>>) -> Vec<Point2<f64>> {
     }
 }
 
-/// Convex pieces covering a counter-clockwise simple polygon exactly.
+/// The most vertices of one convex piece: a larger one is cut into fans, so that a
+/// distance query (GJK, linear in the vertices) stays cheap and the BVH prunes the rest.
+pub const MAX_PIECE_VERTICES: usize = 16;
+
+/// Convex pieces covering a counter-clockwise simple polygon exactly, none with more than
+/// [`MAX_PIECE_VERTICES`] vertices.
 fn convex_pieces(polygon: &[Point2<f64>]) -> Option<Vec<ConvexPolygon>> {
     let xy: Vec<[f64; 2]> = polygon.iter().map(|p| [p.x, p.y]).collect();
-    if is_convex(&xy) {
-        return ConvexPolygon::from_convex_polyline(polygon.to_vec()).map(|p| vec![p]);
-    }
-    let mesh = TriMesh::from_polygon(polygon.to_vec())?;
-    hertel_mehlhorn(mesh.vertices(), mesh.indices())
-        .into_iter()
+    let convex: Vec<Vec<Point2<f64>>> = if is_convex(&xy) {
+        vec![polygon.to_vec()]
+    } else {
+        let mesh = TriMesh::from_polygon(polygon.to_vec())?;
+        hertel_mehlhorn(mesh.vertices(), mesh.indices())
+    };
+    convex
+        .iter()
+        .flat_map(|piece| fan(piece, MAX_PIECE_VERTICES))
         .map(ConvexPolygon::from_convex_polyline)
         .collect()
+}
+
+/// A convex polygon cut into fans from its first vertex, each of at most `max` (≥ 3)
+/// vertices; consecutive fans share an edge, so together they cover it exactly.
+fn fan(polygon: &[Point2<f64>], max: usize) -> Vec<Vec<Point2<f64>>> {
+    let n = polygon.len();
+    if n <= max {
+        return vec![polygon.to_vec()];
+    }
+    let mut pieces = Vec::new();
+    let mut first = 1;
+    while first + 1 < n {
+        let last = (first + max - 2).min(n - 1);
+        let mut piece = vec![polygon[0]];
+        piece.extend_from_slice(&polygon[first..=last]);
+        pieces.push(piece);
+        first = last;
+    }
+    pieces
 }
 
 fn closed_polyline(polygon: &[Point2<f64>]) -> Polyline {
@@ -255,6 +287,43 @@ mod tests {
             set.distance_below(&Isometry2::translation(0.0, 0.5), &cuboid, 1.0),
             None
         );
+    }
+
+    #[test]
+    fn a_large_convex_polygon_is_cut_into_small_pieces_that_cover_it() {
+        let n = 1000;
+        let circle: Vec<Point2<f64>> = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                Point2::new(5.0 + 2.0 * a.cos(), 5.0 + 2.0 * a.sin())
+            })
+            .collect();
+        let set = ObstacleSet::new(vec![circle]).unwrap();
+        let pieces: Vec<_> = set.pieces().collect();
+        assert!(pieces.len() > n / MAX_PIECE_VERTICES);
+        assert!(pieces
+            .iter()
+            .all(|(_, p)| p.points().len() <= MAX_PIECE_VERTICES));
+        let area: f64 = pieces
+            .iter()
+            .map(|(_, p)| {
+                let xy: Vec<[f64; 2]> = p.points().iter().map(|q| [q.x, q.y]).collect();
+                signed_area(&xy).abs()
+            })
+            .sum();
+        let expected = 0.5 * n as f64 * 4.0 * (std::f64::consts::TAU / n as f64).sin();
+        assert!((area - expected).abs() < 1e-9 * expected, "{area} {expected}");
+        for k in 0..200 {
+            let p = Point2::new(2.0 + 0.03 * k as f64, 5.1);
+            let inside = (p - Point2::new(5.0, 5.0)).norm() < 2.0 - 1e-3;
+            let outside = (p - Point2::new(5.0, 5.0)).norm() > 2.0;
+            if inside {
+                assert!(set.contains_point(&p));
+            }
+            if outside {
+                assert!(!set.contains_point(&p));
+            }
+        }
     }
 
     #[test]

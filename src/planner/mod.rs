@@ -24,7 +24,8 @@ use problem::PathProblem;
 /// What a plan is worth, after OMPL's `PlannerStatus`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PlanStatus {
-    /// A feasible path: every constraint holds.
+    /// A feasible path: every constraint holds (also when the time limit ended the search
+    /// early; a warning says so).
     Exact,
     /// No feasible path was found; the best infeasible one is returned with its violations.
     Approximate,
@@ -32,7 +33,8 @@ pub enum PlanStatus {
     InvalidStart,
     /// The goal pose violates the clearance bound.
     InvalidGoal,
-    /// The time limit ended the search; the best path so far is returned (feasible or not).
+    /// The time limit ended the search before any feasible path was found; the best
+    /// infeasible one so far is returned with its violations.
     Timeout,
 }
 
@@ -315,7 +317,13 @@ pub fn plan_with_observer(
 ) -> Result<PlanResult> {
     let started = Instant::now();
     let world = World::new(scenario)?;
-    let mut result = plan_in(&world, &PlanRequest::from_scenario(scenario), observer)?;
+    let mut request = PlanRequest::from_scenario(scenario);
+    // The world's build counts against the time limit too.
+    request.ga.time_limit = request
+        .ga
+        .time_limit
+        .map(|limit| limit.saturating_sub(started.elapsed()));
+    let mut result = plan_in(&world, &request, observer)?;
     result.elapsed_s = started.elapsed().as_secs_f64();
     Ok(result)
 }
@@ -401,21 +409,34 @@ pub fn plan_in(
     initial.truncate(request.ga.population);
     let mut ga_config = request.ga.clone();
     ga_config.threads = threads;
+    // The time limit counts from the start of the query: what the checks and the seeding
+    // took is the search's loss.
+    ga_config.time_limit = ga_config
+        .time_limit
+        .map(|limit| limit.saturating_sub(started.elapsed()));
     let outcome = ga::run(&problem, &ga_config, initial, observer)?;
 
     let mut control_points = Vec::new();
     problem.control_points(&outcome.best, &mut control_points);
     let path = problem.evaluator.evaluate_path(&control_points)?;
     let evaluation = &path.evaluation;
+    let mut warnings = warnings;
+    let generations_run = outcome.history.len() - 1;
     let (status, reason) = match (outcome.stop, evaluation.feasible) {
-        (StopReason::TimeLimit, feasible) => (
+        (StopReason::TimeLimit, false) => (
             PlanStatus::Timeout,
             Some(format!(
-                "the time limit ended the search after {} generations; the best path so far is {}",
-                outcome.history.len() - 1,
-                if feasible { "feasible" } else { "infeasible" }
+                "the time limit ended the search after {generations_run} generations with no feasible path; the best so far is returned ({})",
+                violation_text(evaluation, &request.limits)
             )),
         ),
+        (StopReason::TimeLimit, true) => {
+            warnings.push(format!(
+                "planner.time_limit ended the search after {generations_run} of {} generations; the best path so far is feasible",
+                request.ga.generations
+            ));
+            (PlanStatus::Exact, None)
+        }
         (_, true) => (PlanStatus::Exact, None),
         (_, false) => (
             PlanStatus::Approximate,

@@ -12,6 +12,7 @@
 //! apart. Gaps inside one non-convex obstacle (a slot in a U) are not filled: no passage
 //! leads through an obstacle. Obstacles that touch or overlap (`md = 0`) leave no gap.
 
+use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry2d_f64::na::{Isometry2, Point2};
 use parry2d_f64::query::{self, PointQuery};
 use parry2d_f64::shape::ConvexPolygon;
@@ -62,10 +63,15 @@ pub fn fill_narrow_passages(
     min_gap: f64,
 ) -> Vec<VirtualObstacle> {
     let pieces: Vec<(usize, &ConvexPolygon)> = obstacles.pieces().collect();
+    let boxes: Vec<Aabb> = pieces
+        .iter()
+        .map(|(_, p)| p.local_aabb().loosened(0.5 * min_gap))
+        .collect();
     let mut virtuals = Vec::new();
     for (i, &(owner_a, a)) in pieces.iter().enumerate() {
-        for &(owner_b, b) in &pieces[i + 1..] {
-            if owner_a == owner_b {
+        for (j, &(owner_b, b)) in pieces.iter().enumerate().skip(i + 1) {
+            // Pieces whose boxes are min_gap or more apart leave no narrow gap.
+            if owner_a == owner_b || !boxes[i].intersects(&boxes[j]) {
                 continue;
             }
             let gap = query::distance(&Isometry2::identity(), a, &Isometry2::identity(), b)

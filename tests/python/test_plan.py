@@ -151,14 +151,61 @@ def test_ctrl_c_interrupts_a_long_plan() -> None:
     assert time.perf_counter() - started < 30
 
 
-def test_time_limit_returns_the_best_so_far_as_timeout() -> None:
+def test_time_limit_returns_the_best_so_far() -> None:
+    """A feasible best is exact, with a warning that the limit ended the search."""
     s = bs.Scenario.load(SCENARIOS / "paper_like.json").replace(
         {"planner": {"generations": 100000, "time_limit": 0.3}}
     )
+    started = time.perf_counter()
     result = bs.plan(s)
-    assert result.status == "timeout"
+    elapsed = time.perf_counter() - started
     assert 0 < result.generations < 100000
-    assert result.reason is not None and "time limit" in result.reason
+    one_generation = elapsed / (result.generations + 1)
+    assert elapsed <= 0.3 + 3 * one_generation + 0.05, elapsed
+    assert result.status == ("exact" if result.feasible else "timeout")
+    if result.feasible:
+        assert any("time_limit" in w for w in result.warnings)
+        assert_drivable_and_safe(s, result)
+
+
+def test_time_limit_without_a_feasible_path_is_timeout() -> None:
+    """A walled-in goal never gets a feasible path: the limit ends it as `timeout`, also in a
+    large, cluttered world whose every generation costs more."""
+    walls = [
+        [[7.0, 7.0], [10.0, 7.0], [10.0, 7.2], [7.0, 7.2]],
+        [[7.0, 7.2], [7.2, 7.2], [7.2, 10.0], [7.0, 10.0]],
+    ]
+    for scale, extra in [(1.0, 0), (8.0, 300)]:
+        rng = np.random.default_rng(3)
+        obstacles = [[[x * scale for x in p] for p in wall] for wall in walls]
+        while len(obstacles) < len(walls) + extra:
+            c = rng.uniform(5, 65, size=2)
+            if np.linalg.norm(c - [0.7 * scale, 0.7 * scale]) < 3 or c.max() > 54:
+                continue
+            r = 0.3
+            obstacles.append(
+                [
+                    [c[0] - r, c[1] - r],
+                    [c[0] + r, c[1] - r],
+                    [c[0] + r, c[1] + r],
+                    [c[0] - r, c[1] + r],
+                ]
+            )
+        s = make_scenario(obstacles).replace(
+            {
+                "world": {"xmin": 0, "ymin": 0, "xmax": 10 * scale, "ymax": 10 * scale},
+                "start": {"x": 0.7 * scale, "y": 0.7 * scale, "theta": 0.0},
+                "goal": {"x": 8.5 * scale, "y": 8.5 * scale, "theta": 0.0},
+                "planner": {"generations": 100000, "time_limit": 0.5, "d_safe": 0.05},
+            }
+        )
+        started = time.perf_counter()
+        result = bs.plan(s)
+        elapsed = time.perf_counter() - started
+        assert result.status == "timeout" and not result.feasible, (scale, result.status)
+        assert result.reason is not None and "time limit" in result.reason
+        one_generation = elapsed / (result.generations + 1)
+        assert elapsed <= 0.5 + 3 * one_generation + 0.1, (scale, elapsed)
 
 
 def test_evaluate_path_scores_an_external_path() -> None:
