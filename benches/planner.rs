@@ -1,7 +1,8 @@
 //! The global planner with the paper's GA configuration on `paper_like.json` (population
-//! 250, 500 generations; issue target: ≤ 0.5 s median with 2 threads), with the paper's
-//! random start and with the default seeded start, on 1 and 2 threads; and one path
-//! evaluation, the unit of the GA's work.
+//! 250, 500 generations, 8 control points; target: ≤ 0.25 s median with 2 threads,
+//! certified clearance included), with the paper's random start and with the default
+//! seeded start, on 1 and 2 threads; and one path evaluation on its own (what a candidate
+//! costs when nothing is shared with the rest of its generation).
 
 use std::time::Duration;
 

@@ -70,6 +70,8 @@ def test_head_on_detours_and_arrives() -> None:
     assert (
         detour["feasible"] and len(detour["control_points"]) == s.decision["detour_control_points"]
     )
+    # feasible on the whole curve, among the static world's obstacles at least
+    assert_feasible_everywhere(s, np.array(detour["control_points"]))
     assert r.reached_goal and not r.collided
     assert r.max_path_deviation > 0.3  # it left the path
     assert shapely_collisions(s, r) == []
