@@ -145,7 +145,10 @@ const NODE_QUERY_COST: f64 = 40.0;
 /// The index range of the nodes within `band` of the box `[lo, hi]` along one axis.
 fn node_range(lo: f64, hi: f64, origin: f64, step: f64, n: usize, band: f64) -> (usize, usize) {
     let to_index = |v: f64| ((v - origin) / step).clamp(0.0, (n - 1) as f64);
-    (to_index(lo - band).floor() as usize, to_index(hi + band).ceil() as usize)
+    (
+        to_index(lo - band).floor() as usize,
+        to_index(hi + band).ceil() as usize,
+    )
 }
 
 /// Lowers every node within `band` of polygon `index` to its distance from the polygon's

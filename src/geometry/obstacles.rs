@@ -312,7 +312,10 @@ mod tests {
             })
             .sum();
         let expected = 0.5 * n as f64 * 4.0 * (std::f64::consts::TAU / n as f64).sin();
-        assert!((area - expected).abs() < 1e-9 * expected, "{area} {expected}");
+        assert!(
+            (area - expected).abs() < 1e-9 * expected,
+            "{area} {expected}"
+        );
         for k in 0..200 {
             let p = Point2::new(2.0 + 0.03 * k as f64, 5.1);
             let inside = (p - Point2::new(5.0, 5.0)).norm() < 2.0 - 1e-3;

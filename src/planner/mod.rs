@@ -420,7 +420,6 @@ pub fn plan_in(
     problem.control_points(&outcome.best, &mut control_points);
     let path = problem.evaluator.evaluate_path(&control_points)?;
     let evaluation = &path.evaluation;
-    let mut warnings = warnings;
     let generations_run = outcome.history.len() - 1;
     let (status, reason) = match (outcome.stop, evaluation.feasible) {
         (StopReason::TimeLimit, false) => (
