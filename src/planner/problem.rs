@@ -3,9 +3,8 @@
 //!
 //! A generation is scored piece by piece. A quadratic B-spline's knot span depends on
 //! three consecutive control points only, so a crossover child inherits most of its pieces
-//! from its parents, and a converging population repeats itself: each distinct piece of a
-//! generation is evaluated once (in parallel), and pieces seen in the previous generation
-//! not at all. A piece's figures are a pure function of its polynomial and the sample
+//! from its parents, and a converging population repeats itself: each distinct piece is
+//! evaluated once (in parallel), and pieces seen in an earlier generation not at all. A piece's figures are a pure function of its polynomial and the sample
 //! spacing, which is the key, so every score is exactly what scoring the chromosome alone
 //! would give, whatever the thread count.
 
@@ -30,7 +29,7 @@ pub(super) struct PathProblem<'w> {
     d_ref: f64,
     /// Turns control polygons into pieces.
     basis: QuadraticBasis,
-    /// The figures of the pieces of the last generation scored.
+    /// The figures of every piece scored so far (see [`MAX_CACHED_PIECES`]).
     cache: Mutex<HashMap<PieceKey, PieceFigures>>,
 }
 
@@ -96,6 +95,7 @@ impl<'w> PathProblem<'w> {
         Some(Decoded {
             pieces,
             keys,
+            figures: Vec::new(),
             spacing,
         })
     }
@@ -143,69 +143,67 @@ impl Problem for PathProblem<'_> {
 
 impl PathProblem<'_> {
     fn score_generation(&self, population: &[Vec<f64>]) -> Vec<Score> {
-        // The pieces of every chromosome, with their keys.
+        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+        if cache.len() > MAX_CACHED_PIECES {
+            cache.clear();
+        }
+        // The pieces of every chromosome, each with its figures if seen before.
+        let known: &HashMap<PieceKey, PieceFigures> = &cache;
         let decoded: Vec<Option<Decoded>> = population
             .par_iter()
-            .map_init(Vec::new, |polygon, genes| self.decode(genes, polygon))
-            .collect();
-        // Each distinct piece once: from the last generation's figures, or to evaluate.
-        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
-        let mut index: HashMap<PieceKey, usize> = HashMap::default();
-        index.reserve(cache.len());
-        let mut figures: Vec<Option<PieceFigures>> = Vec::new();
-        let mut fresh: Vec<(usize, QuadraticPiece, f64)> = Vec::new();
-        let slots: Vec<Option<Vec<usize>>> = decoded
-            .iter()
-            .map(|entry| {
-                let d = entry.as_ref()?;
-                Some(
-                    d.pieces
-                        .iter()
-                        .zip(&d.keys)
-                        .map(|(piece, key)| {
-                            *index.entry(*key).or_insert_with(|| {
-                                let slot = figures.len();
-                                let known = cache.get(key).copied();
-                                if known.is_none() {
-                                    fresh.push((slot, *piece, d.spacing));
-                                }
-                                figures.push(known);
-                                slot
-                            })
-                        })
-                        .collect(),
-                )
+            .map_init(Vec::new, |polygon, genes| {
+                let mut d = self.decode(genes, polygon)?;
+                d.figures = d.keys.iter().map(|k| known.get(k).copied()).collect();
+                Some(d)
             })
             .collect();
+        // Each piece not seen before, once.
+        let mut fresh_index: HashMap<PieceKey, usize> = HashMap::default();
+        let mut fresh: Vec<(PieceKey, QuadraticPiece, f64)> = Vec::new();
+        for d in decoded.iter().flatten() {
+            for ((piece, key), figures) in d.pieces.iter().zip(&d.keys).zip(&d.figures) {
+                if figures.is_none() && !fresh_index.contains_key(key) {
+                    fresh_index.insert(*key, fresh.len());
+                    fresh.push((*key, *piece, d.spacing));
+                }
+            }
+        }
         let evaluated: Vec<PieceFigures> = fresh
             .par_iter()
             .map_init(Vec::new, |stations, (_, piece, spacing)| {
                 self.evaluator.search_piece(piece, *spacing, stations)
             })
             .collect();
-        for ((slot, ..), f) in fresh.iter().zip(evaluated) {
-            figures[*slot] = Some(f);
-        }
-        let figures: Vec<PieceFigures> = figures.into_iter().flatten().collect();
-        let scores = slots
-            .iter()
+        let scores = decoded
+            .par_iter()
             .map(|entry| match entry {
                 None => WORST,
-                Some(slots) => {
-                    let path: Vec<PieceFigures> = slots.iter().map(|&i| figures[i]).collect();
+                Some(d) => {
+                    let path: Vec<PieceFigures> = d
+                        .figures
+                        .iter()
+                        .zip(&d.keys)
+                        .map(|(f, key)| f.unwrap_or_else(|| evaluated[fresh_index[key]]))
+                        .collect();
                     self.score_of(self.evaluator.combine(&path, None))
                 }
             })
             .collect();
-        cache.clear();
-        cache.extend(index.into_iter().map(|(key, slot)| (key, figures[slot])));
+        cache.extend(fresh.iter().map(|(key, ..)| *key).zip(evaluated));
         scores
     }
 }
+
+/// The cache of piece figures is emptied when it grows past this many pieces (about 100
+/// bytes each); otherwise it keeps every piece seen, since a converging population comes
+/// back to earlier pieces too.
+const MAX_CACHED_PIECES: usize = 1 << 20;
 
 /// A chromosome's curve as the pieces the cache works with.
 struct Decoded {
     pieces: Vec<QuadraticPiece>,
     keys: Vec<PieceKey>,
+    /// Each piece's figures, where an earlier generation had it.
+    figures: Vec<Option<PieceFigures>>,
     spacing: f64,
 }
