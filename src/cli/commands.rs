@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::ops::ControlFlow;
 
 use super::args::{DemoArgs, PlanArgs, RandomArgs, SimulateArgs};
-use super::files::{read_plan, write_json, write_scenario};
+use super::files::{check_writable, read_plan, write_json, write_scenario};
 use super::{Face, Failure};
 use crate::experiment::{paper_experiment, random_scenario, StaticKind};
 use crate::ga::GenerationStats;
@@ -111,6 +111,9 @@ pub fn plan(args: PlanArgs, face: &mut Face<'_>) -> Result<(), Failure> {
     p.control_points = args.control_points.unwrap_or(p.control_points);
     p.time_limit = args.time_limit.or(p.time_limit);
     scenario.validate()?;
+    if let Some(out) = &args.output {
+        check_writable(out)?;
+    }
 
     let generations = scenario.planner.generations;
     let show = !args.quiet && std::io::stderr().is_terminal();
@@ -155,6 +158,9 @@ fn succeeded(result: &SimResult) -> Result<(), Failure> {
 /// `simulate FILE`: every event and the outcome; exit 1 unless the goal was reached safely.
 pub fn simulate(args: SimulateArgs) -> Result<(), Failure> {
     let scenario = Scenario::load(&args.file)?;
+    if let Some(out) = &args.output {
+        check_writable(out)?;
+    }
     let result = match &args.plan {
         Some(file) => simulate_with_plan(&scenario, read_plan(&scenario, file)?)?,
         None => crate::sim::simulate(&scenario)?,
@@ -175,12 +181,13 @@ pub fn demo(args: DemoArgs, face: &mut Face<'_>) -> Result<(), Failure> {
         "bumpsurf demo: the paper's experiment (Xidias 2021, Figures 10-14), seed {}",
         args.seed
     );
-    let (scenario, global) = paper_experiment(args.seed)?;
-    let result = simulate_with_plan(&scenario, global)?;
     std::fs::create_dir_all(&args.out).map_err(|source| Error::Io {
         path: args.out.display().to_string(),
         source,
     })?;
+    check_writable(&args.out.join("scenario.json"))?;
+    let (scenario, global) = paper_experiment(args.seed)?;
+    let result = simulate_with_plan(&scenario, global)?;
     write_scenario(&args.out.join("scenario.json"), &scenario)?;
     write_json(&args.out.join("plan.json"), &result.global_plan.to_value())?;
     write_json(&args.out.join("sim.json"), &result.to_value())?;
@@ -201,6 +208,7 @@ pub fn demo(args: DemoArgs, face: &mut Face<'_>) -> Result<(), Failure> {
 /// `scenario random`: a seeded random scenario written to a file.
 pub fn random(args: RandomArgs) -> Result<(), Failure> {
     let kind = StaticKind::from_name(&args.kind)?;
+    check_writable(&args.output)?;
     let (scenario, _) = random_scenario(kind, args.seed, args.statics, args.moving)?;
     write_scenario(&args.output, &scenario)?;
     println!(

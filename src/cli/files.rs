@@ -8,22 +8,67 @@ use crate::planner::{adopt_path, PlanResult};
 use crate::scenario::Scenario;
 use crate::Error;
 
-/// Writes `value` as pretty-printed JSON; a file that cannot be written is [`Error::Io`].
+/// Writes `value` as pretty-printed JSON, atomically (see [`write_atomically`]).
 pub fn write_json(out: &Path, value: &serde_json::Value) -> Result<(), Error> {
     let text = serde_json::to_string_pretty(value).expect("results are JSON");
-    std::fs::write(out, text).map_err(|source| Error::Io {
-        path: out.display().to_string(),
-        source,
-    })
+    write_atomically(out, text.as_bytes())
 }
 
 /// Writes a scenario as [`Scenario::to_json`] does: its sections in the documented order,
-/// every default written out.
+/// every default written out; atomically.
 pub fn write_scenario(out: &Path, scenario: &Scenario) -> Result<(), Error> {
-    std::fs::write(out, scenario.to_json()).map_err(|source| Error::Io {
+    write_atomically(out, scenario.to_json().as_bytes())
+}
+
+/// Writes `bytes` to a temporary file beside `out` and renames it over `out`, so that a
+/// kill during the write leaves the old file whole (or none), never half a new one. A file
+/// that cannot be written is [`Error::Io`].
+pub fn write_atomically(out: &Path, bytes: &[u8]) -> Result<(), Error> {
+    let io = |source| Error::Io {
         path: out.display().to_string(),
         source,
-    })
+    };
+    let name = out.file_name().ok_or_else(|| {
+        io(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a file name",
+        ))
+    })?;
+    let mut temporary = name.to_os_string();
+    temporary.push(format!(".{}.tmp", std::process::id()));
+    let temporary = out.with_file_name(temporary);
+    let written = std::fs::File::create(&temporary).and_then(|mut file| {
+        std::io::Write::write_all(&mut file, bytes)?;
+        file.sync_all()
+    });
+    if let Err(e) = written.and_then(|()| std::fs::rename(&temporary, out)) {
+        let _ = std::fs::remove_file(&temporary);
+        return Err(io(e));
+    }
+    Ok(())
+}
+
+/// Checks, before any work, that `out` can be written: its folder exists and is a folder
+/// (and writable, by creating and removing a probe file there).
+pub fn check_writable(out: &Path) -> Result<(), Error> {
+    let folder = match out.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    };
+    let io = |source| Error::Io {
+        path: out.display().to_string(),
+        source,
+    };
+    if !folder.is_dir() {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!("{} is not a folder", folder.display()),
+        )));
+    }
+    let probe = folder.join(format!(".bumpsurf-probe-{}", std::process::id()));
+    std::fs::File::create(&probe).map_err(io)?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
 }
 
 /// The plan saved by `bumpsurf plan -o` (only its `control_points` are read), evaluated

@@ -174,7 +174,9 @@ pub fn run<P: Problem>(
 
     let mut scores = score_all(&population);
     let mut evaluations = population.len();
-    let mut history = Vec::with_capacity(config.generations + 1);
+    // Grows as the search goes: a large `generations` with a time limit allocates nothing
+    // up front.
+    let mut history = Vec::new();
     let (mut best, mut best_score) = best_of(&population, &scores);
     let mut since_improvement = 0;
     let mut stop = StopReason::Generations;

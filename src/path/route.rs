@@ -56,6 +56,11 @@ impl Route {
         })
     }
 
+    /// The largest absolute curvature over the samples.
+    pub fn max_curvature(&self) -> f64 {
+        self.curvature.iter().fold(0.0, |m, k| m.max(k.abs()))
+    }
+
     /// Total length.
     pub fn length(&self) -> f64 {
         *self.s.last().expect("a route has two samples at least")

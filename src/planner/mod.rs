@@ -16,7 +16,7 @@ use serde_json::{json, Value};
 use crate::ga::{self, GaConfig, GenerationStats, StopReason, MAX_THREADS};
 use crate::geometry::Pose2;
 use crate::path::{EvaluatedPath, Evaluation, PathEncoding, PathEvaluator, PathLimits};
-use crate::scenario::{InitKind, Scenario};
+use crate::scenario::{InitKind, Scenario, MAX_CONTROL_POINTS};
 use crate::world::World;
 use crate::{Error, Result};
 use problem::PathProblem;
@@ -214,7 +214,7 @@ impl PlanResult {
 /// (the tangent of a clamped B-spline at an end is along its first or last leg); an
 /// [`Error::Argument`] naming the control point says where it does not.
 pub fn evaluate_path(scenario: &Scenario, control_points: &[Point2<f64>]) -> Result<EvaluatedPath> {
-    check_ends(scenario, control_points)?;
+    check_solves(scenario, control_points)?;
     let world = World::new(scenario)?;
     let request = PlanRequest::from_scenario(scenario);
     PathEvaluator::new(&world, request.limits, request.samples).evaluate_path(control_points)
@@ -224,13 +224,38 @@ pub fn evaluate_path(scenario: &Scenario, control_points: &[Point2<f64>]) -> Res
 /// radians): rounding only.
 const END_TOLERANCE: f64 = 1e-6;
 
-fn check_ends(scenario: &Scenario, points: &[Point2<f64>]) -> Result<()> {
+/// Whether a control polygon can be a path of `scenario`: between 3 and
+/// [`MAX_CONTROL_POINTS`] points, none farther from the world than the world's own size (a
+/// curve's evaluation costs grow with its extent), starting at the start and ending at the
+/// goal with their headings. The [`Error::Argument`] names the control point at fault.
+pub fn check_solves(scenario: &Scenario, points: &[Point2<f64>]) -> Result<()> {
     let n = points.len();
     if n < 3 {
         return Err(Error::argument(
             "control_points",
             format!("needs at least 3 points, got {n}"),
         ));
+    }
+    if n > MAX_CONTROL_POINTS {
+        return Err(Error::argument(
+            "control_points",
+            format!("must have at most {MAX_CONTROL_POINTS} points, got {n}"),
+        ));
+    }
+    let w = &scenario.world;
+    let (dx, dy) = (w.xmax - w.xmin, w.ymax - w.ymin);
+    for (i, p) in points.iter().enumerate() {
+        let near =
+            p.x >= w.xmin - dx && p.x <= w.xmax + dx && p.y >= w.ymin - dy && p.y <= w.ymax + dy;
+        if !near {
+            return Err(Error::argument(
+                format!("control_points[{i}]"),
+                format!(
+                    "must lie within the world's size of the world [{}, {}] x [{}, {}], got ({}, {})",
+                    w.xmin, w.xmax, w.ymin, w.ymax, p.x, p.y
+                ),
+            ));
+        }
     }
     let ends = [
         (

@@ -77,9 +77,27 @@ pub fn array3<'py>(
         .into_pyarray(py)
 }
 
+/// How deep a Python object given as a scenario may nest: a scenario needs five levels,
+/// and a dict or list that contains itself would otherwise recurse until the stack
+/// overflows.
+pub const MAX_NESTING: usize = 64;
+
 /// A Python object (dict, list, str, int, float, bool, None, numpy scalars and arrays
-/// through `tolist`) as a JSON value; `path` names where a bad value sits.
+/// through `tolist`) as a JSON value; `path` names where a bad value sits. Nesting deeper
+/// than [`MAX_NESTING`] (a container that contains itself, say) is a scenario error.
 pub fn to_json(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
+    to_json_at(obj, path, 0)
+}
+
+fn to_json_at(obj: &Bound<'_, PyAny>, path: &str, depth: usize) -> PyResult<Value> {
+    if depth > MAX_NESTING {
+        return Err(scenario_error(
+            path,
+            format!(
+                "nested deeper than {MAX_NESTING} levels (a dict or list that contains itself?)"
+            ),
+        ));
+    }
     if obj.is_none() {
         return Ok(Value::Null);
     }
@@ -92,6 +110,11 @@ pub fn to_json(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
         }
         if let Ok(v) = i.extract::<u64>() {
             return Ok(Value::from(v));
+        }
+        // Beyond 64 bits JSON text reads a number as a float; so does this, so that the
+        // same value means the same from a dict and from a file.
+        if let Ok(v) = i.extract::<f64>() {
+            return float(v, path);
         }
         return Err(scenario_error(
             path,
@@ -115,20 +138,20 @@ pub fn to_json(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
             } else {
                 format!("{path}.{key}")
             };
-            map.insert(key, to_json(&v, &child)?);
+            map.insert(key, to_json_at(&v, &child, depth + 1)?);
         }
         return Ok(Value::Object(map));
     }
     if obj.cast::<PyList>().is_ok() || obj.cast::<PyTuple>().is_ok() {
         let mut items = Vec::new();
         for (i, item) in obj.try_iter()?.enumerate() {
-            items.push(to_json(&item?, &format!("{path}[{i}]"))?);
+            items.push(to_json_at(&item?, &format!("{path}[{i}]"), depth + 1)?);
         }
         return Ok(Value::Array(items));
     }
     if obj.hasattr("tolist")? {
         // numpy arrays and scalars
-        return to_json(&obj.call_method0("tolist")?, path);
+        return to_json_at(&obj.call_method0("tolist")?, path, depth + 1);
     }
     let type_name = obj.get_type().name()?;
     Err(scenario_error(

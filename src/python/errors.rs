@@ -118,6 +118,19 @@ pub fn argument_error(name: &str, message: impl std::fmt::Display) -> PyErr {
     Error::argument(name, message).into()
 }
 
+/// An integer argument within `min..=max`, or the project's error naming it: Python's ints
+/// are unbounded, and a negative or huge one must not become an `OverflowError` (or an
+/// allocation that aborts the process).
+pub fn int_in(name: &str, value: i128, min: u64, max: u64) -> PyResult<u64> {
+    if value < i128::from(min) || value > i128::from(max) {
+        return Err(argument_error(
+            name,
+            format!("must be between {min} and {max}, got {value}"),
+        ));
+    }
+    Ok(value as u64)
+}
+
 fn panic_message(payload: &(dyn Any + Send)) -> String {
     payload
         .downcast_ref::<&str>()

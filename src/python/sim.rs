@@ -397,13 +397,14 @@ pub fn place_mover(
     scenario: &PyScenario,
     plan: &Bound<'_, PyPlanResult>,
     kind: &str,
-    seed: u64,
+    seed: i128,
     at: Option<f64>,
     angle: Option<f64>,
     offset: Option<f64>,
     min_room: f64,
     both_sides: bool,
 ) -> PyResult<PyScenario> {
+    let seed = super::errors::int_in("seed", seed, 0, u64::MAX)?;
     super::errors::guarded(|| {
         let kind = experiment::MoverKind::from_name(kind)?;
         for (name, value) in [
@@ -442,14 +443,20 @@ pub fn place_mover(
 /// The paper's experiment from `seed`: the scenario with its two movers and the plan
 /// they were placed on, the GIL released while planning.
 #[pyfunction]
-#[pyo3(signature = (seed = experiment::DEMO_SEED))]
+#[pyo3(signature = (seed = experiment::DEMO_SEED as i128))]
 pub fn paper_experiment<'py>(
     py: Python<'py>,
-    seed: u64,
+    seed: i128,
 ) -> PyResult<(PyScenario, Bound<'py, PyPlanResult>)> {
+    let seed = super::errors::int_in("seed", seed, 0, u64::MAX)?;
     let (inner, global) = detached(py, move || experiment::paper_experiment(seed))?;
     Ok((PyScenario { inner }, plan_result(py, global)?))
 }
+
+/// The most static obstacles and movers a random scenario may be asked for.
+const MAX_RANDOM_OBSTACLES: u64 = 10_000;
+/// See [`MAX_RANDOM_OBSTACLES`].
+const MAX_RANDOM_MOVERS: u64 = 1_000;
 
 /// A random scenario of `kind` from `seed`; with `moving > 0`, its path is planned and
 /// that many movers are placed on it.
@@ -458,10 +465,16 @@ pub fn paper_experiment<'py>(
 pub fn random_scenario(
     py: Python<'_>,
     kind: &str,
-    seed: u64,
-    static_count: Option<usize>,
-    moving: usize,
+    seed: i128,
+    static_count: Option<i128>,
+    moving: i128,
 ) -> PyResult<PyScenario> {
+    let seed = super::errors::int_in("seed", seed, 0, u64::MAX)?;
+    let static_count = static_count
+        .map(|n| super::errors::int_in("static_count", n, 0, MAX_RANDOM_OBSTACLES))
+        .transpose()?
+        .map(|n| n as usize);
+    let moving = super::errors::int_in("moving", moving, 0, MAX_RANDOM_MOVERS)? as usize;
     let kind = experiment::StaticKind::from_name(kind)?;
     let (inner, _) = detached(py, move || {
         experiment::random_scenario(kind, seed, static_count, moving)

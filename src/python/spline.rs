@@ -6,8 +6,11 @@ use parry2d_f64::na::{Point2, Point3};
 use pyo3::prelude::*;
 
 use super::convert::{array1, array2, rows, values, Matrix, Vector};
-use super::errors::{argument_error, guarded};
+use super::errors::{argument_error, guarded, int_in};
 use crate::spline::{BSplineCurve, BSplineSurface};
+
+/// The most points [`PyBSplineCurve::resample`] gives (64 MiB of coordinates).
+const MAX_RESAMPLE: u64 = 1 << 22;
 
 /// A clamped uniform B-spline curve in the plane over `s ∈ [0, 1]`.
 #[pyclass(name = "BSplineCurve", module = "bumpsurf_rs", frozen)]
@@ -19,7 +22,9 @@ pub struct PyBSplineCurve {
 impl PyBSplineCurve {
     #[new]
     #[pyo3(signature = (control_points, degree = 2))]
-    fn new(control_points: Matrix<'_>, degree: usize) -> PyResult<Self> {
+    fn new(control_points: Matrix<'_>, degree: i128) -> PyResult<Self> {
+        // The spline checks the range and says so; this only keeps the value a machine integer.
+        let degree = int_in("degree", degree, 0, u64::from(u16::MAX))? as usize;
         guarded(|| {
             let points = rows("control_points", &control_points, 2)?
                 .into_iter()
@@ -75,8 +80,9 @@ impl PyBSplineCurve {
         &self,
         py: Python<'py>,
         s: Vector<'py>,
-        order: usize,
+        order: i128,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let order = int_in("order", order, 0, 64)? as usize;
         let s = values("s", &s)?;
         let flat = s.iter().flat_map(|&t| {
             let d = self.inner.derivative(t, order);
@@ -109,11 +115,9 @@ impl PyBSplineCurve {
     }
 
     /// `n` points on the curve, from `C(0)` to `C(1)`, joined by equal chords: `(n, 2)`.
-    fn resample<'py>(&self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        if n < 2 {
-            return Err(argument_error("n", format!("must be >= 2, got {n}")));
-        }
-        let r = self.inner.resample(n);
+    fn resample<'py>(&self, py: Python<'py>, n: i128) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let n = int_in("n", n, 2, MAX_RESAMPLE)? as usize;
+        let r = py.detach(|| self.inner.resample(n));
         Ok(array2(
             py,
             r.points.iter().flat_map(|p| [p.x, p.y]).collect(),
@@ -125,12 +129,10 @@ impl PyBSplineCurve {
     fn resample_parameters<'py>(
         &self,
         py: Python<'py>,
-        n: usize,
+        n: i128,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        if n < 2 {
-            return Err(argument_error("n", format!("must be >= 2, got {n}")));
-        }
-        Ok(array1(py, self.inner.resample(n).params))
+        let n = int_in("n", n, 2, MAX_RESAMPLE)? as usize;
+        Ok(array1(py, py.detach(|| self.inner.resample(n)).params))
     }
 }
 
@@ -145,7 +147,9 @@ impl PyBSplineSurface {
     /// `net` is an `(nu, nv, 3)` array of control points, `net[i, j]` the i-th along u.
     #[new]
     #[pyo3(signature = (net, degree_u = 2, degree_v = 2))]
-    fn new(net: &Bound<'_, PyAny>, degree_u: usize, degree_v: usize) -> PyResult<Self> {
+    fn new(net: &Bound<'_, PyAny>, degree_u: i128, degree_v: i128) -> PyResult<Self> {
+        let degree_u = int_in("degree_u", degree_u, 0, u64::from(u16::MAX))? as usize;
+        let degree_v = int_in("degree_v", degree_v, 0, u64::from(u16::MAX))? as usize;
         guarded(|| {
             let array: numpy::PyArrayLike3<'_, f64, numpy::AllowTypeChange> = net.extract()?;
             let view = array.as_array();

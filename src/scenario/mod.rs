@@ -22,7 +22,10 @@ pub use types::{
     DecisionConfig, DecisionMode, InitKind, MovingObstacle, PlannerConfig, Pose, Robot, Scenario,
     SimConfig, StaticObstacle, WorldBounds,
 };
-pub use validate::{max_grid, validate, MAX_GRID_BYTES};
+pub use validate::{
+    max_grid, validate, MAX_CONTROL_POINTS, MAX_GENERATIONS, MAX_GRID_BYTES, MAX_POPULATION,
+    MAX_SAMPLES, MAX_SIM_STEPS,
+};
 
 use parry2d_f64::na::Point2;
 

@@ -23,6 +23,19 @@ pub const MAX_GRID_BYTES: usize = 256 * 1024 * 1024;
 /// Bytes per point of the control net: three `f64` (`u`, `v`, `z`).
 const NET_POINT_BYTES: usize = 3 * std::mem::size_of::<f64>();
 
+/// The most chromosomes of a population (the planner's or a detour's): each is scored
+/// every generation, so more is hours of work, and a typo must not allocate terabytes.
+pub const MAX_POPULATION: usize = 100_000;
+/// The most generations of a search. The history grows as the search goes, so this bounds
+/// its memory (about 40 bytes a generation) and a typo's run time.
+pub const MAX_GENERATIONS: usize = 10_000_000;
+/// The most control points of a path or a detour.
+pub const MAX_CONTROL_POINTS: usize = 256;
+/// The most samples a path's evaluation may be asked for.
+pub const MAX_SAMPLES: usize = 65_536;
+/// The most steps of a simulation (`t_max / dt`): its trajectory holds one pose a step.
+pub const MAX_SIM_STEPS: usize = 10_000_000;
+
 /// The largest `planner.grid` whose control net fits in [`MAX_GRID_BYTES`], for callers
 /// that choose a grid automatically or want to say what the limit is.
 pub fn max_grid() -> usize {
@@ -92,7 +105,20 @@ fn check_world(world: &WorldBounds) -> Result<()> {
     finite("world.xmax", world.xmax)?;
     finite("world.ymax", world.ymax)?;
     greater_than_field("world.xmax", world.xmax, "world.xmin", world.xmin)?;
-    greater_than_field("world.ymax", world.ymax, "world.ymin", world.ymin)
+    greater_than_field("world.ymax", world.ymax, "world.ymin", world.ymin)?;
+    // Far apart finite bounds can still have an extent beyond f64.
+    require(
+        (world.xmax - world.xmin).is_finite(),
+        "world.xmax",
+        "at a finite distance from world.xmin",
+        format!("{:e}", world.xmax),
+    )?;
+    require(
+        (world.ymax - world.ymin).is_finite(),
+        "world.ymax",
+        "at a finite distance from world.ymin",
+        format!("{:e}", world.ymax),
+    )
 }
 
 fn check_robot(robot: &Robot) -> Result<()> {
@@ -113,7 +139,8 @@ fn check_robot(robot: &Robot) -> Result<()> {
         "in (0, pi/2)",
         robot.max_steer,
     )?;
-    non_negative("robot.speed", robot.speed)?;
+    // A cruise speed of 0 never reaches the goal.
+    positive("robot.speed", robot.speed)?;
     positive("robot.max_speed", robot.max_speed)?;
     require(
         robot.speed <= robot.max_speed,
@@ -180,13 +207,23 @@ fn check_moving_obstacle(at: &str, obstacle: &MovingObstacle, robot: &Robot) -> 
 }
 
 fn check_planner(planner: &PlannerConfig) -> Result<()> {
-    at_least("planner.population", planner.population, 2)?;
-    at_least("planner.generations", planner.generations, 1)?;
+    within("planner.population", planner.population, 2, MAX_POPULATION)?;
+    within(
+        "planner.generations",
+        planner.generations,
+        1,
+        MAX_GENERATIONS,
+    )?;
     probability("planner.crossover_rate", planner.crossover_rate)?;
     probability("planner.mutation_rate", planner.mutation_rate)?;
-    at_least("planner.control_points", planner.control_points, 3)?;
+    within(
+        "planner.control_points",
+        planner.control_points,
+        3,
+        MAX_CONTROL_POINTS,
+    )?;
     if let Some(samples) = planner.samples {
-        at_least("planner.samples", samples, 3)?;
+        within("planner.samples", samples, 3, MAX_SAMPLES)?;
     }
     check_grid(planner.grid)?;
     non_negative("planner.d_safe", planner.d_safe)?;
@@ -242,22 +279,29 @@ fn check_decision(decision: &DecisionConfig, planner: &PlannerConfig) -> Result<
     )?;
     non_negative("decision.delta", decision.delta)?;
     non_negative("decision.safety_margin", decision.safety_margin)?;
-    at_least(
+    within(
         "decision.detour_control_points",
         decision.detour_control_points,
         3,
+        MAX_CONTROL_POINTS,
     )?;
-    at_least("decision.detour_population", decision.detour_population, 2)?;
+    within(
+        "decision.detour_population",
+        decision.detour_population,
+        2,
+        MAX_POPULATION,
+    )?;
     require(
         decision.detour_population > planner.elitism,
         "decision.detour_population",
         format!("> planner.elitism = {}", planner.elitism),
         decision.detour_population,
     )?;
-    at_least(
+    within(
         "decision.detour_generations",
         decision.detour_generations,
         1,
+        MAX_GENERATIONS,
     )
 }
 
@@ -265,8 +309,25 @@ fn check_sim(sim: &SimConfig) -> Result<()> {
     positive("sim.dt", sim.dt)?;
     if let Some(t_max) = sim.t_max {
         positive("sim.t_max", t_max)?;
+        let steps = t_max / sim.dt;
+        require(
+            steps <= MAX_SIM_STEPS as f64,
+            "sim.dt",
+            format!(
+                "at least sim.t_max / {MAX_SIM_STEPS} = {} (the run would take {steps:.0} \
+                 steps, over the cap of {MAX_SIM_STEPS})",
+                t_max / MAX_SIM_STEPS as f64
+            ),
+            sim.dt,
+        )?;
     }
     Ok(())
+}
+
+/// `path: must be between min and max, got value` unless `min <= value <= max`.
+fn within(path: &str, value: usize, min: usize, max: usize) -> Result<()> {
+    at_least(path, value, min)?;
+    require(value <= max, path, format!("<= {max}"), value)
 }
 
 /// `path: must be <requirement>, got <value>` unless the rule `holds`.
@@ -645,12 +706,58 @@ mod tests {
     }
 
     #[test]
+    fn sizes_that_would_exhaust_memory_or_time_are_refused_before_any_work() {
+        assert_rejected(
+            "/planner/generations",
+            json!(1_000_000_000u64),
+            "planner.generations: must be <= 10000000, got 1000000000",
+        );
+        assert_rejected(
+            "/planner/population",
+            json!(1u64 << 63),
+            "planner.population: must be <= 100000, got 9223372036854775808",
+        );
+        assert_rejected(
+            "/planner/control_points",
+            json!(1u64 << 63),
+            "planner.control_points: must be <= 256, got 9223372036854775808",
+        );
+        assert_rejected(
+            "/planner/samples",
+            json!(1u64 << 62),
+            "planner.samples: must be <= 65536, got 4611686018427387904",
+        );
+        assert_rejected(
+            "/decision/detour_generations",
+            json!(1u64 << 62),
+            "decision.detour_generations: must be <= 10000000, got 4611686018427387904",
+        );
+        assert_rejected(
+            "/decision/detour_population",
+            json!(10_000_000),
+            "decision.detour_population: must be <= 100000, got 10000000",
+        );
+        assert_rejected(
+            "/sim",
+            json!({"dt": 1e-9, "t_max": 35.0}),
+            "sim.dt: must be at least sim.t_max / 10000000 = 0.0000035 (the run would take \
+             35000000000 steps, over the cap of 10000000), got 0.000000001",
+        );
+        let far = error_with(
+            "/world",
+            json!({"xmin": -1e308, "ymin": 0.0, "xmax": 1e308, "ymax": 10.0}),
+        );
+        assert!(far.starts_with("world."), "{far}");
+    }
+
+    #[test]
     fn speeds_and_rates_must_be_usable() {
         assert_rejected(
             "/robot/speed",
             json!(-1),
-            "robot.speed: must be >= 0, got -1",
+            "robot.speed: must be > 0, got -1",
         );
+        assert_rejected("/robot/speed", json!(0), "robot.speed: must be > 0, got 0");
         assert_rejected(
             "/robot/max_speed",
             json!(0),

@@ -25,9 +25,10 @@ use crate::geometry::{Footprint, Pose2};
 use crate::local::detour::{keeps_clear, passing, plan_detour, DetourConfig};
 use crate::local::{respond, speed_cannot_help, Command, SpeedLimits};
 use crate::planner::{plan, PlanRequest, PlanResult};
+use crate::scenario::MAX_SIM_STEPS;
 use crate::scenario::{DecisionMode, MovingObstacle, Scenario};
 use crate::world::World;
-use crate::Result;
+use crate::{Error, Result};
 
 /// Arc spacing of the route's samples (world units).
 const ROUTE_SPACING: f64 = 0.02;
@@ -205,9 +206,24 @@ pub fn mover_pose(m: &MovingObstacle, t: f64) -> Option<Pose2> {
     })
 }
 
+/// Where and when a contact may happen within a step.
+#[derive(Debug, Clone, Copy)]
+struct Contact {
+    t: f64,
+    s: f64,
+}
+
+/// Conservative-advancement iterations within one step at most.
+const MAX_ADVANCES: usize = 10_000;
+
 /// Simulates a scenario along an already planned global path.
 pub fn simulate_with_plan(scenario: &Scenario, global: PlanResult) -> Result<SimResult> {
     let started = std::time::Instant::now();
+    // A plan of another scenario would be driven from the wrong start.
+    if let Some(path) = &global.path {
+        crate::planner::check_solves(scenario, &path.control_points)
+            .map_err(|e| Error::argument("plan", format!("is not a plan of this scenario: {e}")))?;
+    }
     let world = World::new(scenario)?;
     let r = &scenario.robot;
     let footprint = Footprint::new(r.length, r.width, r.rear_overhang);
@@ -322,6 +338,18 @@ impl Stepper<'_> {
             .sim
             .t_max
             .unwrap_or(3.0 * global.length() / cruise + 30.0);
+        // The trajectory holds a pose a step: refuse a run it could not hold.
+        let steps = t_max / dt;
+        if steps > MAX_SIM_STEPS as f64 {
+            return Err(Error::argument(
+                "sim.dt",
+                format!(
+                    "a run of {t_max:.1} s at dt = {dt} takes {steps:.0} steps, over the cap of \
+                     {MAX_SIM_STEPS}: sim.dt must be at least {}",
+                    t_max / MAX_SIM_STEPS as f64
+                ),
+            ));
+        }
         let mut route = global.clone();
         let (mut s, mut v, mut t) = (0.0_f64, self.limits.cruise, 0.0_f64);
         let wheelbase = self.scenario.robot.wheelbase;
@@ -386,11 +414,100 @@ impl Stepper<'_> {
                     .clamp(-self.limits.max_decel, self.limits.max_accel),
             };
             let v_next = (v + a * dt).clamp(0.0, self.limits.max_speed);
-            s += 0.5 * (v + v_next) * dt;
+            let s_next = s + 0.5 * (v + v_next) * dt;
+            // Between two steps as well: no contact may slip through a coarse dt.
+            if let Some(contact) =
+                self.contact_within_step(&route, (t, s), (t + dt, s_next), v.max(v_next))
+            {
+                let pose = route.pose_at(contact.s);
+                self.result.trajectory.push(contact.t, &pose);
+                self.result
+                    .speed
+                    .push(v + (v_next - v) * (contact.t - t) / dt);
+                self.result
+                    .steer
+                    .push((wheelbase * route.curvature_at(contact.s)).atan());
+                let movers = self.movers_at(contact.t);
+                if self.check_collision(contact.t, &pose, &movers) {
+                    break;
+                }
+            }
+            s = s_next;
             v = v_next;
             t += dt;
         }
         Ok(())
+    }
+
+    /// The first moment within a step, from `(t0, s0)` to `(t1, s1)` (time, arc), at which
+    /// the robot may touch a static obstacle or a mover, found by conservative advancement:
+    /// a separation `d` cannot close faster than the robot's points move (at most
+    /// `v (1 + κ r)`, `r` its reach) plus the mover's speed, so the next `d / rate` is free
+    /// of contact. `None` when the whole step is. The robot's arc is taken as linear in
+    /// time within the step (the step's own approximation).
+    fn contact_within_step(
+        &self,
+        route: &Route,
+        (t0, s0): (f64, f64),
+        (t1, s1): (f64, f64),
+        top_speed: f64,
+    ) -> Option<Contact> {
+        let dt = t1 - t0;
+        if dt <= 0.0 {
+            return None;
+        }
+        let kappa = route.max_curvature();
+        let robot_rate = top_speed * (1.0 + kappa * self.footprint.reach());
+        let pose_at = |tau: f64| route.pose_at(s0 + (s1 - s0) * tau / dt);
+        // The step's start was checked; so is its end at the next step.
+        let fp = &self.footprint;
+        let smallest = fp.width.min(fp.length);
+        let floor = dt * 1e-4;
+        let mut tau = 0.0_f64;
+        for _ in 0..MAX_ADVANCES {
+            let pose = pose_at(tau);
+            let mut step = f64::INFINITY;
+            let d = self.world.clearance(&pose, false);
+            if d <= 0.0 {
+                return Some(Contact {
+                    t: t0 + tau,
+                    s: s0 + (s1 - s0) * tau / dt,
+                });
+            }
+            if robot_rate > 0.0 {
+                step = step.min(d / robot_rate);
+            }
+            let (iso, cuboid) = (fp.isometry(&pose), fp.cuboid());
+            for (i, m) in self.scenario.moving_obstacles.iter().enumerate() {
+                let Some(mp) = mover_pose(m, t0 + tau) else {
+                    // Not there yet: free until it appears.
+                    if m.t0 > t0 + tau {
+                        step = step.min(m.t0 - (t0 + tau));
+                    }
+                    continue;
+                };
+                let shape = &self.shapes[i];
+                let d = query::distance(&iso, &cuboid, &shape.isometry(&mp), &shape.cuboid())
+                    .unwrap_or(f64::INFINITY);
+                if d <= 0.0 {
+                    return Some(Contact {
+                        t: t0 + tau,
+                        s: s0 + (s1 - s0) * tau / dt,
+                    });
+                }
+                let rate = robot_rate + m.speed;
+                if rate > 0.0 {
+                    step = step.min(d / rate);
+                }
+            }
+            // Near contact the advance is floored: what it may skip is a sliver far below
+            // the robot's size.
+            tau += step.max(floor.min(smallest * 1e-3 / (robot_rate + 1.0)));
+            if tau >= dt {
+                return None;
+            }
+        }
+        None
     }
 
     fn movers_at(&mut self, t: f64) -> Vec<Option<Mover>> {

@@ -1,0 +1,230 @@
+"""Values that pass validation must not crash, hang or lie.
+
+Every case runs in a child process under a 6 GB address-space limit and a time limit, so an
+abort, a segfault, a runaway allocation or an endless loop fails the test instead of taking
+pytest with it. From Python a case must end in a value or a project error; from the CLI in
+exit 0, 1 or 2 with one line on stderr.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+from conftest import ROOT, SCENARIOS
+
+MEMORY = 6 * 1024**3
+SECONDS = 60
+
+PRELUDE = f"""
+import resource, sys
+resource.setrlimit(resource.RLIMIT_AS, ({MEMORY}, {MEMORY}))
+import numpy as np
+import bumpsurf_rs as bs
+ROOT = {str(ROOT)!r}
+def outcome(call):
+    try:
+        value = call()
+    except bs.BumpsurfError as e:
+        print("project-error", type(e).__name__, str(e).splitlines()[0][:300])
+        return
+    print("value", repr(value)[:300])
+"""
+
+
+def run_python(body: str) -> str:
+    code = PRELUDE + textwrap.dedent(body)
+    done = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=SECONDS,
+        cwd=ROOT,
+        check=False,
+    )
+    assert done.returncode == 0, (done.returncode, done.stderr[-2000:])
+    return done.stdout
+
+
+def bumpsurf(args: list[str], tmp_path: Path) -> subprocess.CompletedProcess[str]:
+    script = (
+        f"import resource; resource.setrlimit(resource.RLIMIT_AS, ({MEMORY}, {MEMORY}));"
+        "import sys; from bumpsurf_rs.cli import main; sys.exit(main())"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script, *args],
+        capture_output=True,
+        text=True,
+        timeout=SECONDS,
+        cwd=tmp_path,
+        check=False,
+    )
+    assert done.returncode in (0, 1, 2), (done.returncode, done.stderr[-2000:])
+    if done.returncode == 2:
+        assert len(done.stderr.strip().splitlines()) == 1, done.stderr
+    return done
+
+
+def edited(tmp_path: Path, name: str, change: dict[str, object]) -> Path:
+    data = json.loads((SCENARIOS / f"{name}.json").read_text())
+    for key, value in change.items():
+        section, _, field = key.partition(".")
+        if field:
+            data.setdefault(section, {})[field] = value
+        else:
+            data[section] = value
+    out = tmp_path / f"{name}-edited.json"
+    out.write_text(json.dumps(data))
+    return out
+
+
+@pytest.mark.parametrize(
+    "flag,value",
+    [
+        ("--generations", "1000000000"),
+        ("--population", str(2**63)),
+        ("--control-points", str(2**63)),
+    ],
+)
+def test_huge_counts_on_the_command_line_are_refused(flag: str, value: str, tmp_path: Path) -> None:
+    done = bumpsurf(
+        ["plan", str(SCENARIOS / "paper_like.json"), flag, value, "--time-limit", "2"], tmp_path
+    )
+    assert done.returncode == 2
+    assert flag.lstrip("-").replace("-", "_") in done.stderr
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        {"planner.samples": 2**62},
+        {"planner.generations": 2**62},
+        {"decision.detour_population": 10**9},
+        {"decision.detour_control_points": 10**6},
+        {"sim.dt": 1e-9, "sim.t_max": 40.0},
+        {"robot.speed": 0.0},
+        {"world": {"xmin": -1e308, "ymin": 0.0, "xmax": 1e308, "ymax": 10.0}},
+    ],
+)
+def test_values_that_would_exhaust_memory_or_time_are_refused(
+    change: dict[str, object], tmp_path: Path
+) -> None:
+    done = bumpsurf(["validate", str(edited(tmp_path, "paper_like", change))], tmp_path)
+    assert done.returncode == 2
+    field = next(iter(change)).split(".")[0]
+    assert done.stderr.startswith("bumpsurf: ") and field in done.stderr
+
+
+def test_a_coarse_time_step_cannot_tunnel_through_a_mover(tmp_path: Path) -> None:
+    """At dt = 3 the head-on mover would jump over the robot between two steps; the check
+    between steps finds the contact (the same run at dt = 0.05 detours)."""
+    done = bumpsurf(
+        ["simulate", str(edited(tmp_path, "head_on", {"sim.dt": 3.0, "decision.mode": "paper"}))],
+        tmp_path,
+    )
+    outcome = [line for line in done.stdout.splitlines() if "reached goal" in line]
+    assert outcome and "collided true" in outcome[-1], done.stdout
+
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        "d = {'name': 'x'}; d['description'] = d",
+        "l = []; l.append(l); d = {'static_obstacles': l}",
+        "d = {}\ncur = d\nfor _ in range(100000):\n    cur['a'] = {}\n    cur = cur['a']",
+    ],
+)
+def test_self_containing_or_deep_objects_are_a_scenario_error(make: str) -> None:
+    out = run_python(
+        f"""
+{make}
+outcome(lambda: bs.Scenario.from_dict(d))
+"""
+    )
+    assert out.startswith("project-error ScenarioError"), out
+
+
+def test_integer_rules_are_the_same_from_a_dict_and_from_text() -> None:
+    out = run_python(
+        """
+base = bs.Scenario.load(ROOT + "/scenarios/paper_like.json").to_dict()
+base["robot"]["sensor_range"] = 2**64
+text = __import__("json").dumps(base)
+outcome(lambda: bs.Scenario.from_dict(base).robot["sensor_range"])
+outcome(lambda: bs.Scenario.from_json(text).robot["sensor_range"])
+"""
+    )
+    first, second = out.strip().splitlines()
+    assert first == second and first.startswith("value"), out
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        "c.resample(2**62)",
+        "c.resample(-3)",
+        "c.resample_parameters(2**62)",
+        "bs.BSplineCurve(np.zeros((3, 2)), degree=-1)",
+        "bs.random_scenario('sparse', -1)",
+        "bs.random_scenario('sparse', 1, static_count=2**40)",
+        "bs.paper_experiment(2**70)",
+    ],
+)
+def test_out_of_range_integers_are_argument_errors(call: str) -> None:
+    out = run_python(
+        f"""
+c = bs.BSplineCurve(np.array([[0.0, 0.0], [1.0, 0.0], [2.0, 1.0]]))
+outcome(lambda: {call})
+"""
+    )
+    assert out.startswith("project-error ArgumentError"), out
+
+
+@pytest.mark.parametrize(
+    "points",
+    [
+        "[[0.7, 0.7], [1e154, 1e154], [9.3, 9.3]]",
+        "np.linspace([0.7, 0.7], [9.3, 9.3], 3000)",
+    ],
+)
+def test_evaluate_path_refuses_polygons_it_cannot_score_quickly(points: str) -> None:
+    out = run_python(
+        f"""
+s = bs.Scenario.load(ROOT + "/scenarios/paper_like.json")
+outcome(lambda: bs.evaluate_path(s, np.array({points}, dtype=float)))
+"""
+    )
+    assert out.startswith("project-error ArgumentError") and "control_points" in out, out
+
+
+def test_a_plan_of_another_scenario_is_not_driven() -> None:
+    out = run_python(
+        """
+paper = bs.Scenario.load(ROOT + "/scenarios/paper_like.json")
+other = bs.Scenario.load(ROOT + "/scenarios/head_on.json").replace(
+    {"planner": {"population": 30, "generations": 10}}
+)
+outcome(lambda: bs.simulate(paper, plan=bs.plan(other)))
+"""
+    )
+    assert out.startswith("project-error ArgumentError") and "plan" in out, out
+
+
+def test_output_is_checked_before_the_work_and_written_whole(tmp_path: Path) -> None:
+    done = bumpsurf(
+        ["plan", str(SCENARIOS / "crossing.json"), "-o", str(tmp_path / "missing" / "p.json")],
+        tmp_path,
+    )
+    assert done.returncode == 2 and "missing" in done.stderr
+    target = tmp_path / "plan.json"
+    target.write_text("old")
+    done = bumpsurf(
+        ["plan", str(SCENARIOS / "crossing.json"), "--generations", "5", "-o", str(target)],
+        tmp_path,
+    )
+    assert json.loads(target.read_text())["generations"] == 5
+    assert [p.name for p in tmp_path.iterdir()] == ["plan.json"]  # no temporary left
