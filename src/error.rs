@@ -59,5 +59,17 @@ impl Error {
     }
 }
 
+/// A spline's error names its own argument (`control_points[3].x: must be finite`): it
+/// becomes an [`Error::Argument`] of that name, not one prefixed twice.
+impl From<crate::spline::SplineError> for Error {
+    fn from(e: crate::spline::SplineError) -> Self {
+        let text = e.to_string();
+        match text.split_once(": ") {
+            Some((name, message)) => Error::argument(name, message),
+            None => Error::argument("spline", text),
+        }
+    }
+}
+
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;

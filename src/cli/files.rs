@@ -81,19 +81,25 @@ pub fn read_plan(scenario: &Scenario, file: &Path) -> Result<PlanResult, Error> 
     })?;
     let value: serde_json::Value = serde_json::from_str(&text)
         .map_err(|e| Error::argument("--plan", format!("{path}: {e}")))?;
-    let points = value["control_points"]
-        .as_array()
-        .map(|rows| {
-            rows.iter()
-                .filter_map(|r| Some(Point2::new(r.get(0)?.as_f64()?, r.get(1)?.as_f64()?)))
-                .collect::<Vec<_>>()
-        })
-        .filter(|p| p.len() >= 3)
-        .ok_or_else(|| {
+    let rows = value["control_points"].as_array().ok_or_else(|| {
+        Error::argument(
+            "--plan",
+            format!("{path}: no control_points list of [x, y] rows"),
+        )
+    })?;
+    let mut points = Vec::with_capacity(rows.len());
+    for (i, row) in rows.iter().enumerate() {
+        // Exactly two numbers: a third column is a mistake, not something to drop.
+        let xy = row
+            .as_array()
+            .filter(|r| r.len() == 2)
+            .and_then(|r| Some(Point2::new(r[0].as_f64()?, r[1].as_f64()?)));
+        points.push(xy.ok_or_else(|| {
             Error::argument(
                 "--plan",
-                format!("{path}: no control_points list of [x, y] rows"),
+                format!("{path}: control_points[{i}] must be [x, y], got {row}"),
             )
-        })?;
+        })?);
+    }
     adopt_path(scenario, &points)
 }

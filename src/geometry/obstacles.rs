@@ -212,10 +212,12 @@ fn convex_pieces(polygon: &[Point2<f64>]) -> Option<Vec<ConvexPolygon>> {
         let mesh = TriMesh::from_polygon(polygon.to_vec())?;
         hertel_mehlhorn(mesh.vertices(), mesh.indices())
     };
+    // Every vertex kept: parry's `from_convex_polyline` drops vertices whose edges turn by
+    // less than about 1e-4 rad, which would shave a fine polygon (and can leave none).
     convex
         .iter()
         .flat_map(|piece| fan(piece, MAX_PIECE_VERTICES))
-        .map(ConvexPolygon::from_convex_polyline)
+        .map(ConvexPolygon::from_convex_polyline_unmodified)
         .collect()
 }
 

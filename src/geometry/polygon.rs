@@ -209,7 +209,80 @@ impl Tolerance {
 }
 
 /// The first pair of non-neighbouring edges that meet, lowest indices first.
+/// Below this many vertices every pair of edges is tested; above, only the pairs that
+/// share a cell of a uniform grid over the polygon's box.
+const BRUTE_FORCE_VERTICES: usize = 64;
+
+/// The first pair of non-neighbouring edges (in the order `(a, b)`, `a < b`) that meet.
 fn first_crossing(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, usize)> {
+    if pts.len() <= BRUTE_FORCE_VERTICES {
+        first_crossing_brute_force(pts, tol)
+    } else {
+        first_crossing_in_grid(pts, tol)
+    }
+}
+
+/// Whether edges `a < b` are neighbours (share a vertex), the last edge neighbouring the
+/// first.
+fn neighbours(n: usize, a: usize, b: usize) -> bool {
+    b == a + 1 || (a == 0 && b == n - 1)
+}
+
+/// [`first_crossing`] through a grid of about one cell per vertex: each edge (its box grown
+/// by the tolerance) is listed in every cell it overlaps, and only edges sharing a cell are
+/// tested, so a polygon of evenly spread edges costs about linear time instead of
+/// quadratic. The smallest crossing pair is returned, as the brute force would.
+fn first_crossing_in_grid(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, usize)> {
+    let n = pts.len();
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in pts {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let side = (n as f64).sqrt().ceil() as usize;
+    let size = [
+        ((hi[0] - lo[0]) / side as f64).max(f64::MIN_POSITIVE),
+        ((hi[1] - lo[1]) / side as f64).max(f64::MIN_POSITIVE),
+    ];
+    let cell_of =
+        |v: f64, k: usize| (((v - lo[k]) / size[k]).floor().max(0.0) as usize).min(side - 1);
+    let mut cells: Vec<Vec<usize>> = vec![Vec::new(); side * side];
+    for e in 0..n {
+        let (a, b) = (pts[e], pts[next(pts, e)]);
+        let (x0, x1) = (
+            cell_of(a[0].min(b[0]) - tol.length, 0),
+            cell_of(a[0].max(b[0]) + tol.length, 0),
+        );
+        let (y0, y1) = (
+            cell_of(a[1].min(b[1]) - tol.length, 1),
+            cell_of(a[1].max(b[1]) + tol.length, 1),
+        );
+        for i in x0..=x1 {
+            for j in y0..=y1 {
+                cells[i * side + j].push(e);
+            }
+        }
+    }
+    let mut first: Option<(usize, usize)> = None;
+    for cell in &cells {
+        for (k, &a) in cell.iter().enumerate() {
+            for &b in &cell[k + 1..] {
+                let (a, b) = (a.min(b), a.max(b));
+                if neighbours(n, a, b) || first.is_some_and(|f| (a, b) >= f) {
+                    continue;
+                }
+                if tol.segments_meet(pts[a], pts[next(pts, a)], pts[b], pts[next(pts, b)]) {
+                    first = Some((a, b));
+                }
+            }
+        }
+    }
+    first
+}
+
+fn first_crossing_brute_force(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, usize)> {
     let n = pts.len();
     (0..n).find_map(|a| {
         // Edge a's neighbours are a - 1 and a + 1; the last edge neighbours edge 0.
@@ -255,6 +328,39 @@ mod tests {
 
     fn reversed(pts: &[[f64; 2]]) -> Vec<[f64; 2]> {
         pts.iter().rev().copied().collect()
+    }
+
+    #[test]
+    fn the_grid_finds_the_same_first_crossing_as_every_pair() {
+        // A star of many spikes, simple; then with one vertex pulled across another spike.
+        let n = 400;
+        let star: Vec<[f64; 2]> = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                let r = if k % 2 == 0 { 10.0 } else { 7.0 };
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect();
+        let tol = Tolerance::for_polygon(&star);
+        assert_eq!(first_crossing_in_grid(&star, &tol), None);
+        for moved in [3, 101, 251] {
+            let mut bad = star.clone();
+            // inside the inner rim, twenty spikes on: its edges cut the spikes in between
+            let a = std::f64::consts::TAU * (moved + 20) as f64 / n as f64;
+            bad[moved] = [5.0 * a.cos(), 5.0 * a.sin()];
+            let tol = Tolerance::for_polygon(&bad);
+            assert_eq!(
+                first_crossing_in_grid(&bad, &tol),
+                first_crossing_brute_force(&bad, &tol),
+                "{moved}"
+            );
+            assert!(
+                first_crossing_in_grid(&bad, &tol).is_some(),
+                "{moved} {:?} {:?}",
+                bad[moved],
+                check_simple_polygon(&bad)
+            );
+        }
     }
 
     #[test]

@@ -28,7 +28,7 @@ use super::certify::{certify, Grade, Probe, Station, Target};
 use crate::geometry::Pose2;
 use crate::spline::{BSplineCurve, QuadraticPiece};
 use crate::world::World;
-use crate::{Error, Result};
+use crate::Result;
 
 /// Inside the genetic algorithm, consecutive samples are at most this many times the
 /// robot's smaller side apart along the curve when `samples` is automatic. Far from the
@@ -528,7 +528,7 @@ struct PiecePlan {
 
 /// The quadratic B-spline of a control polygon, or the error naming it.
 fn quadratic_curve(control_points: &[Point2<f64>]) -> Result<BSplineCurve> {
-    BSplineCurve::new(control_points.to_vec(), 2).map_err(|e| Error::argument("control_points", e))
+    Ok(BSplineCurve::new(control_points.to_vec(), 2)?)
 }
 
 /// How many equal parts a length bound is cut into so that each is at most `spacing`.

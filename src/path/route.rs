@@ -5,7 +5,7 @@ use parry2d_f64::na::{Point2, Vector2};
 
 use crate::geometry::Pose2;
 use crate::spline::BSplineCurve;
-use crate::{Error, Result};
+use crate::Result;
 
 /// A drivable path: poses at increasing arc length, heading along the tangent.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,8 +20,7 @@ pub struct Route {
 impl Route {
     /// The quadratic B-spline of a control polygon, sampled every `spacing` (at most).
     pub fn from_control_points(control_points: &[Point2<f64>], spacing: f64) -> Result<Self> {
-        let curve = BSplineCurve::new(control_points.to_vec(), 2)
-            .map_err(|e| Error::argument("control_points", e))?;
+        let curve = BSplineCurve::new(control_points.to_vec(), 2)?;
         let n = ((curve.length() / spacing).ceil() as usize + 1).max(2);
         let resampled = curve.resample(n);
         let mut s = Vec::with_capacity(n);

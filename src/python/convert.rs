@@ -17,6 +17,54 @@ pub type Matrix<'py> = PyArrayLike2<'py, f64, AllowTypeChange>;
 /// A 1-D float array argument.
 pub type Vector<'py> = PyArrayLike1<'py, f64, AllowTypeChange>;
 
+/// A 2-D float array argument from any Python object, or an [`Error::Argument`] naming
+/// the argument and saying what it got (a 1-D array, say) instead of numpy's bare
+/// "dimensionality mismatch".
+pub fn matrix<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Matrix<'py>> {
+    obj.extract::<Matrix<'py>>().map_err(|_| {
+        argument_error(
+            name,
+            format!("expected a 2-D array of numbers, got {}", describe(obj)),
+        )
+    })
+}
+
+/// A 1-D float array argument from any Python object (see [`matrix`]).
+pub fn vector<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vector<'py>> {
+    obj.extract::<Vector<'py>>().map_err(|_| {
+        argument_error(
+            name,
+            format!("expected a 1-D array of numbers, got {}", describe(obj)),
+        )
+    })
+}
+
+/// What an argument is, for an error: its shape where it has one, else its type.
+fn describe(obj: &Bound<'_, PyAny>) -> String {
+    let shape = obj
+        .py()
+        .import("numpy")
+        .and_then(|np| np.call_method1("shape", (obj,)))
+        .and_then(|shape| shape.extract::<Vec<usize>>());
+    match shape {
+        Ok(shape) => format!(
+            "an array of shape ({})",
+            shape
+                .iter()
+                .map(usize::to_string)
+                .collect::<Vec<_>>()
+                .join(", ")
+                + if shape.len() == 1 { "," } else { "" }
+        ),
+        Err(_) => format!(
+            "a {}",
+            obj.get_type()
+                .name()
+                .map_or_else(|_| "value".to_string(), |n| n.to_string())
+        ),
+    }
+}
+
 /// The rows of an `(N, columns)` array, checked.
 pub fn rows(name: &str, array: &Matrix<'_>, columns: usize) -> PyResult<Vec<Vec<f64>>> {
     let view = array.as_array();

@@ -6,7 +6,7 @@ use numpy::{PyArray1, PyArray2};
 use parry2d_f64::na::Point2;
 use pyo3::prelude::*;
 
-use super::convert::{array1, array2, from_json, rows, Matrix};
+use super::convert::{array1, array2, from_json, matrix, rows};
 use super::errors::detached;
 use super::scenario::PyScenario;
 use crate::ga::GenerationStats;
@@ -337,8 +337,9 @@ pub fn plan<'py>(
 pub fn evaluate_path(
     py: Python<'_>,
     scenario: &PyScenario,
-    control_points: Matrix<'_>,
+    control_points: &Bound<'_, PyAny>,
 ) -> PyResult<PyPathEvaluation> {
+    let control_points = matrix("control_points", control_points)?;
     let points: Vec<Point2<f64>> = rows("control_points", &control_points, 2)?
         .into_iter()
         .map(|r| Point2::new(r[0], r[1]))

@@ -5,7 +5,7 @@ use numpy::{PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::convert::{array1, array2, array3, from_json, rows, Matrix};
+use super::convert::{array1, array2, array3, from_json, matrix, rows};
 use super::errors::{argument_error, detached};
 use super::planner::{plan_result, PyPlanResult};
 use super::scenario::PyScenario;
@@ -156,8 +156,9 @@ pub fn assess_many<'py>(
     py: Python<'py>,
     scenario: &PyScenario,
     robot: (f64, f64, f64, f64),
-    obstacles: Matrix<'py>,
+    obstacles: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let obstacles = matrix("obstacles", obstacles)?;
     let s = &scenario.inner;
     let fp = robot_footprint(s);
     let r = mover("robot", robot, fp)?;

@@ -5,9 +5,10 @@ use numpy::{PyArray1, PyArray2};
 use parry2d_f64::na::{Point2, Point3};
 use pyo3::prelude::*;
 
-use super::convert::{array1, array2, rows, values, Matrix, Vector};
+use super::convert::{array1, array2, matrix, rows, values, vector};
 use super::errors::{argument_error, guarded, int_in};
 use crate::spline::{BSplineCurve, BSplineSurface};
+use crate::Error;
 
 /// The most points [`PyBSplineCurve::resample`] gives (64 MiB of coordinates).
 const MAX_RESAMPLE: u64 = 1 << 22;
@@ -22,7 +23,8 @@ pub struct PyBSplineCurve {
 impl PyBSplineCurve {
     #[new]
     #[pyo3(signature = (control_points, degree = 2))]
-    fn new(control_points: Matrix<'_>, degree: i128) -> PyResult<Self> {
+    fn new(control_points: &Bound<'_, PyAny>, degree: i128) -> PyResult<Self> {
+        let control_points = matrix("control_points", control_points)?;
         // The spline checks the range and says so; this only keeps the value a machine integer.
         let degree = int_in("degree", degree, 0, u64::from(u16::MAX))? as usize;
         guarded(|| {
@@ -30,8 +32,8 @@ impl PyBSplineCurve {
                 .into_iter()
                 .map(|r| Point2::new(r[0], r[1]))
                 .collect();
-            let inner = BSplineCurve::new(points, degree)
-                .map_err(|e| argument_error("control_points", e))?;
+            let inner =
+                BSplineCurve::new(points, degree).map_err(|e| PyErr::from(Error::from(e)))?;
             Ok(PyBSplineCurve { inner })
         })
     }
@@ -64,9 +66,9 @@ impl PyBSplineCurve {
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
-        s: Vector<'py>,
+        s: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let s = values("s", &s)?;
+        let s = values("s", &vector("s", s)?)?;
         let flat = s.iter().flat_map(|&t| {
             let p = self.inner.evaluate(t);
             [p.x, p.y]
@@ -79,11 +81,11 @@ impl PyBSplineCurve {
     fn derivative<'py>(
         &self,
         py: Python<'py>,
-        s: Vector<'py>,
+        s: &Bound<'py, PyAny>,
         order: i128,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let order = int_in("order", order, 0, 64)? as usize;
-        let s = values("s", &s)?;
+        let s = values("s", &vector("s", s)?)?;
         let flat = s.iter().flat_map(|&t| {
             let d = self.inner.derivative(t, order);
             [d.x, d.y]
@@ -95,9 +97,9 @@ impl PyBSplineCurve {
     fn curvature<'py>(
         &self,
         py: Python<'py>,
-        s: Vector<'py>,
+        s: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let s = values("s", &s)?;
+        let s = values("s", &vector("s", s)?)?;
         Ok(array1(
             py,
             s.iter().map(|&t| self.inner.curvature(t)).collect(),
@@ -169,7 +171,7 @@ impl PyBSplineSurface {
                 })
                 .collect();
             let inner = BSplineSurface::new(points, nu, nv, degree_u, degree_v)
-                .map_err(|e| argument_error("net", e))?;
+                .map_err(|e| PyErr::from(Error::from(e)))?;
             Ok(PyBSplineSurface { inner })
         })
     }
@@ -178,9 +180,9 @@ impl PyBSplineSurface {
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
-        uv: Matrix<'py>,
+        uv: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let uv = rows("uv", &uv, 2)?;
+        let uv = rows("uv", &matrix("uv", uv)?, 2)?;
         let flat = uv.iter().flat_map(|r| {
             let p = self.inner.evaluate(r[0], r[1]);
             [p.x, p.y, p.z]
@@ -192,11 +194,11 @@ impl PyBSplineSurface {
     fn derivative<'py>(
         &self,
         py: Python<'py>,
-        uv: Matrix<'py>,
+        uv: &Bound<'py, PyAny>,
         du: usize,
         dv: usize,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let uv = rows("uv", &uv, 2)?;
+        let uv = rows("uv", &matrix("uv", uv)?, 2)?;
         let flat = uv.iter().flat_map(|r| {
             let d = self.inner.derivative(r[0], r[1], du, dv);
             [d.x, d.y, d.z]

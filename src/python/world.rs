@@ -7,7 +7,7 @@ use numpy::{PyArray1, PyArray2, PyArray3};
 use parry2d_f64::na::Point2;
 use pyo3::prelude::*;
 
-use super::convert::{array1, array2, array3, rows, Matrix};
+use super::convert::{array1, array2, array3, matrix, rows, Matrix};
 use super::errors::{detached, guarded};
 use super::scenario::PyScenario;
 use crate::geometry::Pose2;
@@ -93,10 +93,10 @@ impl PyWorld {
     fn clearance<'py>(
         &self,
         py: Python<'py>,
-        poses: Matrix<'py>,
+        poses: &Bound<'py, PyAny>,
         include_virtual: bool,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let poses: Vec<Pose2> = rows("poses", &poses, 3)?
+        let poses: Vec<Pose2> = rows("poses", &matrix("poses", poses)?, 3)?
             .into_iter()
             .map(|r| Pose2::new(r[0], r[1], r[2]))
             .collect();
@@ -115,9 +115,9 @@ impl PyWorld {
     fn footprints<'py>(
         &self,
         py: Python<'py>,
-        poses: Matrix<'py>,
+        poses: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
-        let rows = rows("poses", &poses, 3)?;
+        let rows = rows("poses", &matrix("poses", poses)?, 3)?;
         let fp = self.inner.footprint();
         let flat: Vec<f64> = rows
             .iter()
@@ -197,8 +197,12 @@ impl PyBumpSurface {
     }
 
     /// The surface's height `z` over each point of an `(N, 2)` array of world points.
-    fn height<'py>(&self, py: Python<'py>, xy: Matrix<'py>) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let points = self.unit_points(&xy)?;
+    fn height<'py>(
+        &self,
+        py: Python<'py>,
+        xy: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let points = self.unit_points(&matrix("xy", xy)?)?;
         let bump = self.world.bump_surface();
         Ok(array1(
             py,
@@ -211,10 +215,10 @@ impl PyBumpSurface {
     fn evaluate<'py>(
         &self,
         py: Python<'py>,
-        xy: Matrix<'py>,
+        xy: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         guarded(|| {
-            let points = self.unit_points(&xy)?;
+            let points = self.unit_points(&matrix("xy", xy)?)?;
             let surface = self.world.bump_surface().surface();
             let n = self.world.normalization();
             let flat = points

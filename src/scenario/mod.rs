@@ -62,6 +62,8 @@ impl Scenario {
     /// # Ok::<(), bumpsurf::Error>(())
     /// ```
     pub fn from_json(text: &str) -> Result<Scenario> {
+        // A UTF-8 byte-order mark (some editors write one) is not part of the JSON.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut deserializer = serde_json::Deserializer::from_str(text);
         let scenario = deserialize(&mut deserializer)?;
         deserializer
