@@ -379,11 +379,33 @@ pub fn simulate(
 ) -> PyResult<PySimResult> {
     let s = scenario.inner.clone();
     let given = plan.map(|p| p.get().result().clone());
-    let inner = detached(py, move || match given {
-        Some(p) => sim::simulate_with_plan(&s, p),
-        None => sim::simulate(&s),
-    })?;
-    Ok(PySimResult::new(inner))
+    let mut raised: Option<PyErr> = None;
+    let outcome = {
+        let raised = &mut raised;
+        detached(py, move || {
+            // Ctrl-C is looked for every 50 ms at most, not every step.
+            let mut last = std::time::Instant::now();
+            let mut keep_going = || {
+                if last.elapsed() < std::time::Duration::from_millis(50) {
+                    return true;
+                }
+                last = std::time::Instant::now();
+                Python::attach(|py| match py.check_signals() {
+                    Ok(()) => true,
+                    Err(e) => {
+                        *raised = Some(e);
+                        false
+                    }
+                })
+            };
+            sim::simulate_interruptible(&s, given, &mut keep_going)
+        })
+    };
+    match (outcome, raised) {
+        (_, Some(e)) => Err(e),
+        (Ok(inner), None) => Ok(PySimResult::new(inner)),
+        (Err(e), None) => Err(e),
+    }
 }
 
 /// A copy of `scenario` with one more moving obstacle of `kind` (`"crossing"`,

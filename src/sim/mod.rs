@@ -24,14 +24,16 @@ use crate::ga::GaConfig;
 use crate::geometry::{Footprint, Pose2};
 use crate::local::detour::{keeps_clear, passing, plan_detour, DetourConfig};
 use crate::local::{respond, speed_cannot_help, Command, SpeedLimits};
-use crate::planner::{plan, PlanRequest, PlanResult};
+use crate::planner::{PlanRequest, PlanResult};
 use crate::scenario::MAX_SIM_STEPS;
 use crate::scenario::{DecisionMode, MovingObstacle, Scenario};
 use crate::world::World;
 use crate::{Error, Result};
 
-/// Arc spacing of the route's samples (world units).
-const ROUTE_SPACING: f64 = 0.02;
+/// Arc spacing of the route's samples, in units of the robot's smaller side (0.02 for the
+/// default 0.25-wide robot): relative, so that a scenario in millimetres is sampled as the
+/// same one in metres.
+const ROUTE_SPACING: f64 = 0.08;
 /// How far ahead of the robot's front the obstacle's lane stops, in robot lengths plus
 /// 1.5 world units, so the detour has room to leave the lane.
 const CLEAR_AHEAD_LENGTHS: f64 = 2.0;
@@ -191,9 +193,29 @@ pub struct SimResult {
 /// # Ok::<(), bumpsurf::Error>(())
 /// ```
 pub fn simulate(scenario: &Scenario) -> Result<SimResult> {
+    simulate_interruptible(scenario, None, &mut || true)
+}
+
+/// [`simulate`] (or, with `global`, [`simulate_with_plan`]) that `keep_going` may stop: it
+/// is asked every generation of the global plan and every step of the run, and the first
+/// `false` ends the call with [`Error::Interrupted`] (how the Python face heeds Ctrl-C).
+pub fn simulate_interruptible(
+    scenario: &Scenario,
+    global: Option<PlanResult>,
+    keep_going: &mut dyn FnMut() -> bool,
+) -> Result<SimResult> {
     let started = std::time::Instant::now();
-    let global = plan(scenario)?;
-    let mut result = simulate_with_plan(scenario, global)?;
+    let global = match global {
+        Some(global) => global,
+        None => crate::planner::plan_with_observer(scenario, &mut |_| {
+            if keep_going() {
+                std::ops::ControlFlow::Continue(())
+            } else {
+                std::ops::ControlFlow::Break(())
+            }
+        })?,
+    };
+    let mut result = drive(scenario, global, keep_going)?;
     result.elapsed_s = started.elapsed().as_secs_f64();
     Ok(result)
 }
@@ -218,6 +240,15 @@ const MAX_ADVANCES: usize = 10_000;
 
 /// Simulates a scenario along an already planned global path.
 pub fn simulate_with_plan(scenario: &Scenario, global: PlanResult) -> Result<SimResult> {
+    drive(scenario, global, &mut || true)
+}
+
+/// Drives `global` in `scenario`, asking `keep_going` every step.
+fn drive(
+    scenario: &Scenario,
+    global: PlanResult,
+    keep_going: &mut dyn FnMut() -> bool,
+) -> Result<SimResult> {
     let started = std::time::Instant::now();
     // A plan of another scenario would be driven from the wrong start.
     if let Some(path) = &global.path {
@@ -282,8 +313,8 @@ pub fn simulate_with_plan(scenario: &Scenario, global: PlanResult) -> Result<Sim
         sim.result.elapsed_s = started.elapsed().as_secs_f64();
         return Ok(sim.result);
     };
-    let global_route = Route::from_control_points(&path.control_points, ROUTE_SPACING)?;
-    sim.run(global_route)?;
+    let global_route = Route::from_control_points(&path.control_points, sim.route_spacing())?;
+    sim.run(global_route, keep_going)?;
     sim.result.elapsed_s = started.elapsed().as_secs_f64();
     Ok(sim.result)
 }
@@ -312,6 +343,11 @@ struct Stepper<'a> {
 }
 
 impl Stepper<'_> {
+    /// The arc spacing of the routes the robot drives (see [`ROUTE_SPACING`]).
+    fn route_spacing(&self) -> f64 {
+        ROUTE_SPACING * self.footprint.width.min(self.footprint.length)
+    }
+
     fn event(
         &mut self,
         t: f64,
@@ -330,7 +366,7 @@ impl Stepper<'_> {
         });
     }
 
-    fn run(&mut self, global: Route) -> Result<()> {
+    fn run(&mut self, global: Route, keep_going: &mut dyn FnMut() -> bool) -> Result<()> {
         let dt = self.scenario.sim.dt;
         let cruise = self.limits.cruise.max(1e-3);
         let t_max = self
@@ -354,6 +390,9 @@ impl Stepper<'_> {
         let (mut s, mut v, mut t) = (0.0_f64, self.limits.cruise, 0.0_f64);
         let wheelbase = self.scenario.robot.wheelbase;
         loop {
+            if !keep_going() {
+                return Err(Error::Interrupted);
+            }
             let pose = route.pose_at(s);
             self.result.trajectory.push(t, &pose);
             self.result.speed.push(v);
@@ -798,7 +837,7 @@ impl Stepper<'_> {
                 );
                 continue;
             };
-            let detour = Route::from_control_points(&path.control_points, ROUTE_SPACING)?;
+            let detour = Route::from_control_points(&path.control_points, self.route_spacing())?;
             let candidate = route.spliced(s, &detour, global, rejoin_s);
             let horizon =
                 (detour.length() + 2.0 * self.footprint.length) / self.limits.cruise.max(0.1);

@@ -228,3 +228,25 @@ def test_output_is_checked_before_the_work_and_written_whole(tmp_path: Path) -> 
     )
     assert json.loads(target.read_text())["generations"] == 5
     assert [p.name for p in tmp_path.iterdir()] == ["plan.json"]  # no temporary left
+
+
+def test_ctrl_c_stops_a_long_simulation() -> None:
+    """A run of millions of steps heeds Ctrl-C within a fraction of a second."""
+    script = """
+import os, signal, threading, time
+import bumpsurf_rs as bs
+s = bs.Scenario.load(ROOT + "/scenarios/head_on.json").replace(
+    {"sim": {"dt": 1e-5, "t_max": 90.0}, "planner": {"population": 30, "generations": 10}}
+)
+signal.signal(signal.SIGINT, signal.default_int_handler)
+threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGINT)).start()
+started = time.perf_counter()
+try:
+    bs.simulate(s)
+    print("finished")
+except KeyboardInterrupt:
+    print("interrupted", round(time.perf_counter() - started, 2))
+"""
+    out = run_python(script)
+    words = out.split()
+    assert words[0] == "interrupted" and float(words[1]) < 5, out
