@@ -250,3 +250,82 @@ except KeyboardInterrupt:
     out = run_python(script)
     words = out.split()
     assert words[0] == "interrupted" and float(words[1]) < 5, out
+
+
+@pytest.mark.parametrize(
+    "world",
+    [
+        {"xmin": 0.0, "ymin": 0.0, "xmax": 1e4, "ymax": 1e4},
+        {"xmin": 0.0, "ymin": 0.0, "xmax": 2000.0, "ymax": 2000.0},
+        {"xmin": 0.0, "ymin": 0.0, "xmax": 1e9, "ymax": 1e9},
+    ],
+)
+def test_a_huge_world_is_built_within_memory_and_time(
+    world: dict[str, float], tmp_path: Path
+) -> None:
+    done = bumpsurf(["info", str(edited(tmp_path, "paper_like", {"world": world}))], tmp_path)
+    assert done.returncode in (0, 2), done.stderr
+
+
+def test_a_tiny_robot_plans_within_the_time_limit(tmp_path: Path) -> None:
+    """paper_like with robot.width = 0.001: the distance field is coarsened to its cap and
+    the samples follow the robot's size; the plan ends (exact or not) well within 60 s."""
+    scenario = edited(
+        tmp_path,
+        "paper_like",
+        {"robot.width": 0.001, "robot.length": 0.002, "robot.rear_overhang": 0.0005},
+    )
+    done = bumpsurf(["plan", str(scenario), "--time-limit", "20", "--quiet"], tmp_path)
+    assert done.returncode in (0, 1), done.stderr
+
+
+def test_an_automatic_run_too_long_for_its_step_is_refused(tmp_path: Path) -> None:
+    scenario = edited(tmp_path, "crossing", {"sim": {"dt": 1e-9}, "planner.generations": 5})
+    done = bumpsurf(["simulate", str(scenario)], tmp_path)
+    assert done.returncode == 2 and "sim.dt" in done.stderr, done.stderr
+
+
+def ring(n: int, r: float, cx: float, cy: float) -> list[list[float]]:
+    import math
+
+    return [
+        [cx + r * math.cos(2 * math.pi * k / n), cy + r * math.sin(2 * math.pi * k / n)]
+        for k in range(n)
+    ]
+
+
+@pytest.mark.parametrize("vertices", [40_000, 100_000])
+def test_big_polygons_validate_and_plan(vertices: int, tmp_path: Path) -> None:
+    scenario = edited(
+        tmp_path, "paper_like", {"static_obstacles": [{"polygon": ring(vertices, 2.0, 5.0, 5.0)}]}
+    )
+    done = bumpsurf(["validate", str(scenario)], tmp_path)
+    assert done.returncode == 0, done.stderr
+    done = bumpsurf(["plan", str(scenario), "--generations", "20", "--quiet"], tmp_path)
+    assert done.returncode in (0, 1), done.stderr
+
+
+def test_two_thousand_obstacles_are_mapped_quickly(tmp_path: Path) -> None:
+    import math
+    import random
+
+    rng = random.Random(5)
+    obstacles = []
+    while len(obstacles) < 2000:
+        x, y = rng.uniform(2, 98), rng.uniform(2, 98)
+        if min(math.hypot(x - 1, y - 1), math.hypot(x - 99, y - 99)) < 3:
+            continue
+        obstacles.append({"polygon": ring(6, 0.2, x, y)})
+    scenario = edited(
+        tmp_path,
+        "paper_like",
+        {
+            "world": {"xmin": 0, "ymin": 0, "xmax": 100, "ymax": 100},
+            "static_obstacles": obstacles,
+            "moving_obstacles": [],
+            "goal": {"x": 99.0, "y": 99.0, "theta": 0.785},
+            "start": {"x": 1.0, "y": 1.0, "theta": 0.785},
+        },
+    )
+    done = bumpsurf(["info", str(scenario)], tmp_path)
+    assert done.returncode in (0, 2), done.stderr
