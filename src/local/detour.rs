@@ -38,8 +38,9 @@ pub struct Passing {
 /// two meet near `x_m = G · v_r / (v_r + v_o)` (`G` the gap between their fronts). The
 /// robot may be back on the line at `x_r = x_m + L_o + L_r + 2 margin + buffer`: by then
 /// the obstacle's rear has passed it. So the robot keeps off the line from `clear_ahead`
-/// to just short of `x_r` for a buffer of 1; beyond, the obstacle has already gone. A
-/// wider buffer moves only the rejoin point, giving the detour more room to come back.
+/// to just short of `x_r` for a buffer of 2 robot lengths (`buffer` is in robot lengths);
+/// beyond, the obstacle has already gone. A wider buffer moves only the rejoin point,
+/// giving the detour more room to come back.
 /// Returns `None` when the obstacle is already within `clear_ahead` (too late to leave its
 /// line).
 pub fn passing(
@@ -63,14 +64,16 @@ pub fn passing(
     if gap <= clear_ahead + margin {
         return None;
     }
-    let (v_r, v_o) = (robot.speed.max(0.1), obstacle.speed);
+    // Lengths are in robot lengths (`unit`), so the manoeuvre is the same in any units.
+    let unit = rf.length;
+    let (v_r, v_o) = (robot.speed.max(MIN_SPEED * unit), obstacle.speed);
     let meet = gap * v_r / (v_r + v_o);
     // the obstacle's rear has passed the robot's front here
     let passed = meet + of.length + rf.length + 2.0 * margin;
     // the lane ends where it always would (with the least buffer, 1); a wider buffer
     // moves only the rejoin point, which leaves the detour more room to come back
-    let lane_end = (passed + LANE_BUFFER - rf.length - margin - 0.5).max(clear_ahead + 0.5);
-    let back = passed + buffer.max(LANE_BUFFER);
+    let lane_end = (passed + (LANE_BUFFER - 2.0) * unit - margin).max(clear_ahead + unit);
+    let back = passed + buffer.max(LANE_BUFFER) * unit;
     let half = 0.5 * of.width + margin;
     let (a, b) = (on_line(clear_ahead), on_line(lane_end));
     Some(Passing {
@@ -79,8 +82,11 @@ pub fn passing(
     })
 }
 
-/// The buffer (world units) beyond the passing point that fixes where the lane ends.
-const LANE_BUFFER: f64 = 1.0;
+/// The buffer beyond the passing point that fixes where the lane ends, in robot lengths.
+const LANE_BUFFER: f64 = 2.0;
+/// The speed the meeting point is worked out for at least, in robot lengths per second (a
+/// robot at a stand would meet the obstacle at its own front).
+const MIN_SPEED: f64 = 0.2;
 
 /// Time step of [`keeps_clear`] (s).
 const CLEARANCE_STEP: f64 = 0.05;
@@ -129,10 +135,10 @@ pub struct DetourConfig {
     pub grid: usize,
 }
 
-/// How far beside the lane the swerves' apex control points lie, beyond its half-width
-/// (world units), nearest first on each side. A quadratic B-spline passes about halfway
-/// to an interior control point, so these put the robot 0.25 to 0.75 off the lane.
-const SWERVE_OFFSETS: [f64; 4] = [0.8, 1.1, 0.5, 1.5];
+/// How far beside the lane the swerves' apex control points lie, beyond its half-width,
+/// in robot lengths. A quadratic B-spline passes about halfway to an interior control
+/// point, so these put the robot half a length to one and a half off the lane.
+const SWERVE_OFFSETS: [f64; 4] = [1.6, 2.2, 1.0, 3.0];
 
 /// Starting guesses for the detour's search: control polygons that leave along the start
 /// heading, pass the lane on one side or the other with their interior points bowed out
@@ -142,6 +148,7 @@ pub fn swerves(
     rejoin: &Pose2,
     lane: &[Point2<f64>],
     k: usize,
+    robot_length: f64,
 ) -> Vec<Vec<Point2<f64>>> {
     if lane.len() != 4 || k < 5 {
         return Vec::new();
@@ -160,7 +167,7 @@ pub fn swerves(
     let mut out = Vec::new();
     for offset in SWERVE_OFFSETS {
         for side in [1.0, -1.0] {
-            let apex = normal * (side * (half + offset));
+            let apex = normal * (side * (half + offset * robot_length));
             let mut polygon = vec![a, p1];
             let inner = k - 4;
             for i in 1..=inner {
@@ -189,7 +196,13 @@ pub fn plan_detour(
     lane: Vec<Point2<f64>>,
     config: &DetourConfig,
 ) -> Result<PlanResult> {
-    let guesses = swerves(&start, &rejoin, &lane, config.control_points);
+    let guesses = swerves(
+        &start,
+        &rejoin,
+        &lane,
+        config.control_points,
+        world.footprint().length,
+    );
     let detour_world = world.with_extra_obstacles(&[lane], config.grid)?;
     let request = PlanRequest {
         start,
@@ -221,8 +234,8 @@ mod tests {
     #[test]
     fn a_wider_buffer_moves_the_rejoin_point_and_not_the_lane() {
         let (robot, obstacle) = head_on_pair();
-        let one = passing(&robot, &obstacle, 0.1, 2.5, 1.0).unwrap();
-        let three = passing(&robot, &obstacle, 0.1, 2.5, 3.0).unwrap();
+        let one = passing(&robot, &obstacle, 0.1, 2.5, 2.0).unwrap();
+        let three = passing(&robot, &obstacle, 0.1, 2.5, 6.0).unwrap();
         assert_eq!(one.lane, three.lane);
         assert!((three.rejoin.x - one.rejoin.x - 2.0).abs() < 1e-12);
         // the lane lies on the obstacle's line, from 2.5 ahead of the robot's front
@@ -239,10 +252,10 @@ mod tests {
     #[test]
     fn swerves_hold_the_end_poses_and_bow_out_on_both_sides_of_the_lane() {
         let (robot, obstacle) = head_on_pair();
-        let pass = passing(&robot, &obstacle, 0.1, 2.5, 1.0).unwrap();
+        let pass = passing(&robot, &obstacle, 0.1, 2.5, 2.0).unwrap();
         let rejoin = Pose2::new(pass.rejoin.x, pass.rejoin.y, 0.0);
         for k in [5, 7] {
-            let guesses = swerves(&robot.pose, &rejoin, &pass.lane, k);
+            let guesses = swerves(&robot.pose, &rejoin, &pass.lane, k, robot.footprint.length);
             assert_eq!(guesses.len(), 2 * SWERVE_OFFSETS.len());
             let mut sides = (0, 0);
             for g in &guesses {

@@ -34,19 +34,19 @@ use crate::{Error, Result};
 /// default 0.25-wide robot): relative, so that a scenario in millimetres is sampled as the
 /// same one in metres.
 const ROUTE_SPACING: f64 = 0.08;
-/// How far ahead of the robot's front the obstacle's lane stops, in robot lengths plus
-/// 1.5 world units, so the detour has room to leave the lane.
-const CLEAR_AHEAD_LENGTHS: f64 = 2.0;
+/// How far ahead of the robot's front the obstacle's lane stops, in robot lengths, so the
+/// detour has room to leave the lane.
+const CLEAR_AHEAD_LENGTHS: f64 = 5.0;
 
-/// The detour attempts, in order: (passing buffer in world units, multiples of the
+/// The detour attempts, in order: (passing buffer in robot lengths, multiples of the
 /// configured generations, multiples of the configured population).
 const DETOUR_ATTEMPTS: [(f64, usize, usize); 6] = [
-    (1.0, 1, 1),
-    (1.0, 3, 1),
-    (1.0, 2, 2),
+    (2.0, 1, 1),
+    (2.0, 3, 1),
     (2.0, 2, 2),
-    (1.0, 4, 2),
-    (3.0, 3, 1),
+    (4.0, 2, 2),
+    (2.0, 4, 2),
+    (6.0, 3, 1),
 ];
 
 /// One thing that happened.
@@ -794,7 +794,7 @@ impl Stepper<'_> {
         };
         let robot = Mover::new(*pose, self.limits.cruise, self.footprint);
         let margin = self.params.safety_margin;
-        let clear_ahead = CLEAR_AHEAD_LENGTHS * self.footprint.length + 1.5;
+        let clear_ahead = CLEAR_AHEAD_LENGTHS * self.footprint.length;
         let (here_s, _) = global.project(&pose.position());
         let p = &self.scenario.planner;
         let d = &self.scenario.decision;

@@ -13,6 +13,7 @@ import subprocess
 import sys
 import textwrap
 from pathlib import Path
+from typing import Any
 
 import pytest
 from conftest import ROOT, SCENARIOS
@@ -329,3 +330,75 @@ def test_two_thousand_obstacles_are_mapped_quickly(tmp_path: Path) -> None:
     )
     done = bumpsurf(["info", str(scenario)], tmp_path)
     assert done.returncode in (0, 2), done.stderr
+
+
+LENGTHS = {
+    "world": ["xmin", "ymin", "xmax", "ymax"],
+    "robot": [
+        "length",
+        "width",
+        "wheelbase",
+        "rear_overhang",
+        "speed",
+        "max_speed",
+        "max_accel",
+        "max_decel",
+        "sensor_range",
+    ],
+    "start": ["x", "y"],
+    "goal": ["x", "y"],
+    "planner": ["d_safe"],
+    "decision": ["safety_margin"],
+}
+MOVER_LENGTHS = ["x", "y", "speed", "length", "width", "rear_overhang"]
+
+
+def scaled(scenario: Any, k: float) -> Any:
+    """The same scenario in other units: every length (and speed, acceleration) times k,
+    every time and angle as it is."""
+    d = scenario.to_dict()
+    for section, fields in LENGTHS.items():
+        for f in fields:
+            if d.get(section, {}).get(f) is not None:
+                d[section][f] *= k
+    d["static_obstacles"] = [
+        {**o, "polygon": [[x * k, y * k] for x, y in o["polygon"]]} for o in d["static_obstacles"]
+    ]
+    d["moving_obstacles"] = [
+        {f: (v * k if f in MOVER_LENGTHS and v is not None else v) for f, v in m.items()}
+        for m in d["moving_obstacles"]
+    ]
+    return type(scenario).from_dict(d)
+
+
+@pytest.mark.parametrize("k", [1e4, 1e-4])
+def test_units_do_not_matter_to_the_planner(k: float) -> None:
+    """paper_like in units 10^4 times larger or smaller plans as well: the search works in
+    the unit square and every tolerance is relative, so only rounding differs (and a GA
+    amplifies rounding into another, equally good, path)."""
+    import bumpsurf_rs as bs
+
+    base = bs.Scenario.load(SCENARIOS / "paper_like.json").replace(
+        {"planner": {"population": 80, "generations": 60}}
+    )
+    one, other = bs.plan(base), bs.plan(scaled(base, k))
+    assert one.status == other.status == "exact"
+    assert other.length == pytest.approx(one.length * k, rel=0.03)
+    assert other.min_clearance >= base.planner["d_safe"] * k
+    assert other.evaluations == one.evaluations
+
+
+@pytest.mark.parametrize("k", [1e4, 1e-4])
+@pytest.mark.parametrize("name", ["crossing", "head_on", "paper_like"])
+def test_units_do_not_matter_to_the_dynamic_phase(name: str, k: float) -> None:
+    """The example encounters in units 10^4 times larger or smaller: the same outcome and
+    the same actions (the detour's buffers and offsets are in robot lengths)."""
+    import bumpsurf_rs as bs
+
+    base = bs.Scenario.load(SCENARIOS / f"{name}.json")
+    one, other = bs.simulate(base), bs.simulate(scaled(base, k))
+    assert other.outcome == one.outcome == "reached_goal"
+    actions = {"accelerate", "decelerate", "replan", "emergency_brake"}
+    kinds = [{e["kind"] for e in r.events} & actions for r in (one, other)]
+    assert kinds[0] == kinds[1], kinds
+    assert other.time_to_goal == pytest.approx(one.time_to_goal, rel=0.05)
