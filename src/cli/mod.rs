@@ -122,7 +122,9 @@ where
         // KeyboardInterrupt, or the exception its picture callback raised)
         Err(Failure::Input(Error::Interrupted)) => 130,
         Err(Failure::Input(e)) => {
-            eprintln!("{prog}: {e}");
+            // One line, whatever the message quotes (a key with a line break in it, say).
+            let line = e.to_string().replace('\r', "\\r").replace('\n', "\\n");
+            eprintln!("{prog}: {line}");
             2
         }
     }
