@@ -1,0 +1,159 @@
+"""Property tests of the Python face: for random inputs every call returns or raises a
+``bs.BumpsurfError`` (never ``TypeError``, ``ValueError``, ``OverflowError`` of its own,
+nor a Rust panic), and what it returns is consistent.
+
+The cases marked ``xfail(strict=True)`` are foreign exceptions found by these tests and not
+yet fixed (in ``src/python``): they stay visible, and turn red once fixed so the mark goes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import bumpsurf_rs as bs
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from strategies import (
+    PAPER_LIKE,
+    any_int,
+    arrays,
+    columns,
+    mutated_scenario,
+    paths_between,
+    ragged,
+)
+
+PROPERTY = settings(
+    max_examples=200,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
+)
+
+SCENARIO = bs.Scenario.from_dict(PAPER_LIKE)
+WORLD = bs.World(SCENARIO)
+#: For the foreign exceptions: one error reported (not a group of each distinct one).
+FOUND = settings(PROPERTY, max_examples=50, report_multiple_bugs=False)
+START = (PAPER_LIKE["start"]["x"], PAPER_LIKE["start"]["y"])
+GOAL = (PAPER_LIKE["goal"]["x"], PAPER_LIKE["goal"]["y"])
+
+
+def outcome(call: Callable[[], Any]) -> Any:
+    """The call's value, or ``None`` when it raised a project error. Anything else
+    propagates and fails the test."""
+    try:
+        return call()
+    except bs.BumpsurfError:
+        return None
+
+
+@PROPERTY
+@given(mutated_scenario())
+def test_scenario_from_dict_refuses_or_accepts(data: dict[str, Any]) -> None:
+    scenario = outcome(lambda: bs.Scenario.from_dict(data))
+    if scenario is not None:
+        # accepted: it writes out as a dict and as JSON that read back as itself
+        assert bs.Scenario.from_dict(scenario.to_dict()) == scenario
+        assert bs.Scenario.from_json(scenario.to_json()) == scenario
+
+
+@PROPERTY
+@given(
+    points=columns(2, low=-100.0, high=100.0),
+    degree=any_int,
+    n=any_int,
+    s=arrays(1, 1, max_side=20, low=-0.5, high=1.5),
+)
+def test_curve_refuses_or_answers(points: np.ndarray, degree: int, n: int, s: np.ndarray) -> None:
+    curve = outcome(lambda: bs.BSplineCurve(points, degree))
+    if curve is None:
+        return
+    assert curve.degree == degree
+    resampled = outcome(lambda: curve.resample(n))
+    if resampled is not None:
+        assert resampled.shape == (n, 2)
+        assert np.isfinite(resampled).all()
+    values = outcome(lambda: curve.evaluate(s))
+    if values is not None:
+        assert values.shape == (len(s), 2)
+
+
+@PROPERTY
+@given(points=columns(2, max_rows=20, low=-15.0, high=25.0) | paths_between(START, GOAL))
+def test_evaluate_path_refuses_or_answers(points: np.ndarray) -> None:
+    evaluation = outcome(lambda: bs.evaluate_path(SCENARIO, points))
+    if evaluation is not None:
+        assert evaluation.min_clearance >= 0.0
+        assert evaluation.length >= 0.0
+        if evaluation.feasible:
+            assert evaluation.min_clearance >= evaluation.d_safe
+            assert evaluation.max_curvature <= evaluation.curvature_limit
+
+
+@PROPERTY
+@given(poses=columns(3, max_rows=20, low=-2.0, high=12.0), include_virtual=st.booleans())
+def test_clearance_refuses_or_answers(poses: np.ndarray, include_virtual: bool) -> None:
+    clearance = outcome(lambda: WORLD.clearance(poses, include_virtual))
+    if clearance is not None:
+        assert clearance.shape == (len(poses),)
+        assert (clearance >= 0.0).all()
+
+
+# Foreign exceptions found by the properties above once arrays of other dimensions, ragged or
+# non-numeric array-likes, or non-integer integers are allowed. PyO3/numpy's own argument
+# conversion raises them before any project code runs.
+
+
+@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError 'dimensionality mismatch'")
+@FOUND
+@given(points=arrays(0, 3).filter(lambda a: a.ndim != 2))
+def test_curve_points_of_another_dimension(points: np.ndarray) -> None:
+    outcome(lambda: bs.BSplineCurve(points, 2))
+
+
+@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError 'dimensionality mismatch'")
+@FOUND
+@given(s=arrays(0, 3).filter(lambda a: a.ndim != 1))
+def test_curve_parameters_of_another_dimension(s: np.ndarray) -> None:
+    curve = bs.BSplineCurve([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], 2)
+    outcome(lambda: curve.evaluate(s))
+
+
+@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError 'dimensionality mismatch'")
+@FOUND
+@given(points=arrays(0, 3).filter(lambda a: a.ndim != 2))
+def test_evaluate_path_of_another_dimension(points: np.ndarray) -> None:
+    outcome(lambda: bs.evaluate_path(SCENARIO, points))
+
+
+@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError 'dimensionality mismatch'")
+@FOUND
+@given(poses=arrays(0, 3).filter(lambda a: a.ndim != 2))
+def test_clearance_of_another_dimension(poses: np.ndarray) -> None:
+    outcome(lambda: WORLD.clearance(poses))
+
+
+@pytest.mark.xfail(strict=True, raises=ValueError, reason="ValueError from numpy's conversion")
+@FOUND
+@given(like=ragged, face=st.sampled_from(["curve", "path", "clearance"]))
+def test_ragged_or_non_numeric_array_likes(like: Any, face: str) -> None:
+    calls = {
+        "curve": lambda: bs.BSplineCurve(like, 2),
+        "path": lambda: bs.evaluate_path(SCENARIO, like),
+        "clearance": lambda: WORLD.clearance(like),
+    }
+    outcome(calls[face])
+
+
+@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError for a non-int integer")
+@FOUND
+@given(number=st.floats() | st.none() | st.text(max_size=3), which=st.sampled_from(["d", "n"]))
+def test_integer_arguments_of_another_type(number: Any, which: str) -> None:
+    curve = bs.BSplineCurve([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], 2)
+    if which == "d":
+        outcome(lambda: bs.BSplineCurve([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], number))
+    else:
+        outcome(lambda: curve.resample(number))
