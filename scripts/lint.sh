@@ -5,7 +5,7 @@ set -euo pipefail
 cargo fmt --check
 cargo clippy --all-targets -- -D warnings
 cargo clippy --all-targets --features python -- -D warnings
-ruff check python tests benches examples
+ruff check python tests benches examples scripts
 ruff format --check python tests benches examples
 python -m mypy --strict python/bumpsurf_rs
 python -m mypy --strict examples
