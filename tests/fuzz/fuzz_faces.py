@@ -258,9 +258,10 @@ def fuzz_cli(seconds: float, failures: Failures, counts: dict[str, int]) -> None
         if done.returncode not in (0, 1, 2):
             failures.add(command, f"exit {done.returncode}: {' | '.join(lines[-3:])}", repro)
         elif done.returncode == 2 and len(lines) != 1:
-            failures.add(
-                command, f"exit 2 with {len(lines)} stderr lines: {done.stderr[:200]!r}", repro
-            )
+            # str.splitlines: \n, \r and the other line boundaries (\x0b, \x1c-\x1e, \x85, ...)
+            breaks = sorted({c for c in done.stderr.strip() if len(f"a{c}b".splitlines()) > 1})
+            kind = f"exit 2 with {len(lines)} stderr lines, broken at {breaks!r}"
+            failures.add(command, kind, f"{repro}\n    stderr: {done.stderr[:300]!r}")
         elif any(w in done.stderr for w in ("Traceback", "panicked", "PanicException")):
             failures.add(command, f"foreign error: {' | '.join(lines[-2:])}", repro)
 

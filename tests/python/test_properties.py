@@ -8,6 +8,9 @@ yet fixed (in ``src/python``): they stay visible, and turn red once fixed so the
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -157,3 +160,27 @@ def test_integer_arguments_of_another_type(number: Any, which: str) -> None:
         outcome(lambda: bs.BSplineCurve([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], number))
     else:
         outcome(lambda: curve.resample(number))
+
+
+@pytest.mark.xfail(strict=True, reason="the unknown key is printed raw: stderr breaks into lines")
+@settings(FOUND, max_examples=5)
+@given(
+    section=st.sampled_from(["world", "robot", "start", "goal", "planner"]),
+    brk=st.sampled_from(["\n", "\r", "\x1e", "\x85", "\u2028"]),
+)
+def test_cli_error_for_an_unknown_key_with_a_line_break_is_one_line(
+    section: str, brk: str, tmp_path_factory: pytest.TempPathFactory
+) -> None:
+    data = json.loads(json.dumps(PAPER_LIKE))
+    data[section][f"a{brk}b"] = 1
+    file = tmp_path_factory.mktemp("cli") / "scenario.json"
+    file.write_text(json.dumps(data))
+    done = subprocess.run(
+        [sys.executable, "-m", "bumpsurf_rs", "validate", str(file)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+    assert done.returncode == 2
+    assert len(done.stderr.strip().splitlines()) == 1, done.stderr
