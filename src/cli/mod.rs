@@ -122,12 +122,23 @@ where
         // KeyboardInterrupt, or the exception its picture callback raised)
         Err(Failure::Input(Error::Interrupted)) => 130,
         Err(Failure::Input(e)) => {
-            // One line, whatever the message quotes (a key with a line break in it, say).
-            let line = e.to_string().replace('\r', "\\r").replace('\n', "\\n");
-            eprintln!("{prog}: {line}");
+            eprintln!("{prog}: {}", one_line(&e.to_string()));
             2
         }
     }
+}
+
+/// The message on one line, whatever it quotes (an unknown key with a line break in it,
+/// say): every character that some reader takes for a line break is escaped.
+fn one_line(message: &str) -> String {
+    message
+        .chars()
+        .map(|c| match c {
+            '\n' | '\r' | '\u{0b}' | '\u{0c}' | '\u{1c}' | '\u{1d}' | '\u{1e}' | '\u{85}'
+            | '\u{2028}' | '\u{2029}' => c.escape_default().to_string(),
+            c => c.to_string(),
+        })
+        .collect()
 }
 
 /// Help and version on stdout (exit 0); any other clap error as one line (exit 2).

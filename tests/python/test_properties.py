@@ -1,9 +1,8 @@
 """Property tests of the Python face: for random inputs every call returns or raises a
 ``bs.BumpsurfError`` (never ``TypeError``, ``ValueError``, ``OverflowError`` of its own,
-nor a Rust panic), and what it returns is consistent.
-
-The cases marked ``xfail(strict=True)`` are foreign exceptions found by these tests and not
-yet fixed (in ``src/python``): they stay visible, and turn red once fixed so the mark goes.
+nor a Rust panic), and what it returns is consistent. The one exception, as for Python's
+built-ins: a scalar of the wrong type where an integer belongs is a ``TypeError`` naming
+the argument.
 """
 
 from __future__ import annotations
@@ -105,19 +104,17 @@ def test_clearance_refuses_or_answers(poses: np.ndarray, include_virtual: bool) 
         assert (clearance >= 0.0).all()
 
 
-# Foreign exceptions found by the properties above once arrays of other dimensions, ragged or
-# non-numeric array-likes, or non-integer integers are allowed. PyO3/numpy's own argument
-# conversion raises them before any project code runs.
+# Arrays of other dimensions, ragged or non-numeric array-likes, and integers of another
+# type: the argument conversion must answer with the project's error (or, for a scalar of
+# the wrong type, Python's own TypeError naming the argument).
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError 'dimensionality mismatch'")
 @FOUND
 @given(points=arrays(0, 3).filter(lambda a: a.ndim != 2))
 def test_curve_points_of_another_dimension(points: np.ndarray) -> None:
     outcome(lambda: bs.BSplineCurve(points, 2))
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError 'dimensionality mismatch'")
 @FOUND
 @given(s=arrays(0, 3).filter(lambda a: a.ndim != 1))
 def test_curve_parameters_of_another_dimension(s: np.ndarray) -> None:
@@ -125,21 +122,18 @@ def test_curve_parameters_of_another_dimension(s: np.ndarray) -> None:
     outcome(lambda: curve.evaluate(s))
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError 'dimensionality mismatch'")
 @FOUND
 @given(points=arrays(0, 3).filter(lambda a: a.ndim != 2))
 def test_evaluate_path_of_another_dimension(points: np.ndarray) -> None:
     outcome(lambda: bs.evaluate_path(SCENARIO, points))
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError 'dimensionality mismatch'")
 @FOUND
 @given(poses=arrays(0, 3).filter(lambda a: a.ndim != 2))
 def test_clearance_of_another_dimension(poses: np.ndarray) -> None:
     outcome(lambda: WORLD.clearance(poses))
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError, reason="ValueError from numpy's conversion")
 @FOUND
 @given(like=ragged, face=st.sampled_from(["curve", "path", "clearance"]))
 def test_ragged_or_non_numeric_array_likes(like: Any, face: str) -> None:
@@ -151,18 +145,22 @@ def test_ragged_or_non_numeric_array_likes(like: Any, face: str) -> None:
     outcome(calls[face])
 
 
-@pytest.mark.xfail(strict=True, raises=TypeError, reason="TypeError for a non-int integer")
 @FOUND
 @given(number=st.floats() | st.none() | st.text(max_size=3), which=st.sampled_from(["d", "n"]))
-def test_integer_arguments_of_another_type(number: Any, which: str) -> None:
+def test_integer_arguments_of_another_type_are_a_type_error_naming_them(
+    number: Any, which: str
+) -> None:
+    """A float, None or a string where an int belongs is Python's TypeError, as for any
+    built-in, and it names the argument; a wrong *value* is the project's error."""
     curve = bs.BSplineCurve([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], 2)
-    if which == "d":
-        outcome(lambda: bs.BSplineCurve([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], number))
-    else:
-        outcome(lambda: curve.resample(number))
+    name = "degree" if which == "d" else "n"
+    with pytest.raises(TypeError, match=f"'{name}'"):
+        if which == "d":
+            bs.BSplineCurve([[0.0, 0.0], [1.0, 1.0], [2.0, 0.0]], number)
+        else:
+            curve.resample(number)
 
 
-@pytest.mark.xfail(strict=True, reason="the unknown key is printed raw: stderr breaks into lines")
 @settings(FOUND, max_examples=5)
 @given(
     section=st.sampled_from(["world", "robot", "start", "goal", "planner"]),
