@@ -66,9 +66,6 @@ pub enum Grade {
     /// Bounded from the distance field first, measured exactly where the bound cannot
     /// decide.
     Refined,
-    /// Bounded from the distance field only: never an exact query. Sound, and a little
-    /// stricter than the others (the field's bound is below the truth).
-    Bounded,
 }
 
 impl Probe<'_> {
@@ -104,7 +101,7 @@ impl Probe<'_> {
     /// Makes a station's clearance exact.
     #[inline]
     pub fn refine(&self, station: &mut Station) {
-        if !station.exact && self.grade != Grade::Bounded {
+        if !station.exact {
             station.clearance = self.measure(&station.point, &station.heading);
             station.exact = true;
         }

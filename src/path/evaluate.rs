@@ -170,8 +170,6 @@ pub struct Scratch {
 /// spacing is the finest stretch the screen examines, so a path it accepts keeps
 /// `d_safe` plus at most about `spacing (1 + κ r) 2^-(SEARCH_DEPTH + 1)`.
 pub const SEARCH_DEPTH: u32 = 6;
-/// How the genetic algorithm's screen measures clearances.
-pub const SEARCH_GRADE: Grade = Grade::Refined;
 /// Halvings of a stretch in a full evaluation.
 pub const REPORT_DEPTH: u32 = 14;
 /// A full evaluation tightens the certified minimum to within this fraction of the
@@ -282,7 +280,7 @@ impl<'w> PathEvaluator<'w> {
             } else {
                 d_safe
             },
-            grade: SEARCH_GRADE,
+            grade: Grade::Refined,
         };
         sample_piece(&probe, piece, plan.stretches, stations);
         let target = Target {
