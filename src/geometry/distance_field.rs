@@ -264,6 +264,7 @@ fn mark_inside(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::test_shapes::{ring, scattered};
 
     fn l_shape() -> ObstacleSet {
         let l = vec![
@@ -289,11 +290,7 @@ mod tests {
         let step = 0.05;
         let field = DistanceField::new(&set, &Bounds::new(0.0, 0.0, 10.0, 10.0), step, 1.0);
         let mut inside_found = 0;
-        for k in 0..20_000 {
-            let p = Point2::new(
-                (k as f64 * 0.618_034).fract() * 10.0,
-                (k as f64 * 0.414_214).fract() * 10.0,
-            );
+        for p in scattered(20_000) {
             let exact = set.distance_to_point(&p);
             let (bound, inside) = field.bounds_at(&p);
             assert!(bound <= exact + 1e-6, "{p} {bound} {exact}");
@@ -315,20 +312,11 @@ mod tests {
     #[test]
     fn a_polygon_of_many_short_edges_is_measured_node_by_node_as_soundly() {
         let n = 2000;
-        let circle: Vec<Point2<f64>> = (0..n)
-            .map(|k| {
-                let a = std::f64::consts::TAU * k as f64 / n as f64;
-                Point2::new(5.0 + 2.0 * a.cos(), 5.0 + 2.0 * a.sin())
-            })
-            .collect();
+        let circle = ring(n);
         let set = ObstacleSet::new(vec![circle]).unwrap();
         let step = 0.05;
         let field = DistanceField::new(&set, &Bounds::new(0.0, 0.0, 10.0, 10.0), step, 1.0);
-        for k in 0..5000 {
-            let p = Point2::new(
-                (k as f64 * 0.618_034).fract() * 10.0,
-                (k as f64 * 0.414_214).fract() * 10.0,
-            );
+        for p in scattered(5000) {
             let exact = set.distance_to_point(&p);
             let (bound, inside) = field.bounds_at(&p);
             assert!(bound <= exact + 1e-6, "{p} {bound} {exact}");

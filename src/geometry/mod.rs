@@ -6,6 +6,8 @@ pub mod distance_field;
 pub mod footprint;
 pub mod obstacles;
 pub mod polygon;
+#[cfg(test)]
+pub(crate) mod test_shapes;
 
 pub use bounds::Bounds;
 pub use distance_field::DistanceField;

@@ -267,6 +267,7 @@ pub fn point_in_polygon(polygon: &[Point2<f64>], p: &Point2<f64>) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::test_shapes::ring;
     use parry2d_f64::na::Vector2;
     use parry2d_f64::shape::Cuboid;
 
@@ -294,12 +295,7 @@ mod tests {
     #[test]
     fn a_large_convex_polygon_is_cut_into_small_pieces_that_cover_it() {
         let n = 1000;
-        let circle: Vec<Point2<f64>> = (0..n)
-            .map(|k| {
-                let a = std::f64::consts::TAU * k as f64 / n as f64;
-                Point2::new(5.0 + 2.0 * a.cos(), 5.0 + 2.0 * a.sin())
-            })
-            .collect();
+        let circle = ring(n);
         let set = ObstacleSet::new(vec![circle]).unwrap();
         let pieces: Vec<_> = set.pieces().collect();
         assert!(pieces.len() > n / MAX_PIECE_VERTICES);
