@@ -7,6 +7,7 @@ use std::time::Duration;
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
+use bumpsurf::cancel::Cancel;
 use bumpsurf::decision::{assess, DecisionParams, Mover};
 use bumpsurf::ga::GaConfig;
 use bumpsurf::geometry::{Footprint, Pose2};
@@ -76,6 +77,7 @@ fn one_detour(c: &mut Criterion) {
                 route.pose_at(rejoin_s),
                 pass.lane.clone(),
                 &config,
+                &Cancel::new(),
             )
             .unwrap()
         })

@@ -46,6 +46,7 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod cancel;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod decision;

@@ -18,7 +18,8 @@ __all__ = ["main", "run"]
 
 def run(argv: list[str], prog: str = "bumpsurf") -> int:
     """Runs the command line ``argv`` (without the program name) in this process and
-    returns its exit code; Ctrl-C stops a ``plan`` and raises ``KeyboardInterrupt``."""
+    returns its exit code; Ctrl-C stops it within milliseconds (a plan between scored
+    pieces, a simulation between steps) and raises ``KeyboardInterrupt``."""
     sys.stdout.flush()  # the core writes to the same stdout, unbuffered by Python
     return cli_main(argv, prog=prog)
 

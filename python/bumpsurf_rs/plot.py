@@ -3,7 +3,8 @@
 Every function takes result objects (or the dicts of their ``to_dict()``/JSON) and returns
 a matplotlib ``Figure``; ``save`` writes one to a file. Nothing here computes anything the
 core does not already report: footprints come from ``World.footprints``, heights from
-``BumpSurface``.
+``BumpSurface``. Figures are made without pyplot, so drawing needs no GUI backend and
+works from any thread (the demo draws from the thread that runs the simulation).
 """
 
 from __future__ import annotations
@@ -13,7 +14,6 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.figure import Figure
@@ -70,7 +70,8 @@ def world(
     """The world (Fig. 4b, 10a): obstacles, virtual obstacles, the path with its control
     points, robot footprints along it, and the start and goal poses."""
     w = bs.World(scenario)
-    fig, ax = plt.subplots(figsize=(7, 7))
+    fig = Figure(figsize=(7, 7))
+    ax = fig.subplots()
     _draw_world(ax, w)
     ends = np.array([[p["x"], p["y"], p["theta"]] for p in (scenario.start, scenario.goal)])
     if plan is not None:
@@ -102,7 +103,7 @@ def bump_surface(
     xmin, ymin, xmax, ymax = w.bounds
     xs, ys = np.meshgrid(np.linspace(xmin, xmax, 90), np.linspace(ymin, ymax, 90))
     zs = surface.height(np.c_[xs.ravel(), ys.ravel()]).reshape(xs.shape)
-    fig = plt.figure(figsize=(8, 6))
+    fig = Figure(figsize=(8, 6))
     ax = fig.add_subplot(projection="3d")
     ax.plot_surface(xs, ys, zs, cmap="viridis", linewidth=0, antialiased=True, alpha=0.85)
     if plan is not None:
@@ -123,7 +124,8 @@ def speed_profile(sim: bs.SimResult | Mapping[str, Any]) -> Figure:
     """The robot's speed over time with the events marked (Fig. 11)."""
     d = _as_dict(sim)
     tr = d["trajectory"]
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig = Figure(figsize=(8, 4))
+    ax = fig.subplots()
     ax.plot(tr["t"], tr["v"], color=ROBOT, lw=2)
     marks = {  # one marker and colour per kind of event
         "accelerate": ("^", "tab:blue"),
@@ -156,7 +158,8 @@ def ttc_profile(sim: bs.SimResult | Mapping[str, Any], scenario: bs.Scenario) ->
     band between ``ttc_critical`` and ``ttc_warning``."""
     d = _as_dict(sim)
     dec = scenario.decision
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    fig = Figure(figsize=(8, 6))
+    (top, bottom) = fig.subplots(2, 1, sharex=True)
     top.axhspan(
         dec["ttc_critical"], dec["ttc_warning"], color="gold", alpha=0.25, label="warning band"
     )
@@ -183,7 +186,8 @@ def convergence(plan: bs.PlanResult | Mapping[str, Any]) -> Figure:
     the population, and the generation of the first feasible path (before it, the best
     is the least infeasible, whose fitness is not 1/L)."""
     d = _as_dict(plan)
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig = Figure(figsize=(8, 4))
+    ax = fig.subplots()
     gens = np.arange(len(d["history"]))
     ax.plot(gens, d["history"], lw=2, label="best fitness")
     ax.plot(gens, d["mean_fitness"], lw=1.5, label="mean fitness")
@@ -279,7 +283,8 @@ def snapshots(
     t = np.asarray(d["trajectory"]["t"], dtype=float)
     cols = min(len(times), 3)
     rows = math.ceil(len(times) / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(5 * cols, 5 * rows), squeeze=False)
+    fig = Figure(figsize=(5 * cols, 5 * rows))
+    axes = fig.subplots(rows, cols, squeeze=False)
     for ax, when in zip(axes.ravel(), times, strict=False):
         _scene(ax, w, scenario, d)(int(np.clip(np.searchsorted(t, when), 0, len(t) - 1)))
     for ax in axes.ravel()[len(times) :]:
@@ -299,7 +304,8 @@ def animate(
     an MP4 when the file name ends in .mp4 and ffmpeg is present. Returns the file."""
     d = _as_dict(sim)
     w = bs.World(scenario)
-    fig, ax = plt.subplots(figsize=(6, 6))
+    fig = Figure(figsize=(6, 6))
+    ax = fig.subplots()
     n = len(d["trajectory"]["t"])
     step = max(1, math.ceil(n / max_frames))
     frames = list(range(0, n, step))
@@ -312,13 +318,11 @@ def animate(
         anim.save(out, fps=fps, dpi=dpi)
     else:
         anim.save(out, writer=PillowWriter(fps=fps), dpi=dpi)
-    plt.close(fig)
     return out
 
 
 def save(fig: Figure, path: str | Path, dpi: int = 110) -> Path:
-    """Writes a figure and closes it."""
+    """Writes a figure."""
     out = Path(path)
     fig.savefig(out, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
     return out

@@ -12,7 +12,7 @@ use crate::ga::GenerationStats;
 use crate::geometry::Pose2;
 use crate::planner::plan_with_observer;
 use crate::scenario::{json_schema, Scenario};
-use crate::sim::{simulate_with_plan, SimResult};
+use crate::sim::{simulate_cancellable, SimResult};
 use crate::world::{Side, World};
 use crate::Error;
 
@@ -36,6 +36,10 @@ pub fn schema() {
         serde_json::to_string_pretty(&json_schema()).expect("a schema is JSON")
     );
 }
+
+/// The most virtual obstacles `info` lists one by one (a fine polygon beside another can
+/// leave thousands).
+const LISTED_VIRTUALS: usize = 20;
 
 /// A virtual obstacle's side as the `info` text names it (`obstacle 2`, `border top`).
 pub fn side_name(side: &Side) -> String {
@@ -72,12 +76,19 @@ pub fn info(s: &Scenario) -> Result<(), Failure> {
         world.virtual_obstacles().len(),
         2.0 * s.robot.width
     );
-    for v in world.virtual_obstacles() {
+    let virtuals = world.virtual_obstacles();
+    for v in virtuals.iter().take(LISTED_VIRTUALS) {
         println!(
             "              between {} and {}, gap {:.3}",
             side_name(&v.between.0),
             side_name(&v.between.1),
             v.gap
+        );
+    }
+    if virtuals.len() > LISTED_VIRTUALS {
+        println!(
+            "              ... and {} more",
+            virtuals.len() - LISTED_VIRTUALS
         );
     }
     println!(
@@ -117,17 +128,13 @@ pub fn plan(args: PlanArgs, face: &mut Face<'_>) -> Result<(), Failure> {
 
     let generations = scenario.planner.generations;
     let show = !args.quiet && std::io::stderr().is_terminal();
-    let interrupted = &mut face.interrupted;
     let mut observer = |g: &GenerationStats| {
-        if interrupted() {
-            return ControlFlow::Break(());
-        }
         if show {
             progress_bar(g, generations);
         }
         ControlFlow::Continue(())
     };
-    let result = plan_with_observer(&scenario, &mut observer);
+    let result = plan_with_observer(&scenario, &mut observer, &face.cancel);
     if show {
         eprintln!();
     }
@@ -156,15 +163,16 @@ fn succeeded(result: &SimResult) -> Result<(), Failure> {
 }
 
 /// `simulate FILE`: every event and the outcome; exit 1 unless the goal was reached safely.
-pub fn simulate(args: SimulateArgs) -> Result<(), Failure> {
+pub fn simulate(args: SimulateArgs, face: &Face<'_>) -> Result<(), Failure> {
     let scenario = Scenario::load(&args.file)?;
     if let Some(out) = &args.output {
         check_writable(out)?;
     }
-    let result = match &args.plan {
-        Some(file) => simulate_with_plan(&scenario, read_plan(&scenario, file)?)?,
-        None => crate::sim::simulate(&scenario)?,
+    let plan = match &args.plan {
+        Some(file) => Some(read_plan(&scenario, file)?),
+        None => None,
     };
+    let result = simulate_cancellable(&scenario, plan, &face.cancel)?;
     if let Some(out) = &args.output {
         write_json(out, &result.to_value())?;
     }
@@ -186,8 +194,8 @@ pub fn demo(args: DemoArgs, face: &mut Face<'_>) -> Result<(), Failure> {
         source,
     })?;
     check_writable(&args.out.join("scenario.json"))?;
-    let (scenario, global) = paper_experiment(args.seed)?;
-    let result = simulate_with_plan(&scenario, global)?;
+    let (scenario, global) = paper_experiment(args.seed, &face.cancel)?;
+    let result = simulate_cancellable(&scenario, Some(global), &face.cancel)?;
     write_scenario(&args.out.join("scenario.json"), &scenario)?;
     write_json(&args.out.join("plan.json"), &result.global_plan.to_value())?;
     write_json(&args.out.join("sim.json"), &result.to_value())?;

@@ -25,6 +25,7 @@ use std::path::Path;
 use clap::error::ErrorKind;
 use clap::{CommandFactory, FromArgMatches};
 
+use crate::cancel::Cancel;
 use crate::scenario::Scenario;
 use crate::sim::SimResult;
 use crate::Error;
@@ -43,9 +44,9 @@ pub struct Face<'a> {
     /// Subcommands the caller implements itself, `(name, one-line help)`: listed in
     /// `--help`; [`run_with`] never runs them (the caller handles them before).
     pub extra_commands: &'a [(&'a str, &'a str)],
-    /// Asked once per generation of a `plan`; `true` stops it (exit 130, nothing printed:
-    /// the caller reports it).
-    pub interrupted: Box<dyn FnMut() -> bool + 'a>,
+    /// Raised by the caller to stop a long subcommand (exit 130, nothing printed: the
+    /// caller reports it).
+    pub cancel: Cancel,
     /// Called by `demo` after the JSON files are written; the names it returns are
     /// reported on one more `wrote ...` line.
     pub pictures: Option<Box<Pictures<'a>>>,
@@ -58,7 +59,7 @@ impl Default for Face<'_> {
         Face {
             prog: "bumpsurf",
             extra_commands: &[],
-            interrupted: Box::new(|| false),
+            cancel: Cancel::new(),
             pictures: None,
         }
     }
@@ -166,7 +167,7 @@ fn dispatch(command: Command, face: &mut Face<'_>) -> Result<(), Failure> {
         Command::Schema => commands::schema(),
         Command::Info { file } => commands::info(&Scenario::load(&file)?)?,
         Command::Plan(args) => commands::plan(args, face)?,
-        Command::Simulate(args) => commands::simulate(args)?,
+        Command::Simulate(args) => commands::simulate(args, face)?,
         Command::Demo(args) => commands::demo(args, face)?,
         Command::Scenario(ScenarioCommand::Random(args)) => commands::random(args)?,
     }

@@ -3,12 +3,14 @@
 //! it, one crossing (the robot accelerates) and one head-on (the robot detours).
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
+use std::ops::ControlFlow;
 
 use super::{place_on_plan, planned_track, MoverKind, Placement};
+use crate::cancel::Cancel;
 use crate::na::Point2;
-use crate::planner::{plan, PlanResult};
+use crate::planner::{plan_with_observer, PlanResult};
 use crate::scenario::{MovingObstacle, Scenario};
-use crate::sim::simulate_with_plan;
+use crate::sim::simulate_cancellable;
 use crate::world::World;
 use crate::Result;
 
@@ -81,7 +83,8 @@ fn track_is_clear(world: &World, m: &MovingObstacle, to: (f64, f64), beyond: f64
 ///
 /// Returns the scenario with its movers and the plan they were placed on (drive that plan
 /// with [`crate::sim::simulate_with_plan`] to reproduce the run without planning twice).
-pub fn paper_experiment(seed: u64) -> Result<(Scenario, PlanResult)> {
+/// `cancel` may stop it ([`crate::Error::Interrupted`]).
+pub fn paper_experiment(seed: u64, cancel: &Cancel) -> Result<(Scenario, PlanResult)> {
     let mut scenario = Scenario::from_json(PAPER_WORLD)?;
     scenario.moving_obstacles.clear();
     scenario.planner.seed = seed;
@@ -92,7 +95,7 @@ pub fn paper_experiment(seed: u64) -> Result<(Scenario, PlanResult)> {
          would reach the crossing (the robot accelerates), a second comes head-on along the \
          path after it (the robot detours)."
     ));
-    let global = plan(&scenario)?;
+    let global = plan_with_observer(&scenario, &mut |_| ControlFlow::Continue(()), cancel)?;
     let track = planned_track(&global)?;
     let length = track.length();
     let r = &scenario.robot;
@@ -148,7 +151,7 @@ pub fn paper_experiment(seed: u64) -> Result<(Scenario, PlanResult)> {
                         break;
                     }
                 };
-            let run = simulate_with_plan(&candidate, global.clone())?;
+            let run = simulate_cancellable(&candidate, Some(global.clone()), cancel)?;
             if run.reached_goal && !run.collided && !run.local_paths.is_empty() {
                 return Ok((candidate, global));
             }

@@ -24,6 +24,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
+use crate::cancel::Cancel;
 use crate::{Error, Result};
 
 /// The most worker threads the genetic algorithm uses.
@@ -87,12 +88,24 @@ pub trait Problem: Sync {
     /// Scores a whole generation on `pool`, in order. The default scores each chromosome
     /// on its own; a problem whose chromosomes share parts may reuse work between them
     /// (and across generations), as long as every score stays a pure function of its
-    /// chromosome, which keeps runs bit-identical whatever the thread count.
-    fn score_all(&self, population: &[Vec<f64>], pool: &rayon::ThreadPool) -> Vec<Score> {
+    /// chromosome, which keeps runs bit-identical whatever the thread count. Once `cancel`
+    /// is raised the scores may be anything: the run discards them and ends.
+    fn score_all(
+        &self,
+        population: &[Vec<f64>],
+        pool: &rayon::ThreadPool,
+        cancel: &Cancel,
+    ) -> Vec<Score> {
         pool.install(|| {
             population
                 .par_iter()
                 .map_init(Self::Scratch::default, |scratch, genes| {
+                    if cancel.is_cancelled() {
+                        return Score {
+                            feasible: false,
+                            cost: f64::MAX,
+                        };
+                    }
                     self.score(genes, scratch)
                 })
                 .collect()
@@ -145,12 +158,14 @@ pub struct GaOutcome {
 
 /// Runs the genetic algorithm. `initial` chromosomes (clamped to the bounds) start the
 /// population; the rest is drawn uniformly within the bounds. `observer` sees every
-/// generation and may stop the run ([`Error::Interrupted`]).
+/// generation and may stop the run; so may `cancel`, looked at while a generation is
+/// scored. Either ends the run with [`Error::Interrupted`].
 pub fn run<P: Problem>(
     problem: &P,
     config: &GaConfig,
     initial: Vec<Vec<f64>>,
     observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+    cancel: &Cancel,
 ) -> Result<GaOutcome> {
     let started = Instant::now();
     let pool = rayon::ThreadPoolBuilder::new()
@@ -170,9 +185,12 @@ pub fn run<P: Problem>(
         population.push(random_chromosome(lower, upper, &mut rng));
     }
 
-    let score_all = |population: &[Vec<f64>]| problem.score_all(population, &pool);
+    let score_all = |population: &[Vec<f64>]| {
+        let scores = problem.score_all(population, &pool, cancel);
+        cancel.check().map(|()| scores)
+    };
 
-    let mut scores = score_all(&population);
+    let mut scores = score_all(&population)?;
     let mut evaluations = population.len();
     // Grows as the search goes: a large `generations` with a time limit allocates nothing
     // up front.
@@ -205,7 +223,7 @@ pub fn run<P: Problem>(
 
         let progress = generation as f64 / config.generations as f64;
         population = next_generation(problem, config, &population, &fitness, progress, &mut rng);
-        scores = score_all(&population);
+        scores = score_all(&population)?;
         evaluations += population.len();
         let (candidate, candidate_score) = best_of(&population, &scores);
         if candidate_score.better_than(&best_score) {
@@ -381,8 +399,8 @@ mod tests {
     #[test]
     fn converges_and_is_bit_identical_across_thread_counts() {
         let mut keep_going = |_: &GenerationStats| ControlFlow::Continue(());
-        let one = run(&Sphere, &config(1), vec![], &mut keep_going).unwrap();
-        let two = run(&Sphere, &config(2), vec![], &mut keep_going).unwrap();
+        let one = run(&Sphere, &config(1), vec![], &mut keep_going, &Cancel::new()).unwrap();
+        let two = run(&Sphere, &config(2), vec![], &mut keep_going, &Cancel::new()).unwrap();
         assert_eq!(one.best, two.best);
         assert_eq!(one.history, two.history);
         assert!(one.best_score.feasible);
@@ -420,7 +438,18 @@ mod tests {
                 ControlFlow::Continue(())
             }
         };
-        let r = run(&Sphere, &config(1), vec![], &mut stop_at_3);
+        let r = run(&Sphere, &config(1), vec![], &mut stop_at_3, &Cancel::new());
+        assert!(matches!(r, Err(Error::Interrupted)));
+    }
+
+    #[test]
+    fn a_raised_cancel_ends_the_run_while_it_scores() {
+        let cancel = Cancel::new();
+        cancel.cancel();
+        let mut never_asked = |_: &GenerationStats| -> ControlFlow<()> {
+            panic!("a cancelled run must stop before the first generation is reported")
+        };
+        let r = run(&Sphere, &config(1), vec![], &mut never_asked, &cancel);
         assert!(matches!(r, Err(Error::Interrupted)));
     }
 }

@@ -13,6 +13,7 @@
 use parry2d_f64::na::{Point2, Vector2};
 use parry2d_f64::query;
 
+use crate::cancel::Cancel;
 use crate::decision::Mover;
 use crate::ga::GaConfig;
 use crate::geometry::{Footprint, Pose2};
@@ -195,6 +196,7 @@ pub fn plan_detour(
     rejoin: Pose2,
     lane: Vec<Point2<f64>>,
     config: &DetourConfig,
+    cancel: &Cancel,
 ) -> Result<PlanResult> {
     let guesses = swerves(
         &start,
@@ -214,9 +216,12 @@ pub fn plan_detour(
         guesses,
         ga: config.ga.clone(),
     };
-    plan_in(&detour_world, &request, &mut |_| {
-        std::ops::ControlFlow::Continue(())
-    })
+    plan_in(
+        &detour_world,
+        &request,
+        &mut |_| std::ops::ControlFlow::Continue(()),
+        cancel,
+    )
 }
 
 #[cfg(test)]

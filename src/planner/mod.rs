@@ -13,6 +13,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde_json::{json, Value};
 
+use crate::cancel::Cancel;
 use crate::ga::{self, GaConfig, GenerationStats, StopReason, MAX_THREADS};
 use crate::geometry::Pose2;
 use crate::path::{EvaluatedPath, Evaluation, PathEncoding, PathEvaluator, PathLimits};
@@ -332,13 +333,15 @@ pub fn adopt_path(scenario: &Scenario, control_points: &[Point2<f64>]) -> Result
 
 /// Plans the global path of a scenario.
 pub fn plan(scenario: &Scenario) -> Result<PlanResult> {
-    plan_with_observer(scenario, &mut |_| ControlFlow::Continue(()))
+    plan_with_observer(scenario, &mut |_| ControlFlow::Continue(()), &Cancel::new())
 }
 
-/// [`plan`] with an observer that sees every generation and may interrupt.
+/// [`plan`] with an observer that sees every generation and may interrupt, and a flag
+/// that another thread may raise to stop it within a scored piece.
 pub fn plan_with_observer(
     scenario: &Scenario,
     observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+    cancel: &Cancel,
 ) -> Result<PlanResult> {
     let started = Instant::now();
     let world = World::new(scenario)?;
@@ -348,7 +351,8 @@ pub fn plan_with_observer(
         .ga
         .time_limit
         .map(|limit| limit.saturating_sub(started.elapsed()));
-    let mut result = plan_in(&world, &request, observer)?;
+    cancel.check()?;
+    let mut result = plan_in(&world, &request, observer, cancel)?;
     result.elapsed_s = started.elapsed().as_secs_f64();
     Ok(result)
 }
@@ -359,6 +363,7 @@ pub fn plan_in(
     world: &World,
     request: &PlanRequest,
     observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+    cancel: &Cancel,
 ) -> Result<PlanResult> {
     let started = Instant::now();
     let mut warnings = Vec::new();
@@ -439,7 +444,7 @@ pub fn plan_in(
     ga_config.time_limit = ga_config
         .time_limit
         .map(|limit| limit.saturating_sub(started.elapsed()));
-    let outcome = ga::run(&problem, &ga_config, initial, observer)?;
+    let outcome = ga::run(&problem, &ga_config, initial, observer, cancel)?;
 
     let mut control_points = Vec::new();
     problem.control_points(&outcome.best, &mut control_points);

@@ -14,6 +14,7 @@ use parry2d_f64::na::Point2;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap as HashMap;
 
+use crate::cancel::Cancel;
 use crate::ga::{Problem, Score};
 use crate::path::{Evaluation, PathEncoding, PathEvaluator, PieceFigures, Scratch};
 use crate::spline::{QuadraticBasis, QuadraticPiece};
@@ -135,14 +136,22 @@ impl Problem for PathProblem<'_> {
             .map_or(WORST, |figures| self.score_of(figures))
     }
 
-    fn score_all(&self, population: &[Vec<f64>], pool: &rayon::ThreadPool) -> Vec<Score> {
+    fn score_all(
+        &self,
+        population: &[Vec<f64>],
+        pool: &rayon::ThreadPool,
+        cancel: &Cancel,
+    ) -> Vec<Score> {
         // One trip to the pool per generation: handing work to it costs a thread wake-up.
-        pool.install(|| self.score_generation(population))
+        pool.install(|| self.score_generation(population, cancel))
+            .unwrap_or_else(|| vec![WORST; population.len()])
     }
 }
 
 impl PathProblem<'_> {
-    fn score_generation(&self, population: &[Vec<f64>]) -> Vec<Score> {
+    /// The generation's scores, `None` when `cancel` was raised before every new piece was
+    /// evaluated (the cache then keeps only what was complete before).
+    fn score_generation(&self, population: &[Vec<f64>], cancel: &Cancel) -> Option<Vec<Score>> {
         let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
         if cache.len() > MAX_CACHED_PIECES {
             cache.clear();
@@ -171,9 +180,11 @@ impl PathProblem<'_> {
         let evaluated: Vec<PieceFigures> = fresh
             .par_iter()
             .map_init(Vec::new, |stations, (_, piece, spacing)| {
-                self.evaluator.search_piece(piece, *spacing, stations)
+                // A piece takes microseconds to milliseconds: a Ctrl-C is heard within one.
+                (!cancel.is_cancelled())
+                    .then(|| self.evaluator.search_piece(piece, *spacing, stations))
             })
-            .collect();
+            .collect::<Option<_>>()?;
         let scores = decoded
             .par_iter()
             .map(|entry| match entry {
@@ -190,7 +201,7 @@ impl PathProblem<'_> {
             })
             .collect();
         cache.extend(fresh.iter().map(|(key, ..)| *key).zip(evaluated));
-        scores
+        Some(scores)
     }
 }
 

@@ -2,16 +2,16 @@
 //! Python, so that the `bumpsurf` console script and `python -m bumpsurf_rs` print exactly
 //! what the standalone binary prints.
 //!
-//! The command runs with the GIL released. Ctrl-C stops a `plan` within a generation (the
-//! signal is checked once per generation, as `bumpsurf_rs.plan` does) and is re-raised as
-//! `KeyboardInterrupt`; the demo's picture callback is called with the GIL held, and an
-//! exception it raises propagates.
+//! The command runs on a worker thread with the GIL released. Ctrl-C stops it within a
+//! scored piece of a plan or a simulation step, as `bumpsurf_rs.plan` and `simulate` do,
+//! and is re-raised as `KeyboardInterrupt`; the demo's picture callback is called with the
+//! GIL held, and an exception it raises propagates.
 
 use std::path::Path;
 
 use pyo3::prelude::*;
 
-use super::errors::guarded;
+use super::interrupt::interruptible;
 use super::planner::plan_result;
 use super::scenario::PyScenario;
 use super::sim::PySimResult;
@@ -54,29 +54,17 @@ pub fn cli_main(
     demo_pictures: Option<Py<PyAny>>,
 ) -> PyResult<i32> {
     let mut raised: Option<PyErr> = None;
-    let code = guarded(|| {
+    let code = {
         let raised = &mut raised;
-        Ok(py.detach(|| {
+        interruptible(py, move |cancel| {
             let extra: Vec<(&str, &str)> = extra_commands
                 .iter()
                 .map(|(n, a)| (n.as_str(), a.as_str()))
                 .collect();
-            // both callbacks write into `raised`; a RefCell lets them share it
-            let raised = std::cell::RefCell::new(raised);
-            let interrupted = || {
-                Python::attach(|py| match py.check_signals() {
-                    Ok(()) => false,
-                    Err(e) => {
-                        **raised.borrow_mut() = Some(e);
-                        true
-                    }
-                })
-            };
             let pictures = demo_pictures.as_ref().map(|callback| {
-                let raised = &raised;
                 Box::new(move |s: &Scenario, r: &SimResult, out: &Path| {
                     Python::attach(|py| draw(py, callback, s, r, out)).map_err(|e| {
-                        **raised.borrow_mut() = Some(e);
+                        *raised = Some(e);
                         Error::Interrupted
                     })
                 }) as Box<crate::cli::Pictures<'_>>
@@ -84,13 +72,13 @@ pub fn cli_main(
             let face = Face {
                 prog: &prog,
                 extra_commands: &extra,
-                interrupted: Box::new(interrupted),
+                cancel: cancel.clone(),
                 pictures,
             };
             let args = std::iter::once(prog.clone()).chain(argv);
-            run_with(args, face)
-        }))
-    })?;
+            Ok(run_with(args, face))
+        })?
+    };
     match raised {
         Some(e) => Err(e),
         None => Ok(code),

@@ -144,15 +144,7 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
 pub fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(result) => result,
-        Err(payload) => Python::attach(|py| {
-            Err(PyErr::from_type(
-                class(py, &INTERNAL_ERROR),
-                format!(
-                    "internal error (please report): {}",
-                    panic_message(payload.as_ref())
-                ),
-            ))
-        }),
+        Err(payload) => Python::attach(|py| Err(internal_error(py, payload.as_ref()))),
     }
 }
 
@@ -163,12 +155,14 @@ pub fn detached<T: Send>(
 ) -> PyResult<T> {
     match py.detach(|| catch_unwind(AssertUnwindSafe(f))) {
         Ok(result) => result.map_err(PyErr::from),
-        Err(payload) => Err(PyErr::from_type(
-            class(py, &INTERNAL_ERROR),
-            format!(
-                "internal error (please report): {}",
-                panic_message(payload.as_ref())
-            ),
-        )),
+        Err(payload) => Err(internal_error(py, payload.as_ref())),
     }
+}
+
+/// The `InternalError` a caught Rust panic becomes.
+pub fn internal_error(py: Python<'_>, payload: &(dyn Any + Send)) -> PyErr {
+    PyErr::from_type(
+        class(py, &INTERNAL_ERROR),
+        format!("internal error (please report): {}", panic_message(payload)),
+    )
 }

@@ -1,11 +1,13 @@
 //! The PyO3 module `bumpsurf_rs._bumpsurf_rs`: a thin typed shell over the library.
 //!
 //! One file per exposed type. Every entry point converts errors through [`errors`] and
-//! catches panics, and every long call releases the GIL ([`errors::detached`]).
+//! catches panics, and every call releases the GIL while it works ([`errors::detached`]); a long one
+//! heeds Ctrl-C too ([`interrupt::interruptible`]).
 
 mod cli;
 mod convert;
 mod errors;
+mod interrupt;
 mod planner;
 mod scenario;
 mod sim;

@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 
 use super::convert::{array1, array2, from_json, matrix, rows};
 use super::errors::detached;
+use super::interrupt::interruptible;
 use super::scenario::PyScenario;
 use crate::ga::GenerationStats;
 use crate::path::EvaluatedPath;
@@ -303,25 +304,20 @@ pub fn plan<'py>(
     let mut raised: Option<PyErr> = None;
     let outcome = {
         let raised = &mut raised;
-        detached(py, move || {
-            let mut observer = |g: &GenerationStats| {
-                Python::attach(|py| {
-                    let result = py.check_signals().and_then(|()| match &progress {
-                        Some(callback) => callback
-                            .call1(py, (g.generation, g.best_fitness, g.feasible))
-                            .map(|_| ()),
-                        None => Ok(()),
-                    });
-                    match result {
-                        Ok(()) => ControlFlow::Continue(()),
+        interruptible(py, move |cancel| {
+            let mut observer = |g: &GenerationStats| match &progress {
+                None => ControlFlow::Continue(()),
+                Some(callback) => Python::attach(|py| {
+                    match callback.call1(py, (g.generation, g.best_fitness, g.feasible)) {
+                        Ok(_) => ControlFlow::Continue(()),
                         Err(e) => {
                             *raised = Some(e);
                             ControlFlow::Break(())
                         }
                     }
-                })
+                }),
             };
-            planner::plan_with_observer(&scenario, &mut observer)
+            planner::plan_with_observer(&scenario, &mut observer, cancel)
         })
     };
     match (outcome, raised) {

@@ -7,6 +7,7 @@ use pyo3::types::PyDict;
 
 use super::convert::{array1, array2, array3, from_json, matrix, rows};
 use super::errors::{argument_error, detached};
+use super::interrupt::interruptible;
 use super::planner::{plan_result, PyPlanResult};
 use super::scenario::PyScenario;
 use crate::decision::{self, DecisionParams, Mover};
@@ -379,33 +380,10 @@ pub fn simulate(
 ) -> PyResult<PySimResult> {
     let s = scenario.inner.clone();
     let given = plan.map(|p| p.get().result().clone());
-    let mut raised: Option<PyErr> = None;
-    let outcome = {
-        let raised = &mut raised;
-        detached(py, move || {
-            // Ctrl-C is looked for every 50 ms at most, not every step.
-            let mut last = std::time::Instant::now();
-            let mut keep_going = || {
-                if last.elapsed() < std::time::Duration::from_millis(50) {
-                    return true;
-                }
-                last = std::time::Instant::now();
-                Python::attach(|py| match py.check_signals() {
-                    Ok(()) => true,
-                    Err(e) => {
-                        *raised = Some(e);
-                        false
-                    }
-                })
-            };
-            sim::simulate_interruptible(&s, given, &mut keep_going)
-        })
-    };
-    match (outcome, raised) {
-        (_, Some(e)) => Err(e),
-        (Ok(inner), None) => Ok(PySimResult::new(inner)),
-        (Err(e), None) => Err(e),
-    }
+    let inner = interruptible(py, move |cancel| {
+        sim::simulate_cancellable(&s, given, cancel)
+    })?;
+    Ok(PySimResult::new(inner))
 }
 
 /// A copy of `scenario` with one more moving obstacle of `kind` (`"crossing"`,
@@ -472,7 +450,8 @@ pub fn paper_experiment<'py>(
     seed: i128,
 ) -> PyResult<(PyScenario, Bound<'py, PyPlanResult>)> {
     let seed = super::errors::int_in("seed", seed, 0, u64::MAX)?;
-    let (inner, global) = detached(py, move || experiment::paper_experiment(seed))?;
+    let (inner, global) =
+        interruptible(py, move |cancel| experiment::paper_experiment(seed, cancel))?;
     Ok((PyScenario { inner }, plan_result(py, global)?))
 }
 

@@ -17,6 +17,7 @@ use serde_json::{json, Value};
 
 pub use crate::path::Route;
 
+use crate::cancel::Cancel;
 use crate::decision::{
     assess, assess_along_path, Action, Assessment, DecisionParams, Encounter, Mover,
 };
@@ -193,29 +194,28 @@ pub struct SimResult {
 /// # Ok::<(), bumpsurf::Error>(())
 /// ```
 pub fn simulate(scenario: &Scenario) -> Result<SimResult> {
-    simulate_interruptible(scenario, None, &mut || true)
+    simulate_cancellable(scenario, None, &Cancel::new())
 }
 
-/// [`simulate`] (or, with `global`, [`simulate_with_plan`]) that `keep_going` may stop: it
-/// is asked every generation of the global plan and every step of the run, and the first
-/// `false` ends the call with [`Error::Interrupted`] (how the Python face heeds Ctrl-C).
-pub fn simulate_interruptible(
+/// [`simulate`] (or, with `global`, [`simulate_with_plan`]) that `cancel` may stop: it is
+/// looked at for every scored piece of the global plan and of a detour, and every step of
+/// the run; once raised the call ends with [`Error::Interrupted`] (how the Python face
+/// heeds Ctrl-C).
+pub fn simulate_cancellable(
     scenario: &Scenario,
     global: Option<PlanResult>,
-    keep_going: &mut dyn FnMut() -> bool,
+    cancel: &Cancel,
 ) -> Result<SimResult> {
     let started = std::time::Instant::now();
     let global = match global {
         Some(global) => global,
-        None => crate::planner::plan_with_observer(scenario, &mut |_| {
-            if keep_going() {
-                std::ops::ControlFlow::Continue(())
-            } else {
-                std::ops::ControlFlow::Break(())
-            }
-        })?,
+        None => crate::planner::plan_with_observer(
+            scenario,
+            &mut |_| std::ops::ControlFlow::Continue(()),
+            cancel,
+        )?,
     };
-    let mut result = drive(scenario, global, keep_going)?;
+    let mut result = drive(scenario, global, cancel)?;
     result.elapsed_s = started.elapsed().as_secs_f64();
     Ok(result)
 }
@@ -240,15 +240,11 @@ const MAX_ADVANCES: usize = 10_000;
 
 /// Simulates a scenario along an already planned global path.
 pub fn simulate_with_plan(scenario: &Scenario, global: PlanResult) -> Result<SimResult> {
-    drive(scenario, global, &mut || true)
+    drive(scenario, global, &Cancel::new())
 }
 
-/// Drives `global` in `scenario`, asking `keep_going` every step.
-fn drive(
-    scenario: &Scenario,
-    global: PlanResult,
-    keep_going: &mut dyn FnMut() -> bool,
-) -> Result<SimResult> {
+/// Drives `global` in `scenario`, looking at `cancel` every step.
+fn drive(scenario: &Scenario, global: PlanResult, cancel: &Cancel) -> Result<SimResult> {
     let started = std::time::Instant::now();
     // A plan of another scenario would be driven from the wrong start.
     if let Some(path) = &global.path {
@@ -267,6 +263,7 @@ fn drive(
     let mut sim = Stepper {
         scenario,
         world: &world,
+        cancel,
         footprint,
         shapes,
         params: DecisionParams {
@@ -314,7 +311,7 @@ fn drive(
         return Ok(sim.result);
     };
     let global_route = Route::from_control_points(&path.control_points, sim.route_spacing())?;
-    sim.run(global_route, keep_going)?;
+    sim.run(global_route)?;
     sim.result.elapsed_s = started.elapsed().as_secs_f64();
     Ok(sim.result)
 }
@@ -323,6 +320,7 @@ fn drive(
 struct Stepper<'a> {
     scenario: &'a Scenario,
     world: &'a World,
+    cancel: &'a Cancel,
     footprint: Footprint,
     shapes: Vec<Footprint>,
     params: DecisionParams,
@@ -366,7 +364,7 @@ impl Stepper<'_> {
         });
     }
 
-    fn run(&mut self, global: Route, keep_going: &mut dyn FnMut() -> bool) -> Result<()> {
+    fn run(&mut self, global: Route) -> Result<()> {
         let dt = self.scenario.sim.dt;
         let cruise = self.limits.cruise.max(1e-3);
         let t_max = self
@@ -390,9 +388,7 @@ impl Stepper<'_> {
         let (mut s, mut v, mut t) = (0.0_f64, self.limits.cruise, 0.0_f64);
         let wheelbase = self.scenario.robot.wheelbase;
         loop {
-            if !keep_going() {
-                return Err(Error::Interrupted);
-            }
+            self.cancel.check()?;
             let pose = route.pose_at(s);
             self.result.trajectory.push(t, &pose);
             self.result.speed.push(v);
@@ -829,7 +825,14 @@ impl Stepper<'_> {
             attempt.ga.population *= population;
             attempt.ga.seed = attempt.ga.seed.wrapping_add(k as u64);
             let rejoin = global.pose_at(rejoin_s);
-            let planned = plan_detour(self.world, *pose, rejoin, pass.lane.clone(), &attempt)?;
+            let planned = plan_detour(
+                self.world,
+                *pose,
+                rejoin,
+                pass.lane.clone(),
+                &attempt,
+                self.cancel,
+            )?;
             let Some(path) = planned.path.as_ref().filter(|p| p.evaluation.feasible) else {
                 why = format!(
                     "no feasible detour: {}",
