@@ -2,6 +2,7 @@
 //! border, and the clearance queries the planner and the simulation ask of them.
 
 pub mod bounds;
+pub mod convex_partition;
 pub mod distance_field;
 pub mod footprint;
 pub mod obstacles;

@@ -1,7 +1,7 @@
 //! Static obstacles as parry shapes, with a bounding-volume hierarchy as the broad phase.
 //!
-//! A polygon, convex or not, is split into convex pieces (parry's ear clipping followed by
-//! Hertel–Mehlhorn merging); every piece of every polygon goes into one parry
+//! A polygon, convex or not, is split into convex pieces (a constrained Delaunay
+//! triangulation merged by Hertel–Mehlhorn, [`super::convex_partition`]); every piece of every polygon goes into one parry
 //! [`Compound`], whose BVH prunes the pieces that cannot be nearest, so a distance query
 //! costs about the logarithm of the number of pieces rather than their count.
 //!
@@ -12,9 +12,9 @@ use parry2d_f64::bounding_volume::Aabb;
 use parry2d_f64::na::{Isometry2, Point2};
 use parry2d_f64::partitioning::BvhNode;
 use parry2d_f64::query::{self, PointQuery};
-use parry2d_f64::shape::{Compound, ConvexPolygon, Polyline, Shape, SharedShape, TriMesh};
-use parry2d_f64::transformation::hertel_mehlhorn;
+use parry2d_f64::shape::{Compound, ConvexPolygon, Polyline, Shape, SharedShape};
 
+use super::convex_partition::convex_partition;
 use super::polygon::{is_convex, signed_area};
 
 /// Why a polygon could not become a set of convex pieces.
@@ -109,6 +109,14 @@ impl ObstacleSet {
         })
     }
 
+    /// The indices (in the order of [`ObstacleSet::pieces`]) of the pieces whose bounding
+    /// boxes meet `aabb`, found through the BVH in about logarithmic time each.
+    pub fn pieces_meeting<'a>(&'a self, aabb: &'a Aabb) -> impl Iterator<Item = usize> + 'a {
+        self.compound
+            .iter()
+            .flat_map(move |c| c.bvh().intersect_aabb(aabb).map(|leaf| leaf as usize))
+    }
+
     /// The smallest distance from `shape` at `pose` to any obstacle: 0 when they touch or
     /// overlap, `f64::INFINITY` when the set is empty.
     pub fn distance(&self, pose: &Isometry2<f64>, shape: &dyn Shape) -> f64 {
@@ -198,7 +206,7 @@ fn counter_clockwise(polygon: Vec<Point2<f64>>) -> Vec<Point2<f64>> {
     }
 }
 
-/// The most vertices of one convex piece: a larger one is cut into fans, so that a
+/// The most vertices of one convex piece: a larger one is cut ([`split_convex`]), so that a
 /// distance query (GJK, linear in the vertices) stays cheap and the BVH prunes the rest.
 pub const MAX_PIECE_VERTICES: usize = 16;
 
@@ -209,33 +217,42 @@ fn convex_pieces(polygon: &[Point2<f64>]) -> Option<Vec<ConvexPolygon>> {
     let convex: Vec<Vec<Point2<f64>>> = if is_convex(&xy) {
         vec![polygon.to_vec()]
     } else {
-        let mesh = TriMesh::from_polygon(polygon.to_vec())?;
-        hertel_mehlhorn(mesh.vertices(), mesh.indices())
+        convex_partition(polygon, MAX_PIECE_VERTICES)?
+            .into_iter()
+            .map(|piece| piece.into_iter().map(|v| polygon[v as usize]).collect())
+            .collect()
     };
     // Every vertex kept: parry's `from_convex_polyline` drops vertices whose edges turn by
     // less than about 1e-4 rad, which would shave a fine polygon (and can leave none).
     convex
         .iter()
-        .flat_map(|piece| fan(piece, MAX_PIECE_VERTICES))
+        .flat_map(|piece| split_convex(piece, MAX_PIECE_VERTICES))
         .map(ConvexPolygon::from_convex_polyline_unmodified)
         .collect()
 }
 
-/// A convex polygon cut into fans from its first vertex, each of at most `max` (≥ 3)
-/// vertices; consecutive fans share an edge, so together they cover it exactly.
-fn fan(polygon: &[Point2<f64>], max: usize) -> Vec<Vec<Point2<f64>>> {
+/// A convex polygon cut into pieces of at most `max` (≥ 3) vertices that stay local: runs
+/// of `max` consecutive vertices, each closed by its chord, around an inner polygon of the
+/// runs' ends, itself cut the same way. (A fan from one vertex would make long slivers
+/// whose boxes all overlap, which the BVH cannot prune.)
+fn split_convex(polygon: &[Point2<f64>], max: usize) -> Vec<Vec<Point2<f64>>> {
     let n = polygon.len();
     if n <= max {
         return vec![polygon.to_vec()];
     }
     let mut pieces = Vec::new();
-    let mut first = 1;
-    while first + 1 < n {
-        let last = (first + max - 2).min(n - 1);
-        let mut piece = vec![polygon[0]];
-        piece.extend_from_slice(&polygon[first..=last]);
-        pieces.push(piece);
-        first = last;
+    let mut inner = Vec::new();
+    let mut start = 0;
+    while start < n {
+        let end = (start + max - 1).min(n);
+        if end - start >= 2 {
+            pieces.push((start..=end).map(|k| polygon[k % n]).collect());
+        }
+        inner.push(polygon[start]);
+        start = end;
+    }
+    if inner.len() >= 3 {
+        pieces.extend(split_convex(&inner, max));
     }
     pieces
 }

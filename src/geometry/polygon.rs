@@ -97,7 +97,8 @@ pub fn signed_area(pts: &[[f64; 2]]) -> f64 {
 /// signed area can cancel to zero, is reported for what it is. Neighbouring edges are not
 /// tested against each other: for 4 or more vertices, one that folds back onto its
 /// neighbour always touches a non-neighbouring edge, and a triangle that folds back has
-/// zero area. The cost is quadratic in the number of vertices.
+/// zero area. The cost is about linear in the number of vertices for evenly spread edges,
+/// and `O(n log n)` for any (crowded edges go to a triangulation).
 pub fn check_simple_polygon(pts: &[[f64; 2]]) -> Result<(), PolygonProblem> {
     if pts.len() < 3 {
         return Err(PolygonProblem::TooFewVertices(pts.len()));
@@ -218,8 +219,40 @@ fn first_crossing(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, usize)> {
     if pts.len() <= BRUTE_FORCE_VERTICES {
         first_crossing_brute_force(pts, tol)
     } else {
-        first_crossing_in_grid(pts, tol)
+        first_crossing_in_grid(pts, tol).unwrap_or_else(|| crossing_by_triangulation(pts, tol))
     }
+}
+
+/// The grid's work (cell entries plus pairs tested) allowed per edge before it gives way
+/// to [`crossing_by_triangulation`]: evenly spread edges need a few, while many long thin
+/// spikes crowd hundreds of edges into every cell they cross.
+const GRID_WORK_PER_EDGE: usize = 64;
+/// Work the grid may always spend (a millisecond or so), whatever the vertex count.
+const GRID_WORK_FLOOR: usize = 1 << 20;
+
+/// A crossing pair for polygons the grid cannot separate, in `O(n log n)`: a constrained
+/// Delaunay triangulation (exact predicates) finds an edge that meets another, and one
+/// pass over the edges finds that other. Not necessarily the lowest pair, and edges that
+/// only come within the tolerance of each other pass (the triangulation handles them).
+fn crossing_by_triangulation(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, usize)> {
+    use super::convex_partition::{crossing_edge, NotSimple};
+    use parry2d_f64::na::Point2;
+    let points: Vec<Point2<f64>> = pts.iter().map(|p| Point2::new(p[0], p[1])).collect();
+    let n = pts.len();
+    let a = match crossing_edge(&points) {
+        Ok(()) => return None,
+        Err(NotSimple::Edge(a)) => a,
+        // overlapping collinear stretches: the triangulation names no edge
+        Err(NotSimple::Degenerate) => 0,
+    };
+    let meets = |b: usize| {
+        let (lo, hi) = (a.min(b), a.max(b));
+        lo != hi
+            && !neighbours(n, lo, hi)
+            && tol.segments_meet(pts[a], pts[next(pts, a)], pts[b], pts[next(pts, b)])
+    };
+    let b = (0..n).find(|&b| meets(b)).unwrap_or(a);
+    Some((a.min(b), a.max(b)))
 }
 
 /// Whether edges `a < b` are neighbours (share a vertex), the last edge neighbouring the
@@ -231,8 +264,9 @@ fn neighbours(n: usize, a: usize, b: usize) -> bool {
 /// [`first_crossing`] through a grid of about one cell per vertex: each edge (its box grown
 /// by the tolerance) is listed in every cell it overlaps, and only edges sharing a cell are
 /// tested, so a polygon of evenly spread edges costs about linear time instead of
-/// quadratic. The smallest crossing pair is returned, as the brute force would.
-fn first_crossing_in_grid(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, usize)> {
+/// quadratic. The smallest crossing pair is returned, as the brute force would; `None` when
+/// the work passed [`GRID_WORK_PER_EDGE`] per edge before an answer.
+fn first_crossing_in_grid(pts: &[[f64; 2]], tol: &Tolerance) -> Option<Option<(usize, usize)>> {
     let n = pts.len();
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for p in pts {
@@ -249,6 +283,7 @@ fn first_crossing_in_grid(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, u
     let cell_of =
         |v: f64, k: usize| (((v - lo[k]) / size[k]).floor().max(0.0) as usize).min(side - 1);
     let mut cells: Vec<Vec<usize>> = vec![Vec::new(); side * side];
+    let mut work_left = GRID_WORK_PER_EDGE * n + GRID_WORK_FLOOR;
     for e in 0..n {
         let (a, b) = (pts[e], pts[next(pts, e)]);
         let (x0, x1) = (
@@ -259,6 +294,7 @@ fn first_crossing_in_grid(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, u
             cell_of(a[1].min(b[1]) - tol.length, 1),
             cell_of(a[1].max(b[1]) + tol.length, 1),
         );
+        work_left = work_left.checked_sub((x1 - x0 + 1) * (y1 - y0 + 1))?;
         for i in x0..=x1 {
             for j in y0..=y1 {
                 cells[i * side + j].push(e);
@@ -267,6 +303,7 @@ fn first_crossing_in_grid(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, u
     }
     let mut first: Option<(usize, usize)> = None;
     for cell in &cells {
+        work_left = work_left.checked_sub(cell.len() * cell.len().saturating_sub(1) / 2)?;
         for (k, &a) in cell.iter().enumerate() {
             for &b in &cell[k + 1..] {
                 let (a, b) = (a.min(b), a.max(b));
@@ -279,7 +316,7 @@ fn first_crossing_in_grid(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, u
             }
         }
     }
-    first
+    Some(first)
 }
 
 fn first_crossing_brute_force(pts: &[[f64; 2]], tol: &Tolerance) -> Option<(usize, usize)> {
@@ -330,6 +367,41 @@ mod tests {
         pts.iter().rev().copied().collect()
     }
 
+    /// A star whose `n / 2` spikes are long and thin: the grid's cells crowd with edges.
+    fn crowded_star(n: usize) -> Vec<[f64; 2]> {
+        (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                let r = if k % 2 == 0 { 1.0 } else { 1.3 };
+                [5.0 + r * a.cos(), 5.0 + r * a.sin()]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn crowded_edges_go_to_the_triangulation_which_finds_a_real_crossing() {
+        let star = crowded_star(20_000);
+        let tol = Tolerance::for_polygon(&star);
+        assert_eq!(
+            first_crossing_in_grid(&star, &tol),
+            None,
+            "the grid gives way"
+        );
+        assert_eq!(check_simple_polygon(&star), Ok(()));
+        let mut bad = star.clone();
+        // a spike's tip pulled across its neighbour's
+        bad[1001] = [bad[1005][0], bad[1005][1] + 1e-3];
+        let Err(PolygonProblem::SelfIntersecting { edge_a, edge_b }) = check_simple_polygon(&bad)
+        else {
+            panic!("the moved tip crosses the next spikes")
+        };
+        let tol = Tolerance::for_polygon(&bad);
+        let edge = |k: usize| (bad[k], bad[next(&bad, k)]);
+        let ((p1, p2), (q1, q2)) = (edge(edge_a), edge(edge_b));
+        assert!(edge_a < edge_b && !neighbours(bad.len(), edge_a, edge_b));
+        assert!(tol.segments_meet(p1, p2, q1, q2));
+    }
+
     #[test]
     fn the_grid_finds_the_same_first_crossing_as_every_pair() {
         // A star of many spikes, simple; then with one vertex pulled across another spike.
@@ -342,7 +414,7 @@ mod tests {
             })
             .collect();
         let tol = Tolerance::for_polygon(&star);
-        assert_eq!(first_crossing_in_grid(&star, &tol), None);
+        assert_eq!(first_crossing_in_grid(&star, &tol), Some(None));
         for moved in [3, 101, 251] {
             let mut bad = star.clone();
             // inside the inner rim, twenty spikes on: its edges cut the spikes in between
@@ -351,11 +423,11 @@ mod tests {
             let tol = Tolerance::for_polygon(&bad);
             assert_eq!(
                 first_crossing_in_grid(&bad, &tol),
-                first_crossing_brute_force(&bad, &tol),
+                Some(first_crossing_brute_force(&bad, &tol)),
                 "{moved}"
             );
             assert!(
-                first_crossing_in_grid(&bad, &tol).is_some(),
+                first_crossing_in_grid(&bad, &tol).flatten().is_some(),
                 "{moved} {:?} {:?}",
                 bad[moved],
                 check_simple_polygon(&bad)

@@ -23,8 +23,8 @@ pub use types::{
     SimConfig, StaticObstacle, WorldBounds,
 };
 pub use validate::{
-    max_grid, validate, MAX_CONTROL_POINTS, MAX_GENERATIONS, MAX_GRID_BYTES, MAX_POPULATION,
-    MAX_SAMPLES, MAX_SIM_STEPS,
+    max_grid, validate, MAX_CONTROL_POINTS, MAX_GENERATIONS, MAX_GRID_BYTES, MAX_OBSTACLE_VERTICES,
+    MAX_POPULATION, MAX_SAMPLES, MAX_SIM_STEPS,
 };
 
 use parry2d_f64::na::Point2;

@@ -35,6 +35,10 @@ pub const MAX_CONTROL_POINTS: usize = 256;
 pub const MAX_SAMPLES: usize = 65_536;
 /// The most steps of a simulation (`t_max / dt`): its trajectory holds one pose a step.
 pub const MAX_SIM_STEPS: usize = 10_000_000;
+/// The most vertices of all static obstacles together: every step of the world's build is
+/// `O(n log n)` in them, and this many take seconds (a 256 × 256 grid map traced into
+/// polygons needs at most about 130,000).
+pub const MAX_OBSTACLE_VERTICES: usize = 250_000;
 
 /// The largest `planner.grid` whose control net fits in [`MAX_GRID_BYTES`], for callers
 /// that choose a grid automatically or want to say what the limit is.
@@ -50,6 +54,17 @@ pub fn validate(scenario: &Scenario) -> Result<()> {
     check_robot(&scenario.robot)?;
     check_pose_in_world("start", &scenario.start, &scenario.world)?;
     check_pose_in_world("goal", &scenario.goal, &scenario.world)?;
+    let vertices: usize = scenario
+        .static_obstacles
+        .iter()
+        .map(|o| o.polygon.len())
+        .sum();
+    if vertices > MAX_OBSTACLE_VERTICES {
+        return Err(Error::scenario(
+            "static_obstacles",
+            format!("must have at most {MAX_OBSTACLE_VERTICES} vertices in all, got {vertices}"),
+        ));
+    }
     for (i, obstacle) in scenario.static_obstacles.iter().enumerate() {
         check_static_obstacle(&format!("static_obstacles[{i}]"), obstacle)?;
     }

@@ -63,17 +63,11 @@ pub fn fill_narrow_passages(
     min_gap: f64,
 ) -> Vec<VirtualObstacle> {
     let pieces: Vec<(usize, &ConvexPolygon)> = obstacles.pieces().collect();
-    let boxes: Vec<Aabb> = pieces
-        .iter()
-        .map(|(_, p)| p.local_aabb().loosened(0.5 * min_gap))
-        .collect();
+    let near = pieces_near_each_other(obstacles, &pieces, min_gap);
     let mut virtuals = Vec::new();
     for (i, &(owner_a, a)) in pieces.iter().enumerate() {
-        for (j, &(owner_b, b)) in pieces.iter().enumerate().skip(i + 1) {
-            // Pieces whose boxes are min_gap or more apart leave no narrow gap.
-            if owner_a == owner_b || !boxes[i].intersects(&boxes[j]) {
-                continue;
-            }
+        for &j in &near[i] {
+            let (owner_b, b) = pieces[j];
             let gap = query::distance(&Isometry2::identity(), a, &Isometry2::identity(), b)
                 .unwrap_or(f64::INFINITY);
             if gap > 0.0 && gap < min_gap {
@@ -105,6 +99,108 @@ pub fn fill_narrow_passages(
         }
     }
     virtuals
+}
+
+/// For every piece `i`, the pieces `j > i` of other obstacles whose boxes come within
+/// `min_gap` of its own, in increasing order: only they can leave a narrow gap with it.
+///
+/// First the pairs of obstacles whose boxes, grown by half of `min_gap`, meet (a sweep
+/// along x); then, for each pair, the pieces of either whose grown boxes meet the overlap
+/// of those grown boxes (through the BVH: a narrow pair's grown boxes meet there), paired
+/// by a sweep
+/// that never pairs two pieces of one obstacle. Pieces far from any other obstacle cost
+/// nothing, however many there are.
+fn pieces_near_each_other(
+    obstacles: &ObstacleSet,
+    pieces: &[(usize, &ConvexPolygon)],
+    min_gap: f64,
+) -> Vec<Vec<usize>> {
+    let grown = |aabb: &Aabb| aabb.loosened(0.5 * min_gap);
+    let obstacle_boxes: Vec<Aabb> = (0..obstacles.len())
+        .map(|k| grown(obstacles.aabb(k)))
+        .collect();
+    let piece_boxes: Vec<Aabb> = pieces.iter().map(|(_, p)| grown(&p.local_aabb())).collect();
+    let mut near: Vec<Vec<usize>> = vec![Vec::new(); pieces.len()];
+    for (first, second) in overlapping_pairs(&obstacle_boxes) {
+        let Some(overlap) = obstacle_boxes[first].intersection(&obstacle_boxes[second]) else {
+            continue;
+        };
+        let (mut of_first, mut of_second) = (Vec::new(), Vec::new());
+        // A narrow pair's grown boxes meet inside `overlap`: the pieces' own boxes come
+        // within half of min_gap of it.
+        for k in obstacles.pieces_meeting(&grown(&overlap)) {
+            match pieces[k].0 {
+                o if o == first => of_first.push(k),
+                o if o == second => of_second.push(k),
+                _ => {}
+            }
+        }
+        let boxes = |list: &[usize]| list.iter().map(|&k| piece_boxes[k]).collect::<Vec<_>>();
+        for (x, y) in overlapping_across(&boxes(&of_first), &boxes(&of_second)) {
+            let (i, j) = (of_first[x], of_second[y]);
+            near[i.min(j)].push(i.max(j));
+        }
+    }
+    for list in &mut near {
+        list.sort_unstable();
+        list.dedup();
+    }
+    near
+}
+
+/// The pairs `(x, y)`, `x < y`, of boxes that meet, by a sweep along x: the cost is the
+/// sorting plus the pairs whose x-ranges overlap.
+fn overlapping_pairs(boxes: &[Aabb]) -> Vec<(usize, usize)> {
+    let mut order: Vec<usize> = (0..boxes.len()).collect();
+    order.sort_unstable_by(|&x, &y| boxes[x].mins.x.total_cmp(&boxes[y].mins.x));
+    let mut pairs = Vec::new();
+    let mut active: Vec<usize> = Vec::new();
+    for &x in &order {
+        active.retain(|&y| boxes[y].maxs.x >= boxes[x].mins.x);
+        pairs.extend(
+            active
+                .iter()
+                .filter(|&&y| boxes[x].intersects(&boxes[y]))
+                .map(|&y| (x.min(y), x.max(y))),
+        );
+        active.push(x);
+    }
+    pairs
+}
+
+/// The pairs `(x, y)` of a box of `a` and a box of `b` that meet, by one sweep along x
+/// that keeps the two sides apart, so boxes of one side that overlap each other (the
+/// pieces of one obstacle) cost nothing.
+fn overlapping_across(a: &[Aabb], b: &[Aabb]) -> Vec<(usize, usize)> {
+    let mut events: Vec<(bool, usize)> = (0..a.len())
+        .map(|x| (false, x))
+        .chain((0..b.len()).map(|y| (true, y)))
+        .collect();
+    let aabb = |&(in_b, k): &(bool, usize)| if in_b { &b[k] } else { &a[k] };
+    events.sort_unstable_by(|p, q| aabb(p).mins.x.total_cmp(&aabb(q).mins.x));
+    let mut pairs = Vec::new();
+    let (mut active_a, mut active_b): (Vec<usize>, Vec<usize>) = (Vec::new(), Vec::new());
+    for event in &events {
+        let (in_b, k) = *event;
+        let this = aabb(event);
+        let (others, other_boxes) = if in_b {
+            (&mut active_a, a)
+        } else {
+            (&mut active_b, b)
+        };
+        others.retain(|&o| other_boxes[o].maxs.x >= this.mins.x);
+        for &o in others.iter() {
+            if this.intersects(&other_boxes[o]) {
+                pairs.push(if in_b { (o, k) } else { (k, o) });
+            }
+        }
+        if in_b {
+            active_b.push(k);
+        } else {
+            active_a.push(k);
+        }
+    }
+    pairs
 }
 
 fn point_distance(piece: &ConvexPolygon, p: &Point2<f64>) -> f64 {
@@ -273,6 +369,40 @@ mod tests {
             (signed_area(&xy) - 0.7).abs() < 1e-9,
             "{}",
             signed_area(&xy)
+        );
+    }
+
+    #[test]
+    fn the_sweeps_find_every_pair_that_all_pairs_would() {
+        use crate::geometry::test_shapes::scattered;
+        // small stars (non-convex, several pieces each) scattered so that many come close
+        let polygons: Vec<Vec<Point2<f64>>> = scattered(60)
+            .map(|c| {
+                (0..10)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * k as f64 / 10.0;
+                        let r = if k % 2 == 0 { 0.45 } else { 0.2 };
+                        Point2::new(c.x + r * a.cos(), c.y + r * a.sin())
+                    })
+                    .collect()
+            })
+            .collect();
+        let set = ObstacleSet::new(polygons).unwrap();
+        let pieces: Vec<(usize, &ConvexPolygon)> = set.pieces().collect();
+        let min_gap = 0.5;
+        let near = pieces_near_each_other(&set, &pieces, min_gap);
+        let grown = |p: &ConvexPolygon| p.local_aabb().loosened(0.5 * min_gap);
+        let mut pairs = 0;
+        for (i, (owner_a, a)) in pieces.iter().enumerate() {
+            let expected: Vec<usize> = (i + 1..pieces.len())
+                .filter(|&j| pieces[j].0 != *owner_a && grown(a).intersects(&grown(pieces[j].1)))
+                .collect();
+            assert_eq!(near[i], expected, "piece {i}");
+            pairs += expected.len();
+        }
+        assert!(
+            pairs > 100,
+            "the test should see many close pairs, saw {pairs}"
         );
     }
 }

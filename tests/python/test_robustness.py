@@ -253,6 +253,35 @@ except KeyboardInterrupt:
     assert words[0] == "interrupted" and float(words[1]) < 5, out
 
 
+def test_ctrl_c_stops_a_plan_inside_a_heavy_generation() -> None:
+    """With a population of 10^5 one generation takes over a second here: Ctrl-C is heard
+    between scored pieces, within a fraction of that, not at the generation's end."""
+    script = """
+import os, signal, threading, time
+import bumpsurf_rs as bs
+s = bs.Scenario.load(ROOT + "/scenarios/paper_like.json").replace(
+    {"planner": {"population": 100000, "generations": 3}}
+)
+signal.signal(signal.SIGINT, signal.default_int_handler)
+sent = []
+def interrupt():
+    sent.append(time.perf_counter())
+    os.kill(os.getpid(), signal.SIGINT)
+threading.Timer(0.4, interrupt).start()
+reported = []
+try:
+    bs.plan(s, progress=lambda g, f, n: reported.append(g))
+    print("finished")
+except KeyboardInterrupt:
+    print("interrupted", round(time.perf_counter() - sent[0], 3), len(reported))
+"""
+    words = run_python(script).split()
+    assert words[0] == "interrupted", words
+    latency, generations_reported = float(words[1]), int(words[2])
+    assert generations_reported == 0, "the first generation should still have been running"
+    assert latency < 0.3, latency
+
+
 @pytest.mark.parametrize(
     "world",
     [
@@ -304,6 +333,48 @@ def test_big_polygons_validate_and_plan(vertices: int, tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     done = bumpsurf(["plan", str(scenario), "--generations", "20", "--quiet"], tmp_path)
     assert done.returncode in (0, 1), done.stderr
+
+
+def crowded_star(n: int) -> list[list[float]]:
+    """n vertices alternating between radii 1.5 and 2.2 about (5, 5): n / 2 long, thin
+    spikes, every one crossing the cells of a grid that its neighbours cross too."""
+    import math
+
+    return [
+        [
+            5 + (1.5 if k % 2 == 0 else 2.2) * math.cos(2 * math.pi * k / n),
+            5 + (1.5 if k % 2 == 0 else 2.2) * math.sin(2 * math.pi * k / n),
+        ]
+        for k in range(n)
+    ]
+
+
+@pytest.mark.parametrize("vertices", [100_000, 250_000])
+def test_a_polygon_of_crowded_spikes_is_built_in_n_log_n(vertices: int, tmp_path: Path) -> None:
+    """Simplicity, convex pieces and narrow passages of 250,000 crowded vertices (the cap)
+    within the time and memory limits; a pair of obstacles makes the passages search."""
+    scenario = edited(
+        tmp_path,
+        "paper_like",
+        {
+            "static_obstacles": [
+                {"polygon": crowded_star(vertices - 4)},
+                {"polygon": [[7.3, 4.8], [7.6, 4.8], [7.6, 5.2], [7.3, 5.2]]},
+            ]
+        },
+    )
+    done = bumpsurf(["info", str(scenario)], tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "narrow" in done.stdout or "virtual" in done.stdout, done.stdout
+
+
+def test_more_vertices_than_the_cap_are_refused(tmp_path: Path) -> None:
+    scenario = edited(
+        tmp_path, "paper_like", {"static_obstacles": [{"polygon": ring(250_001, 2.0, 5.0, 5.0)}]}
+    )
+    done = bumpsurf(["validate", str(scenario)], tmp_path)
+    assert done.returncode == 2
+    assert "static_obstacles: must have at most 250000 vertices in all, got 250001" in done.stderr
 
 
 def test_two_thousand_obstacles_are_mapped_quickly(tmp_path: Path) -> None:
