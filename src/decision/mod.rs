@@ -178,6 +178,19 @@ pub struct DecisionParams {
     pub safety_margin: f64,
 }
 
+impl DecisionParams {
+    /// The thresholds of `scenario`'s `decision` section.
+    pub fn of_scenario(scenario: &crate::scenario::Scenario) -> Self {
+        let d = &scenario.decision;
+        DecisionParams {
+            ttc_warning: d.ttc_warning,
+            ttc_critical: d.ttc_critical,
+            delta: d.delta,
+            safety_margin: d.safety_margin,
+        }
+    }
+}
+
 impl Default for DecisionParams {
     /// The paper's thresholds (10 s, 1 s, δ = 1 s) and the crate's default margin 0.1.
     fn default() -> Self {

@@ -42,6 +42,18 @@ pub struct SpeedLimits {
     pub max_decel: f64,
 }
 
+impl SpeedLimits {
+    /// The limits of `robot`: its cruise `speed`, `max_speed`, `max_accel`, `max_decel`.
+    pub fn of_robot(robot: &crate::scenario::Robot) -> Self {
+        SpeedLimits {
+            cruise: robot.speed,
+            max_speed: robot.max_speed,
+            max_accel: robot.max_accel,
+            max_decel: robot.max_decel,
+        }
+    }
+}
+
 /// What the robot should do about the obstacles, most restrictive first.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Command {

@@ -13,21 +13,7 @@ use super::scenario::PyScenario;
 use crate::decision::{self, DecisionParams, Mover};
 use crate::experiment;
 use crate::geometry::{Footprint, Pose2};
-use crate::scenario::Scenario;
 use crate::sim::{self, SimResult};
-
-fn params(s: &Scenario) -> DecisionParams {
-    DecisionParams {
-        ttc_warning: s.decision.ttc_warning,
-        ttc_critical: s.decision.ttc_critical,
-        delta: s.decision.delta,
-        safety_margin: s.decision.safety_margin,
-    }
-}
-
-fn robot_footprint(s: &Scenario) -> Footprint {
-    Footprint::new(s.robot.length, s.robot.width, s.robot.rear_overhang)
-}
 
 fn mover(name: &str, state: (f64, f64, f64, f64), footprint: Footprint) -> PyResult<Mover> {
     let (x, y, theta, speed) = state;
@@ -142,10 +128,10 @@ pub fn assess(
     obstacle: (f64, f64, f64, f64),
 ) -> PyResult<PyAssessment> {
     let s = &scenario.inner;
-    let fp = robot_footprint(s);
+    let fp = s.robot.footprint();
     let (r, o) = (mover("robot", robot, fp)?, mover("obstacle", obstacle, fp)?);
     Ok(PyAssessment {
-        inner: decision::assess(&r, &o, &params(s)),
+        inner: decision::assess(&r, &o, &DecisionParams::of_scenario(s)),
     })
 }
 
@@ -161,7 +147,7 @@ pub fn assess_many<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let obstacles = matrix("obstacles", obstacles)?;
     let s = &scenario.inner;
-    let fp = robot_footprint(s);
+    let fp = s.robot.footprint();
     let r = mover("robot", robot, fp)?;
     let states = rows("obstacles", &obstacles, 4)?;
     let movers = states
@@ -175,7 +161,7 @@ pub fn assess_many<'py>(
             )
         })
         .collect::<PyResult<Vec<_>>>()?;
-    let p = params(s);
+    let p = DecisionParams::of_scenario(s);
     let out: Vec<decision::Assessment> =
         movers.iter().map(|o| decision::assess(&r, o, &p)).collect();
     let n = out.len();
@@ -239,7 +225,7 @@ impl PySimResult {
     /// `"reached_goal"`, `"collision"`, `"timeout"` or `"no_path"`.
     #[getter]
     fn outcome(&self) -> &'static str {
-        self.inner.outcome
+        self.inner.outcome.as_str()
     }
 
     /// Why the encounter could not be avoided by the method, when that was found out.
@@ -361,7 +347,7 @@ impl PySimResult {
     fn __repr__(&self) -> String {
         format!(
             "SimResult(outcome={:?}, collided={}, time_to_goal={:?}, events={})",
-            self.inner.outcome,
+            self.inner.outcome.as_str(),
             self.inner.collided,
             self.inner.time_to_goal,
             self.inner.events.len()

@@ -5,6 +5,7 @@
 //! in one place (the `default_*` functions and the `Default` impls) so that the Rust
 //! values, the serde defaults and the schema's `default` keywords cannot drift apart.
 
+use crate::geometry::Footprint;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
@@ -112,6 +113,14 @@ pub struct Robot {
     pub sensor_range: f64,
 }
 
+impl Robot {
+    /// The robot's rectangle, as the planner, the decision algorithm and the simulation
+    /// all see it.
+    pub fn footprint(&self) -> Footprint {
+        Footprint::new(self.length, self.width, self.rear_overhang)
+    }
+}
+
 fn default_speed() -> f64 {
     1.0
 }
@@ -205,6 +214,15 @@ impl MovingObstacle {
     /// Its rear overhang: its own if given, else the robot's (Assumption 4).
     pub fn rear_overhang_or(&self, robot: &Robot) -> f64 {
         self.rear_overhang.unwrap_or(robot.rear_overhang)
+    }
+
+    /// Its rectangle: its own dimensions where given, the robot's elsewhere.
+    pub fn footprint(&self, robot: &Robot) -> Footprint {
+        Footprint::new(
+            self.length_or(robot),
+            self.width_or(robot),
+            self.rear_overhang_or(robot),
+        )
     }
 }
 

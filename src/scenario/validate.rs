@@ -14,7 +14,7 @@ use super::types::{
 };
 use crate::error::{Error, Result};
 use crate::geometry::polygon::check_simple_polygon;
-use crate::geometry::{Bounds, Clearance, Footprint, Pose2};
+use crate::geometry::{Bounds, Clearance, Pose2};
 
 /// The most memory the Bump-Surface's control net may take (256 MiB); a larger `grid` is
 /// refused before anything is allocated, so that a typo cannot exhaust the machine.
@@ -85,7 +85,7 @@ fn check_poses_clear(scenario: &Scenario) -> Result<()> {
     let w = &scenario.world;
     let bounds = Bounds::new(w.xmin, w.ymin, w.xmax, w.ymax);
     let r = &scenario.robot;
-    let footprint = Footprint::new(r.length, r.width, r.rear_overhang);
+    let footprint = r.footprint();
     let d_safe = scenario.planner.d_safe;
     let clearance_of = Clearance {
         obstacles: &obstacles,

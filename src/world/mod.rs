@@ -50,7 +50,7 @@ impl World {
         let w = &scenario.world;
         let bounds = Bounds::new(w.xmin, w.ymin, w.xmax, w.ymax);
         let r = &scenario.robot;
-        let footprint = Footprint::new(r.length, r.width, r.rear_overhang);
+        let footprint = r.footprint();
         let real = scenario.static_obstacle_set()?;
         let virtuals = if scenario.planner.fill_narrow_passages {
             narrow::fill_narrow_passages(&real, &bounds, 2.0 * r.width)

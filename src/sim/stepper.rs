@@ -1,0 +1,534 @@
+//! The stepping loop: every step the robot's pose is recorded and checked for contact,
+//! every obstacle in sensor range is assessed, the commands are combined and carried out,
+//! and the speed is integrated; between two steps, conservative advancement looks for a
+//! contact a coarse step would skip.
+
+use parry2d_f64::query;
+
+use super::{mover_pose, Event, EventKind, Outcome, SimResult};
+use crate::cancel::Cancel;
+use crate::decision::{
+    assess, assess_along_path, Action, Assessment, DecisionParams, Encounter, Mover,
+};
+use crate::geometry::{Footprint, Pose2};
+use crate::local::{respond, speed_cannot_help, Command, SpeedLimits};
+use crate::path::Route;
+use crate::planner::PlanResult;
+use crate::scenario::{DecisionMode, Scenario, MAX_SIM_STEPS};
+use crate::world::World;
+use crate::{Error, Result};
+
+/// Arc spacing of the route's samples, in units of the robot's smaller side (0.02 for the
+/// default 0.25-wide robot): relative, so that a scenario in millimetres is sampled as the
+/// same one in metres.
+const ROUTE_SPACING: f64 = 0.08;
+
+/// Where and when a contact may happen within a step.
+#[derive(Debug, Clone, Copy)]
+struct Contact {
+    t: f64,
+    s: f64,
+}
+
+/// Conservative-advancement iterations within one step at most.
+const MAX_ADVANCES: usize = 10_000;
+
+/// The state of one run.
+pub(super) struct Stepper<'a> {
+    pub(super) scenario: &'a Scenario,
+    pub(super) world: &'a World,
+    pub(super) cancel: &'a Cancel,
+    pub(super) footprint: Footprint,
+    pub(super) shapes: Vec<Footprint>,
+    pub(super) params: DecisionParams,
+    pub(super) limits: SpeedLimits,
+    pub(super) result: SimResult,
+    pub(super) detected: Vec<bool>,
+    pub(super) last_action: Vec<Option<Action>>,
+    pub(super) risky: Vec<bool>,
+    /// Obstacles for which the robot brakes until they are clear.
+    pub(super) held: Vec<bool>,
+    /// The obstacle a detour is being driven for, and the route arc where it ends.
+    pub(super) detour_for: Option<(usize, f64)>,
+    pub(super) last_command: Command,
+    /// The robot's speed at the current step.
+    pub(super) last_speed: f64,
+    /// The speed command to keep if the detour tried instead of it cannot be planned.
+    pub(super) fallback: Option<Command>,
+}
+
+impl<'a> Stepper<'a> {
+    /// A run of `scenario` in `world` along `global`, before its first step: every
+    /// setting read from the scenario in one place.
+    pub(super) fn new(
+        scenario: &'a Scenario,
+        world: &'a World,
+        cancel: &'a Cancel,
+        global: PlanResult,
+    ) -> Self {
+        let r = &scenario.robot;
+        let n = scenario.moving_obstacles.len();
+        Stepper {
+            scenario,
+            world,
+            cancel,
+            footprint: r.footprint(),
+            shapes: scenario
+                .moving_obstacles
+                .iter()
+                .map(|m| m.footprint(r))
+                .collect(),
+            params: DecisionParams::of_scenario(scenario),
+            limits: SpeedLimits::of_robot(r),
+            result: SimResult::before_start(global, n),
+            detected: vec![false; n],
+            last_action: vec![None; n],
+            risky: vec![false; n],
+            held: vec![false; n],
+            detour_for: None,
+            last_command: Command::Cruise,
+            last_speed: r.speed,
+            fallback: None,
+        }
+    }
+}
+
+impl Stepper<'_> {
+    /// The arc spacing of the routes the robot drives (see [`ROUTE_SPACING`]).
+    pub(super) fn route_spacing(&self) -> f64 {
+        ROUTE_SPACING * self.footprint.width.min(self.footprint.length)
+    }
+
+    pub(super) fn event(
+        &mut self,
+        t: f64,
+        obstacle: Option<usize>,
+        kind: EventKind,
+        a: Option<&Assessment>,
+        detail: String,
+    ) {
+        self.result.events.push(Event {
+            t,
+            obstacle,
+            kind,
+            ttc: a.map(|a| a.ttc),
+            probability: a.map(|a| a.probability),
+            detail,
+        });
+    }
+
+    pub(super) fn run(&mut self, global: Route) -> Result<()> {
+        let dt = self.scenario.sim.dt;
+        let cruise = self.limits.cruise.max(1e-3);
+        let t_max = self
+            .scenario
+            .sim
+            .t_max
+            .unwrap_or(3.0 * global.length() / cruise + 30.0);
+        // The trajectory holds a pose a step: refuse a run it could not hold.
+        let steps = t_max / dt;
+        if steps > MAX_SIM_STEPS as f64 {
+            return Err(Error::argument(
+                "sim.dt",
+                format!(
+                    "a run of {t_max:.1} s at dt = {dt} takes {steps:.0} steps, over the cap of \
+                     {MAX_SIM_STEPS}: sim.dt must be at least {}",
+                    t_max / MAX_SIM_STEPS as f64
+                ),
+            ));
+        }
+        let mut route = global.clone();
+        let (mut s, mut v, mut t) = (0.0_f64, self.limits.cruise, 0.0_f64);
+        let wheelbase = self.scenario.robot.wheelbase;
+        loop {
+            self.cancel.check()?;
+            let pose = route.pose_at(s);
+            self.result.trajectory.push(t, &pose);
+            self.result.speed.push(v);
+            self.result
+                .steer
+                .push((wheelbase * route.curvature_at(s)).atan());
+            let deviation = global.project(&pose.position()).1;
+            self.result.max_path_deviation = self.result.max_path_deviation.max(deviation);
+            let movers = self.movers_at(t);
+            if self.check_collision(t, &pose, &movers) {
+                break;
+            }
+            if s >= route.length() - 1e-9 {
+                self.result.reached_goal = true;
+                self.result.outcome = Outcome::ReachedGoal;
+                self.result.time_to_goal = Some(t);
+                self.event(
+                    t,
+                    None,
+                    EventKind::Goal,
+                    None,
+                    format!("goal reached at t = {t:.2} s"),
+                );
+                break;
+            }
+            if t >= t_max {
+                self.event(
+                    t,
+                    None,
+                    EventKind::Timeout,
+                    None,
+                    format!("t_max = {t_max:.1} s reached"),
+                );
+                break;
+            }
+            self.last_speed = v;
+            self.fallback = None;
+            let command = self.decide(t, (&route, s), &pose, v, &movers);
+            let command = self.carry_out(command, t, s, &pose, &movers, &mut route, &global)?;
+            if let Some((obstacle, end)) = self.detour_for {
+                if s >= end {
+                    self.detour_for = None;
+                    self.event(
+                        t,
+                        Some(obstacle),
+                        EventKind::Resume,
+                        None,
+                        "rejoined the global path".into(),
+                    );
+                }
+            }
+            let a = match command {
+                Command::EmergencyBrake => -self.limits.max_decel,
+                Command::Decelerate(d) => -d,
+                Command::Accelerate(a) => a,
+                Command::Hold => 0.0,
+                Command::Cruise | Command::Detour { .. } => ((self.limits.cruise - v) / dt)
+                    .clamp(-self.limits.max_decel, self.limits.max_accel),
+            };
+            let v_next = (v + a * dt).clamp(0.0, self.limits.max_speed);
+            let s_next = s + 0.5 * (v + v_next) * dt;
+            // Between two steps as well: no contact may slip through a coarse dt.
+            if let Some(contact) =
+                self.contact_within_step(&route, (t, s), (t + dt, s_next), v.max(v_next))
+            {
+                let pose = route.pose_at(contact.s);
+                self.result.trajectory.push(contact.t, &pose);
+                self.result
+                    .speed
+                    .push(v + (v_next - v) * (contact.t - t) / dt);
+                self.result
+                    .steer
+                    .push((wheelbase * route.curvature_at(contact.s)).atan());
+                let movers = self.movers_at(contact.t);
+                if self.check_collision(contact.t, &pose, &movers) {
+                    break;
+                }
+            }
+            s = s_next;
+            v = v_next;
+            t += dt;
+        }
+        Ok(())
+    }
+
+    /// The first moment within a step, from `(t0, s0)` to `(t1, s1)` (time, arc), at which
+    /// the robot may touch a static obstacle or a mover, found by conservative advancement:
+    /// a separation `d` cannot close faster than the robot's points move (at most
+    /// `v (1 + κ r)`, `r` its reach) plus the mover's speed, so the next `d / rate` is free
+    /// of contact. `None` when the whole step is. The robot's arc is taken as linear in
+    /// time within the step (the step's own approximation).
+    fn contact_within_step(
+        &self,
+        route: &Route,
+        (t0, s0): (f64, f64),
+        (t1, s1): (f64, f64),
+        top_speed: f64,
+    ) -> Option<Contact> {
+        let dt = t1 - t0;
+        if dt <= 0.0 {
+            return None;
+        }
+        let kappa = route.max_curvature();
+        let robot_rate = top_speed * (1.0 + kappa * self.footprint.reach());
+        let pose_at = |tau: f64| route.pose_at(s0 + (s1 - s0) * tau / dt);
+        // The step's start was checked; so is its end at the next step.
+        let fp = &self.footprint;
+        let smallest = fp.width.min(fp.length);
+        let floor = dt * 1e-4;
+        let mut tau = 0.0_f64;
+        for _ in 0..MAX_ADVANCES {
+            let pose = pose_at(tau);
+            let mut step = f64::INFINITY;
+            let d = self.world.clearance(&pose, false);
+            if d <= 0.0 {
+                return Some(Contact {
+                    t: t0 + tau,
+                    s: s0 + (s1 - s0) * tau / dt,
+                });
+            }
+            if robot_rate > 0.0 {
+                step = step.min(d / robot_rate);
+            }
+            let (iso, cuboid) = (fp.isometry(&pose), fp.cuboid());
+            for (i, m) in self.scenario.moving_obstacles.iter().enumerate() {
+                let Some(mp) = mover_pose(m, t0 + tau) else {
+                    // Not there yet: free until it appears.
+                    if m.t0 > t0 + tau {
+                        step = step.min(m.t0 - (t0 + tau));
+                    }
+                    continue;
+                };
+                let shape = &self.shapes[i];
+                let d = query::distance(&iso, &cuboid, &shape.isometry(&mp), &shape.cuboid())
+                    .unwrap_or(f64::INFINITY);
+                if d <= 0.0 {
+                    return Some(Contact {
+                        t: t0 + tau,
+                        s: s0 + (s1 - s0) * tau / dt,
+                    });
+                }
+                let rate = robot_rate + m.speed;
+                if rate > 0.0 {
+                    step = step.min(d / rate);
+                }
+            }
+            // Near contact the advance is floored: what it may skip is a sliver far below
+            // the robot's size.
+            tau += step.max(floor.min(smallest * 1e-3 / (robot_rate + 1.0)));
+            if tau >= dt {
+                return None;
+            }
+        }
+        None
+    }
+
+    fn movers_at(&mut self, t: f64) -> Vec<Option<Mover>> {
+        let mut out = Vec::with_capacity(self.shapes.len());
+        for (i, m) in self.scenario.moving_obstacles.iter().enumerate() {
+            let pose = mover_pose(m, t);
+            if let Some(p) = &pose {
+                self.result.obstacles[i].push(t, p);
+            }
+            out.push(pose.map(|p| Mover::new(p, m.speed, self.shapes[i])));
+        }
+        out
+    }
+
+    /// Checks the robot against every obstacle; records the separation; true on contact.
+    fn check_collision(&mut self, t: f64, pose: &Pose2, movers: &[Option<Mover>]) -> bool {
+        let fp = &self.footprint;
+        let (iso, cuboid) = (fp.isometry(pose), fp.cuboid());
+        if self.world.clearance(pose, false) <= 0.0 {
+            self.result.collided = true;
+            self.result.outcome = Outcome::Collision;
+            self.event(
+                t,
+                None,
+                EventKind::Collision,
+                None,
+                "the robot touched a static obstacle".into(),
+            );
+            return true;
+        }
+        for (i, m) in movers.iter().enumerate() {
+            let Some(m) = m else { continue };
+            let other = (m.footprint.isometry(&m.pose), m.footprint.cuboid());
+            let d = query::distance(&iso, &cuboid, &other.0, &other.1).unwrap_or(f64::INFINITY);
+            self.result.min_separation = self.result.min_separation.min(d);
+            if d <= 0.0 {
+                self.result.collided = true;
+                self.result.outcome = Outcome::Collision;
+                self.event(
+                    t,
+                    Some(i),
+                    EventKind::Collision,
+                    None,
+                    "the robot touched a moving obstacle".into(),
+                );
+                return true;
+            }
+        }
+        false
+    }
+
+    /// Senses and assesses every obstacle and combines the local planner's commands.
+    fn decide(
+        &mut self,
+        t: f64,
+        (route, s): (&Route, f64),
+        pose: &Pose2,
+        v: f64,
+        movers: &[Option<Mover>],
+    ) -> Command {
+        let robot = Mover::new(*pose, v, self.footprint);
+        let range = self.scenario.robot.sensor_range;
+        let mut command = Command::Cruise;
+        for (i, m) in movers.iter().enumerate() {
+            let Some(m) = m else { continue };
+            if (m.pose.position() - pose.position()).norm() > range {
+                if self.risky[i] || self.held[i] {
+                    self.risky[i] = false;
+                    self.held[i] = false;
+                    self.event(
+                        t,
+                        Some(i),
+                        EventKind::Cleared,
+                        None,
+                        "left the sensor range".into(),
+                    );
+                }
+                continue;
+            }
+            if !self.detected[i] {
+                self.detected[i] = true;
+                let d = (m.pose.position() - pose.position()).norm();
+                self.event(
+                    t,
+                    Some(i),
+                    EventKind::Detected,
+                    None,
+                    format!("in sensor range at distance {d:.2}"),
+                );
+            }
+            let a = self.assess_at(&robot, (route, s), m);
+            let track = &mut self.result.assessments[i];
+            track.t.push(t);
+            track.ttc.push(a.ttc);
+            track.probability.push(a.probability);
+            track.action.push(a.action.as_str());
+            track.collision_area.push(a.collision_area);
+            if self.last_action[i] != Some(a.action) {
+                self.last_action[i] = Some(a.action);
+                let mut detail = format!("{}: {}", a.encounter.as_str(), a.action.as_str());
+                if self.detour_for.is_some_and(|(o, _)| o == i) && a.action != Action::None {
+                    // the detour was checked against this obstacle in space and time
+                    detail.push_str(" (not taken: on the detour planned for it)");
+                }
+                self.event(t, Some(i), EventKind::Assessed, Some(&a), detail);
+            }
+            // Clear means clear at cruise speed too: a robot that slowed down (or sped up)
+            // for this obstacle keeps its speed until resuming cannot bring the risk back.
+            let off_cruise = (v - self.limits.cruise).abs() > 1e-9;
+            let resume_risky = a.probability <= 0.0
+                && off_cruise
+                && self
+                    .assess_at(
+                        &Mover::new(*pose, self.limits.cruise, self.footprint),
+                        (route, s),
+                        m,
+                    )
+                    .probability
+                    > 0.0;
+            let clear = matches!(a.encounter, Encounter::Separating | Encounter::NoConflict)
+                && !resume_risky;
+            if a.probability > 0.0 {
+                self.risky[i] = true;
+            } else if self.risky[i] && clear {
+                self.risky[i] = false;
+                self.held[i] = false;
+                self.event(
+                    t,
+                    Some(i),
+                    EventKind::Cleared,
+                    Some(&a),
+                    a.encounter.as_str().to_string(),
+                );
+            }
+            if self.detour_for.is_some_and(|(o, _)| o == i) {
+                continue;
+            }
+            let mut c = respond(i, &a, &robot, m, &self.limits, self.params.safety_margin);
+            if c == Command::Cruise && resume_risky {
+                c = Command::Hold;
+            }
+            let speed_only = matches!(
+                c,
+                Command::EmergencyBrake | Command::Decelerate(_) | Command::Accelerate(_)
+            );
+            if speed_only && speed_cannot_help(&robot, m, &self.limits, self.params.safety_margin) {
+                // try a detour; should none be found, the speed command still stands
+                self.fallback = Some(c);
+                c = Command::Detour { obstacle: i };
+            }
+            if c == Command::EmergencyBrake {
+                self.held[i] = true;
+            } else if self.held[i] {
+                c = if clear {
+                    Command::Cruise
+                } else {
+                    Command::EmergencyBrake
+                };
+                self.held[i] = !clear;
+            }
+            command = command.most_restrictive(c);
+        }
+        command
+    }
+
+    /// The decision algorithm for `robot` and one obstacle, in the scenario's mode (the
+    /// path-aware mode drives `robot` along the route from arc `s` at its speed).
+    fn assess_at(&self, robot: &Mover, (route, s): (&Route, f64), m: &Mover) -> Assessment {
+        match self.scenario.decision.mode {
+            DecisionMode::Paper => assess(robot, m, &self.params),
+            DecisionMode::PathAware => {
+                let v = robot.speed;
+                let future = |dt: f64| route.pose_at(s + v * dt);
+                assess_along_path(robot, &future, m, &self.params)
+            }
+        }
+    }
+
+    /// Turns a detour command into a new route (or a brake when none can be planned), and
+    /// logs a change of command.
+    #[allow(clippy::too_many_arguments)]
+    fn carry_out(
+        &mut self,
+        command: Command,
+        t: f64,
+        s: f64,
+        pose: &Pose2,
+        movers: &[Option<Mover>],
+        route: &mut Route,
+        global: &Route,
+    ) -> Result<Command> {
+        let mut command = command;
+        if let Command::Detour { obstacle } = command {
+            match self.detour(t, s, pose, movers, obstacle, route, global)? {
+                Ok(detail) => {
+                    self.event(t, Some(obstacle), EventKind::Replan, None, detail);
+                    // the detour is driven at cruise speed
+                    command = Command::Cruise;
+                    self.last_command = command;
+                    return Ok(command);
+                }
+                Err(why) => {
+                    command = self.fallback.take().unwrap_or(Command::EmergencyBrake);
+                    self.held[obstacle] = command == Command::EmergencyBrake;
+                    let robot = Mover::new(*pose, self.last_speed, self.footprint);
+                    let futile = movers[obstacle].is_some_and(|m| {
+                        speed_cannot_help(&robot, &m, &self.limits, self.params.safety_margin)
+                    });
+                    if futile && self.result.unavoidable.is_none() {
+                        self.result.unavoidable = Some(format!(
+                            "obstacle {obstacle} comes along the robot's lane and {why}: braking cannot help"
+                        ));
+                    }
+                    self.event(
+                        t,
+                        Some(obstacle),
+                        EventKind::of_command(&command),
+                        None,
+                        format!("no detour: {why}"),
+                    );
+                }
+            }
+        } else if EventKind::of_command(&command) != EventKind::of_command(&self.last_command) {
+            let detail = match command {
+                Command::Accelerate(a) => format!("a = {a:.3}"),
+                Command::Decelerate(d) => format!("a = -{d:.3}"),
+                Command::EmergencyBrake => format!("a = -{}", self.limits.max_decel),
+                Command::Hold => format!("keeps {:.2} until cruise speed is safe", self.last_speed),
+                _ => "back to cruise speed".into(),
+            };
+            self.event(t, None, EventKind::of_command(&command), None, detail);
+        }
+        self.last_command = command;
+        Ok(command)
+    }
+}
