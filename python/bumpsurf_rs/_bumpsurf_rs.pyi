@@ -264,7 +264,7 @@ def simulate(scenario: Scenario, plan: PlanResult | None = None) -> SimResult: .
 def place_mover(
     scenario: Scenario,
     plan: PlanResult,
-    kind: Literal["crossing", "head_on", "overtaking"],
+    kind: Literal["crossing", "head_on", "overtaking", "from_behind", "slow_ahead", "stationary"],
     seed: int,
     *,
     at: float | None = None,
@@ -272,6 +272,7 @@ def place_mover(
     offset: float | None = None,
     min_room: float = ...,
     both_sides: bool = False,
+    max_turn: float = ...,
 ) -> Scenario: ...
 
 DEMO_SEED: int

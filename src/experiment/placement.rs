@@ -5,7 +5,7 @@
 //! A placement works on the path as the robot will drive it, a [`Track`] (the planned
 //! path's samples by arc length), and on the [`World`] for the free room a detour needs.
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -97,14 +97,25 @@ pub enum MoverKind {
     HeadOn,
     /// Comes from behind along the path's tangent, faster than the robot.
     Overtaking,
+    /// Comes from behind along the path's tangent at any point of the drive, 1.2 to 2
+    /// times as fast as the robot.
+    FromBehind,
+    /// Ahead in the robot's lane from the start, going its way at 0.3 times its speed.
+    SlowAhead,
+    /// Stands on the path (speed 0) from a moment `t0 > 0` at which the robot, however
+    /// fast it drove, is within sensor range of it and still some way before it.
+    Stationary,
 }
 
 impl MoverKind {
     /// Every kind.
-    pub const ALL: [MoverKind; 3] = [
+    pub const ALL: [MoverKind; 6] = [
         MoverKind::Crossing,
         MoverKind::HeadOn,
         MoverKind::Overtaking,
+        MoverKind::FromBehind,
+        MoverKind::SlowAhead,
+        MoverKind::Stationary,
     ];
 
     /// The kind's name.
@@ -113,6 +124,9 @@ impl MoverKind {
             MoverKind::Crossing => "crossing",
             MoverKind::HeadOn => "head_on",
             MoverKind::Overtaking => "overtaking",
+            MoverKind::FromBehind => "from_behind",
+            MoverKind::SlowAhead => "slow_ahead",
+            MoverKind::Stationary => "stationary",
         }
     }
 
@@ -124,7 +138,10 @@ impl MoverKind {
             .ok_or_else(|| {
                 Error::argument(
                     "kind",
-                    format!("must be one of crossing, head_on, overtaking, got {name:?}"),
+                    format!(
+                        "must be one of {}, got {name:?}",
+                        MoverKind::ALL.map(|k| k.name()).join(", ")
+                    ),
                 )
             })
     }
@@ -218,7 +235,10 @@ pub fn crossing_at(
 /// Within the paper's assumptions: the obstacle has the robot's shape, a speed of 1.4
 /// (the paper's) or, overtaking, 1.4 to 1.8, and it is placed so that the robot senses it
 /// with time to act (it starts at least the sensor range from the conflict). It meets the
-/// track where `placement` says. A head-on obstacle is placed only where the track is
+/// track where `placement` says. Beyond the paper's encounters: from behind at any point
+/// of the drive (up to twice the robot's speed), slow ahead in the lane, and stationary
+/// on the path from a moment `t0 > 0`; each is sensed at least [`LEAD_TIME`] before it
+/// could touch the robot at cruise speed. A head-on obstacle is placed only where the track is
 /// straight and the world has room beside it, so that a detour exists (the scenario is
 /// avoidable); where the track has no such stretch, a head-on placement is an error rather
 /// than an unavoidable scenario.
@@ -262,8 +282,50 @@ pub fn place_mover(
                 v,
             )
         }
+        MoverKind::FromBehind => {
+            // on the tangent at arc `s`, present from the start, `behind` the robot when
+            // the robot (at cruise) gets to `s`: at least the gap it closes in LEAD_TIME
+            // plus a robot length, and sensed from the sensor range on whatever the robot
+            // does (the closing speed is at most its own)
+            let v = robot.speed.max(1e-3);
+            let speed = rng.random_range(1.2..2.0) * v;
+            let s = rng.random_range(0.1..0.6) * length;
+            let least = LEAD_TIME * (speed - v) + robot.length;
+            let behind = rng.random_range(least..least.max(robot.sensor_range).max(least + 1e-9));
+            let back = behind + speed * s / v;
+            let at = track.at(s).pose;
+            mover(
+                at.x - back * at.theta.cos(),
+                at.y - back * at.theta.sin(),
+                at.theta,
+                speed,
+            )
+        }
+        MoverKind::SlowAhead => {
+            let at = track.at(rng.random_range(0.3..0.6) * length).pose;
+            mover(at.x, at.y, at.theta, 0.3 * robot.speed)
+        }
+        MoverKind::Stationary => {
+            let v = robot.speed.max(1e-3);
+            let s = rng.random_range(0.35..0.75) * length;
+            // it appears when the robot, even at its top speed all along, is still `d`
+            // before it on the path: LEAD_TIME at cruise speed before it could touch it
+            let least = LEAD_TIME * v + robot.length;
+            let d = rng.random_range(least..(0.9 * robot.sensor_range).max(least + 1e-9));
+            let at = track.at(s).pose;
+            let turned = at.theta + rng.random_range(-FRAC_PI_2..FRAC_PI_2);
+            MovingObstacle {
+                t0: ((s - d) / robot.max_speed.max(v)).max(0.0),
+                ..mover(at.x, at.y, turned, 0.0)
+            }
+        }
     })
 }
+
+/// The least time between the moment the robot can first sense a generated mover and the
+/// moment it could first touch it, driving at cruise speed: the study's rule that keeps
+/// encounters fair (a mover that is sensed too late no robot avoids).
+pub const LEAD_TIME: f64 = 2.0;
 
 /// The head-on mover: on the tangent at the arc `r` where the robot should first sense
 /// it, `sensor_range` ahead of the robot when the robot gets there. The track from `r` to

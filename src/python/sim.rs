@@ -373,12 +373,13 @@ pub fn simulate(
 }
 
 /// A copy of `scenario` with one more moving obstacle of `kind` (`"crossing"`,
-/// `"head_on"`, `"overtaking"`) placed, from `seed`, to conflict with `plan`'s path.
-/// A crossing's `at` (share of the path), `angle` and arrival `offset` are drawn from the
-/// seed unless given; a head-on needs `min_room` beside a straight stretch, on one side
-/// (on both with `both_sides`).
+/// `"head_on"`, `"overtaking"`, `"from_behind"`, `"slow_ahead"`, `"stationary"`) placed,
+/// from `seed`, to conflict with `plan`'s path. A crossing's `at` (share of the path),
+/// `angle` and arrival `offset` are drawn from the seed unless given; a head-on needs
+/// `min_room` beside a stretch that turns by less than `asin(max_turn)`, on one side (on
+/// both with `both_sides`); `min_room = 0, max_turn = 1` place it anywhere.
 #[pyfunction]
-#[pyo3(signature = (scenario, plan, kind, seed, *, at = None, angle = None, offset = None, min_room = experiment::HEAD_ON_ROOM, both_sides = false))]
+#[pyo3(signature = (scenario, plan, kind, seed, *, at = None, angle = None, offset = None, min_room = experiment::HEAD_ON_ROOM, both_sides = false, max_turn = experiment::HEAD_ON_TURN))]
 #[allow(clippy::too_many_arguments)]
 pub fn place_mover(
     scenario: &PyScenario,
@@ -390,6 +391,7 @@ pub fn place_mover(
     offset: Option<f64>,
     min_room: f64,
     both_sides: bool,
+    max_turn: f64,
 ) -> PyResult<PyScenario> {
     let seed = super::errors::int_in("seed", seed, 0, u64::MAX)?;
     super::errors::guarded(|| {
@@ -407,6 +409,12 @@ pub fn place_mover(
                 ));
             }
         }
+        if !(0.0..=1.0).contains(&max_turn) {
+            return Err(argument_error(
+                "max_turn",
+                format!("must be in [0, 1] (a sine), got {max_turn}"),
+            ));
+        }
         if let Some(share) = at.filter(|s| !(0.0..=1.0).contains(s)) {
             return Err(argument_error(
                 "at",
@@ -419,6 +427,7 @@ pub fn place_mover(
             offset,
             min_room,
             both_sides,
+            max_turn,
             ..experiment::Placement::default()
         };
         let inner =

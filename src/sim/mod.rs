@@ -13,6 +13,7 @@
 
 mod detour;
 mod result;
+pub mod safety;
 mod stepper;
 
 pub use crate::path::Route;

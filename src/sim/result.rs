@@ -48,6 +48,11 @@ pub enum EventKind {
     Hold,
     /// The robot brakes at its hardest.
     EmergencyBrake,
+    /// The passive-safety check overrides the command: one more step of it would leave
+    /// the robot unable to stop before touching a sensed mover.
+    SafetyBrake,
+    /// Contact while moving cannot be avoided any more by braking: logged before it.
+    Unavoidable,
     /// A detour was planned and is driven.
     Replan,
     /// Back to cruise speed, or back on the global path after a detour.
@@ -72,6 +77,8 @@ impl EventKind {
             EventKind::Decelerate => "decelerate",
             EventKind::Hold => "hold",
             EventKind::EmergencyBrake => "emergency_brake",
+            EventKind::SafetyBrake => "safety_brake",
+            EventKind::Unavoidable => "unavoidable",
             EventKind::Replan => "replan",
             EventKind::Resume => "resume",
             EventKind::Cleared => "cleared",

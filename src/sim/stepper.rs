@@ -5,6 +5,7 @@
 
 use parry2d_f64::query;
 
+use super::safety::{first_contact_while_moving, BrakingProfile};
 use super::{mover_pose, Event, EventKind, Outcome, SimResult};
 use crate::cancel::Cancel;
 use crate::decision::{
@@ -28,6 +29,7 @@ const ROUTE_SPACING: f64 = 0.08;
 struct Contact {
     t: f64,
     s: f64,
+    v: f64,
 }
 
 /// Conservative-advancement iterations within one step at most.
@@ -55,6 +57,8 @@ pub(super) struct Stepper<'a> {
     pub(super) last_speed: f64,
     /// The speed command to keep if the detour tried instead of it cannot be planned.
     pub(super) fallback: Option<Command>,
+    /// The mover the passive-safety check brakes for, while it does.
+    pub(super) safety_braking: Option<usize>,
 }
 
 impl<'a> Stepper<'a> {
@@ -89,6 +93,7 @@ impl<'a> Stepper<'a> {
             last_command: Command::Cruise,
             last_speed: r.speed,
             fallback: None,
+            safety_braking: None,
         }
     }
 }
@@ -201,17 +206,14 @@ impl Stepper<'_> {
                 Command::Cruise | Command::Detour { .. } => ((self.limits.cruise - v) / dt)
                     .clamp(-self.limits.max_decel, self.limits.max_accel),
             };
-            let v_next = (v + a * dt).clamp(0.0, self.limits.max_speed);
-            let s_next = s + 0.5 * (v + v_next) * dt;
+            let a = self.passively_safe(a, t, (&route, s), &pose, v, &movers);
+            // the same kinematics as the safety check's: the speed stops at its bounds
+            let (s_next, v_next) = self.profile(s, v, a).at(dt);
             // Between two steps as well: no contact may slip through a coarse dt.
-            if let Some(contact) =
-                self.contact_within_step(&route, (t, s), (t + dt, s_next), v.max(v_next))
-            {
+            if let Some(contact) = self.contact_within_step(&route, t, &self.profile(s, v, a)) {
                 let pose = route.pose_at(contact.s);
                 self.result.trajectory.push(contact.t, &pose);
-                self.result
-                    .speed
-                    .push(v + (v_next - v) * (contact.t - t) / dt);
+                self.result.speed.push(contact.v);
                 self.result
                     .steer
                     .push((wheelbase * route.curvature_at(contact.s)).atan());
@@ -227,40 +229,37 @@ impl Stepper<'_> {
         Ok(())
     }
 
-    /// The first moment within a step, from `(t0, s0)` to `(t1, s1)` (time, arc), at which
-    /// the robot may touch a static obstacle or a mover, found by conservative advancement:
-    /// a separation `d` cannot close faster than the robot's points move (at most
-    /// `v (1 + κ r)`, `r` its reach) plus the mover's speed, so the next `d / rate` is free
-    /// of contact. `None` when the whole step is. The robot's arc is taken as linear in
-    /// time within the step (the step's own approximation).
+    /// The first moment within a step from time `t0`, along `profile` (its first `dt`), at
+    /// which the robot may touch a static obstacle or a mover, found by conservative
+    /// advancement: a separation `d` cannot close faster than the robot's points move (at
+    /// most `v (1 + κ r)`, `r` its reach) plus the mover's speed, so the next `d / rate` is
+    /// free of contact. `None` when the whole step is. The robot moves as the profile
+    /// says, the same kinematics as the step's.
     fn contact_within_step(
         &self,
         route: &Route,
-        (t0, s0): (f64, f64),
-        (t1, s1): (f64, f64),
-        top_speed: f64,
+        t0: f64,
+        profile: &BrakingProfile,
     ) -> Option<Contact> {
-        let dt = t1 - t0;
-        if dt <= 0.0 {
-            return None;
-        }
+        let dt = self.scenario.sim.dt;
+        let top_speed = profile.top_speed();
         let kappa = route.max_curvature();
         let robot_rate = top_speed * (1.0 + kappa * self.footprint.reach());
-        let pose_at = |tau: f64| route.pose_at(s0 + (s1 - s0) * tau / dt);
+        let contact_at = |tau: f64| {
+            let (s, v) = profile.at(tau);
+            Contact { t: t0 + tau, s, v }
+        };
         // The step's start was checked; so is its end at the next step.
         let fp = &self.footprint;
         let smallest = fp.width.min(fp.length);
         let floor = dt * 1e-4;
         let mut tau = 0.0_f64;
         for _ in 0..MAX_ADVANCES {
-            let pose = pose_at(tau);
+            let pose = route.pose_at(profile.at(tau).0);
             let mut step = f64::INFINITY;
             let d = self.world.clearance(&pose, false);
             if d <= 0.0 {
-                return Some(Contact {
-                    t: t0 + tau,
-                    s: s0 + (s1 - s0) * tau / dt,
-                });
+                return Some(contact_at(tau));
             }
             if robot_rate > 0.0 {
                 step = step.min(d / robot_rate);
@@ -278,10 +277,7 @@ impl Stepper<'_> {
                 let d = query::distance(&iso, &cuboid, &shape.isometry(&mp), &shape.cuboid())
                     .unwrap_or(f64::INFINITY);
                 if d <= 0.0 {
-                    return Some(Contact {
-                        t: t0 + tau,
-                        s: s0 + (s1 - s0) * tau / dt,
-                    });
+                    return Some(contact_at(tau));
                 }
                 let rate = robot_rate + m.speed;
                 if rate > 0.0 {
@@ -530,5 +526,79 @@ impl Stepper<'_> {
         }
         self.last_command = command;
         Ok(command)
+    }
+}
+
+impl Stepper<'_> {
+    /// One control step at `a` from arc `s` at speed `v`, then braking to rest.
+    fn profile(&self, s: f64, v: f64, a: f64) -> BrakingProfile {
+        let l = &self.limits;
+        BrakingProfile::new(s, v, a, self.scenario.sim.dt, l.max_speed, l.max_decel)
+    }
+
+    /// The passive-safety check (see [`super::safety`]): `a` when, after one step at it,
+    /// the robot can still brake to rest touching no sensed mover; the hardest braking
+    /// otherwise, logged, and flagged `unavoidable` when even that cannot stop in time.
+    fn passively_safe(
+        &mut self,
+        a: f64,
+        t: f64,
+        (route, s): (&Route, f64),
+        pose: &Pose2,
+        v: f64,
+        movers: &[Option<Mover>],
+    ) -> f64 {
+        let range = self.scenario.robot.sensor_range;
+        let sensed: Vec<(usize, Mover)> = movers
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| m.map(|m| (i, m)))
+            .filter(|(_, m)| (m.pose.position() - pose.position()).norm() <= range)
+            .collect();
+        let brake = -self.limits.max_decel;
+        let (footprint, profile_of) = (self.footprint, |a: f64| self.profile(s, v, a));
+        let contact =
+            move |a: f64| first_contact_while_moving(route, &profile_of(a), &footprint, &sensed);
+        let threat = if a > brake { contact(a) } else { None };
+        // even braking at once: asked only when the command brakes or must be overridden
+        let when_braking = (a <= brake || threat.is_some())
+            .then(|| contact(brake))
+            .flatten();
+        if let Some((j, when)) = when_braking {
+            if self.result.unavoidable.is_none() {
+                let why = format!(
+                    "obstacle {j} can touch the robot in {when:.2} s while it still moves, \
+                     even braking at its hardest from t = {t:.2} s"
+                );
+                self.event(t, Some(j), EventKind::Unavoidable, None, why.clone());
+                self.result.unavoidable = Some(why);
+            }
+        }
+        let Some((i, when)) = threat else {
+            if let Some(i) = self.safety_braking.take() {
+                self.event(
+                    t,
+                    Some(i),
+                    EventKind::Resume,
+                    None,
+                    "stopping in time is possible again: the safety brake lets go".into(),
+                );
+            }
+            return a;
+        };
+        if self.safety_braking.is_none() {
+            self.event(
+                t,
+                Some(i),
+                EventKind::SafetyBrake,
+                None,
+                format!(
+                    "after one more step at a = {a:.3} the robot could not stop before touching \
+                     obstacle {i} (in {when:.2} s): brakes at a = {brake}"
+                ),
+            );
+        }
+        self.safety_braking = Some(i);
+        brake
     }
 }

@@ -1,0 +1,197 @@
+//! Passive motion safety, the last line of defence under the paper's decision rules.
+//!
+//! A state is passively safe when the robot, braking at `max_decel` along its route from
+//! there, comes to rest before it could touch anything it knows of (Fraichard & Asama
+//! 2004, inevitable collision states; Bouraine, Fraichard & Salhi 2012, passive motion
+//! safety). Every step, before a command is applied, the simulation checks the motion
+//! "this command for one step, then braking to rest" against every sensed mover,
+//! predicted at its sensed velocity; when that motion could touch one while the robot
+//! still moves, the robot brakes now instead.
+//!
+//! Why this is a guarantee: the braking now is the tail of the motion checked one step
+//! earlier (that step's command, then braking), which was free of contact while moving.
+//! So by induction the robot is never moving when it touches a mover, as long as (1) each
+//! mover keeps its sensed velocity (the paper's Assumption 5) and (2) it was sensed while
+//! the robot could still stop before it (the sensor range covers the stopping distance
+//! plus the mover's approach over the stopping time). Static obstacles need no check: the
+//! robot drives a route certified clear of them (docs/method.md §3), and braking keeps it
+//! on that route. When (2) fails, braking is still the best the robot can do, and the
+//! encounter is flagged `unavoidable` before the contact.
+
+use parry2d_f64::query;
+
+use crate::decision::Mover;
+use crate::geometry::Footprint;
+use crate::path::Route;
+
+/// Conservative-advancement iterations along one profile at most.
+const MAX_ADVANCES: usize = 10_000;
+
+/// A speed profile along the route: one control step of `dt` at acceleration `a` (the
+/// speed kept within `0..=max_speed`), then braking at `decel` to rest.
+#[derive(Debug, Clone, Copy)]
+pub struct BrakingProfile {
+    s0: f64,
+    v0: f64,
+    a: f64,
+    dt: f64,
+    /// Speed and arc at the end of the control step.
+    v1: f64,
+    s1: f64,
+    decel: f64,
+}
+
+impl BrakingProfile {
+    /// The profile from arc `s0` at speed `v0`.
+    pub fn new(s0: f64, v0: f64, a: f64, dt: f64, max_speed: f64, decel: f64) -> Self {
+        let v1 = (v0 + a * dt).clamp(0.0, max_speed);
+        // the time the speed takes to reach its bound within the step
+        let t_bound = if a.abs() > 0.0 {
+            ((v1 - v0) / a).clamp(0.0, dt)
+        } else {
+            dt
+        };
+        let s1 = s0 + 0.5 * (v0 + v1) * t_bound + v1 * (dt - t_bound);
+        BrakingProfile {
+            s0,
+            v0,
+            a,
+            dt,
+            v1,
+            s1,
+            decel,
+        }
+    }
+
+    /// Time from the start to rest.
+    pub fn duration(&self) -> f64 {
+        self.dt + self.v1 / self.decel
+    }
+
+    /// The highest speed of the profile.
+    pub fn top_speed(&self) -> f64 {
+        self.v0.max(self.v1)
+    }
+
+    /// Arc and speed at `tau` from the start.
+    pub fn at(&self, tau: f64) -> (f64, f64) {
+        if tau <= self.dt {
+            let v = (self.v0 + self.a * tau).clamp(0.0, self.v1.max(self.v0));
+            let t_bound = if self.a.abs() > 0.0 {
+                ((v - self.v0) / self.a).clamp(0.0, tau)
+            } else {
+                tau
+            };
+            let s = self.s0 + 0.5 * (self.v0 + v) * t_bound + v * (tau - t_bound);
+            return (s, v);
+        }
+        let u = (tau - self.dt).min(self.v1 / self.decel);
+        let v = self.v1 - self.decel * u;
+        (self.s1 + 0.5 * (self.v1 + v) * u, v)
+    }
+}
+
+/// The first sensed mover the robot could touch while still moving along `profile` on
+/// `route`, with the time from now of that first possible contact; `None` when the
+/// profile comes to rest touching nothing.
+///
+/// Each mover is predicted at constant velocity from its sensed pose. The search is
+/// conservative advancement: a separation `d` cannot close faster than the robot's points
+/// move (at most `v (1 + κ r)`, `κ` the route's largest curvature, `r` the footprint's
+/// reach) plus the mover's speed, so the next `d / rate` seconds are free of contact.
+pub fn first_contact_while_moving(
+    route: &Route,
+    profile: &BrakingProfile,
+    footprint: &Footprint,
+    sensed: &[(usize, Mover)],
+) -> Option<(usize, f64)> {
+    let duration = profile.duration();
+    let top = profile.top_speed();
+    if sensed.is_empty() || top <= 0.0 {
+        return None;
+    }
+    let robot_rate = top * (1.0 + route.max_curvature() * footprint.reach());
+    let smallest = footprint.width.min(footprint.length);
+    let floor = (duration * 1e-4).max(smallest * 1e-4 / (robot_rate + 1.0));
+    let cuboid = footprint.cuboid();
+    let mut tau = 0.0_f64;
+    for _ in 0..MAX_ADVANCES {
+        let (s, v) = profile.at(tau);
+        if v <= 0.0 && tau > 0.0 {
+            return None; // at rest: what touches it now touches a robot that stands
+        }
+        let iso = footprint.isometry(&route.pose_at(s.min(route.length())));
+        let mut step = f64::INFINITY;
+        for (i, m) in sensed {
+            let d = m.speed * tau;
+            let heading = m.pose.heading();
+            let mut pose = m.pose;
+            pose.x += d * heading.x;
+            pose.y += d * heading.y;
+            let gap = query::distance(
+                &iso,
+                &cuboid,
+                &m.footprint.isometry(&pose),
+                &m.footprint.cuboid(),
+            )
+            .unwrap_or(f64::INFINITY);
+            if gap <= 0.0 {
+                return Some((*i, tau));
+            }
+            step = step.min(gap / (robot_rate + m.speed));
+        }
+        tau += step.max(floor);
+        if tau >= duration {
+            return None;
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Pose2;
+    use parry2d_f64::na::Point2;
+    use std::f64::consts::PI;
+
+    const FP: Footprint = Footprint::new(0.5, 0.25, 0.075);
+
+    fn straight() -> Route {
+        let points: Vec<Point2<f64>> = (0..8).map(|k| Point2::new(k as f64 * 3.0, 0.0)).collect();
+        Route::from_control_points(&points, 0.02).unwrap()
+    }
+
+    #[test]
+    fn the_profile_brakes_to_rest_at_the_stopping_distance() {
+        let p = BrakingProfile::new(1.0, 2.0, 0.0, 0.1, 3.0, 2.0);
+        assert!((p.duration() - 1.1).abs() < 1e-12);
+        let (s, v) = p.at(p.duration());
+        assert!(v.abs() < 1e-12);
+        // 0.2 in the step, then v² / 2d = 1
+        assert!((s - 2.2).abs() < 1e-12, "{s}");
+        // a step that would go past max_speed stops at it
+        let q = BrakingProfile::new(0.0, 2.9, 2.0, 0.1, 3.0, 2.0);
+        assert!((q.at(0.1).1 - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_oncoming_mover_within_the_braking_reach_is_found_and_a_far_one_is_not() {
+        let route = straight();
+        let oncoming = |x: f64| (0, Mover::new(Pose2::new(x, 0.0, PI), 1.0, FP));
+        // at 1 m/s for a step of 0.05 s, then braking at 2 m/s², the robot moves 0.3 in
+        // 0.55 s and the mover 0.55: bodies 0.15 apart meet, bodies 2.65 apart do not
+        // (the robot's front is at 1.425, an oncoming body's at its x - 0.425)
+        let profile = BrakingProfile::new(1.0, 1.0, 0.0, 0.05, 2.0, 2.0);
+        let near = first_contact_while_moving(&route, &profile, &FP, &[oncoming(2.0)]);
+        assert!(near.is_some_and(|(i, t)| i == 0 && t < 0.55), "{near:?}");
+        let far = first_contact_while_moving(&route, &profile, &FP, &[oncoming(4.5)]);
+        assert_eq!(far, None);
+        // a robot at rest touches nothing while moving
+        let rest = BrakingProfile::new(1.0, 0.0, 0.0, 0.05, 2.0, 2.0);
+        assert_eq!(
+            first_contact_while_moving(&route, &rest, &FP, &[oncoming(1.6)]),
+            None
+        );
+    }
+}
