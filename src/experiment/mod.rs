@@ -115,7 +115,7 @@ pub fn random_scenario(
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6d6f_7665_7273);
     let mut kinds = Vec::new();
     for k in 0..moving {
-        let drawn = MoverKind::ALL[rng.random_range(0..MoverKind::ALL.len())];
+        let drawn = MoverKind::PAPER[rng.random_range(0..MoverKind::PAPER.len())];
         let mover_seed = seed.wrapping_mul(1000).wrapping_add(k as u64);
         let placed = place_on_plan(&scenario, &global, drawn, Placement::default(), mover_seed);
         scenario = match placed {

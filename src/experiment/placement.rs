@@ -108,6 +108,13 @@ pub enum MoverKind {
 }
 
 impl MoverKind {
+    /// The encounters of the paper: what `random_scenario` draws from.
+    pub const PAPER: [MoverKind; 3] = [
+        MoverKind::Crossing,
+        MoverKind::HeadOn,
+        MoverKind::Overtaking,
+    ];
+
     /// Every kind.
     pub const ALL: [MoverKind; 6] = [
         MoverKind::Crossing,

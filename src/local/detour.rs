@@ -83,6 +83,94 @@ pub fn passing(
     })
 }
 
+/// The passing manoeuvre around an obstacle standing or creeping in the robot's way (a
+/// stopped car, a slow one ahead): its rectangle, grown by `margin`, swept along its
+/// heading over the time the robot at `cruise` needs to pass it, is the lane to keep off;
+/// the robot may come back `buffer` robot lengths beyond the lane's far end along its own
+/// heading. `None` when the robot is not faster than the obstacle's progress along the
+/// robot's heading (it could never pass it).
+pub fn passing_still(
+    robot: &Mover,
+    obstacle: &Mover,
+    margin: f64,
+    cruise: f64,
+    buffer: f64,
+) -> Option<Passing> {
+    let (rf, of) = (&robot.footprint, &obstacle.footprint);
+    let heading = robot.pose.heading();
+    let u = obstacle.pose.heading();
+    let progress = obstacle.speed * u.dot(&heading);
+    if cruise <= progress.max(0.0) {
+        return None;
+    }
+    let o = obstacle.pose.position();
+    let gap = ((o - robot.pose.position()).dot(&heading)).max(0.0);
+    // the robot's rear passes the obstacle's front after this long
+    let pass_time = (gap + of.length + rf.length + 2.0 * margin) / (cruise - progress.max(0.0));
+    let n = Vector2::new(-u.y, u.x);
+    let half = 0.5 * of.width + margin;
+    let rear = o - u * (of.rear_overhang + margin);
+    let front = o + u * (of.length - of.rear_overhang + margin + obstacle.speed * pass_time);
+    let lane = vec![
+        rear - n * half,
+        front - n * half,
+        front + n * half,
+        rear + n * half,
+    ];
+    let reach = lane
+        .iter()
+        .map(|p| (p - robot.pose.position()).dot(&heading))
+        .fold(f64::NEG_INFINITY, f64::max);
+    let rejoin = robot.pose.position() + heading * (reach + buffer.max(LANE_BUFFER) * rf.length);
+    Some(Passing { lane, rejoin })
+}
+
+/// The pull-over for an obstacle that pursues the robot in its lane faster than the robot
+/// may go: the stretch of the robot's own way that the pursuer sweeps while it catches up
+/// and passes (from a robot length ahead of the robot's front, where the robot can have
+/// left it, to the robot's front when the pursuer's rear has gone by, the robot at
+/// `cruise`), as wide as the pursuer and on its line, is the lane to keep off;
+/// the robot may come back `buffer` robot lengths beyond. `None` when the pursuer is not
+/// faster than `cruise` along the robot's heading (it never passes).
+pub fn passing_pursuer(
+    robot: &Mover,
+    pursuer: &Mover,
+    margin: f64,
+    cruise: f64,
+    buffer: f64,
+) -> Option<Passing> {
+    let (rf, of) = (&robot.footprint, &pursuer.footprint);
+    let heading = robot.pose.heading();
+    let progress = pursuer.speed * pursuer.pose.heading().dot(&heading);
+    if progress <= cruise {
+        return None;
+    }
+    let r = robot.pose.position();
+    let o = pursuer.pose.position();
+    let behind = ((r - o).dot(&heading)).max(0.0);
+    let pass_time = (behind + of.length + rf.length + 2.0 * margin) / (progress - cruise);
+    let n = Vector2::new(-heading.y, heading.x);
+    // the pursuer's line, beside the robot's reference point
+    let offset = (o - r).dot(&n);
+    let half = 0.5 * of.width + margin;
+    // from a robot length ahead of its front: the robot must be able to start inside
+    let start = r + heading * (2.0 * rf.length - rf.rear_overhang) + n * offset;
+    let end =
+        r + heading * (rf.length - rf.rear_overhang + margin + cruise * pass_time) + n * offset;
+    let lane = vec![
+        start - n * half,
+        end - n * half,
+        end + n * half,
+        start + n * half,
+    ];
+    let rejoin = end - n * offset + heading * (buffer.max(LANE_BUFFER) * rf.length);
+    Some(Passing { lane, rejoin })
+}
+
+/// The slowest an obstacle may go along the robot's way, as a share of the robot's cruise
+/// speed, to be passed by a detour rather than followed.
+pub const PASSABLE_SPEED: f64 = 0.5;
+
 /// The buffer beyond the passing point that fixes where the lane ends, in robot lengths.
 const LANE_BUFFER: f64 = 2.0;
 /// The speed the meeting point is worked out for at least, in robot lengths per second (a
@@ -92,12 +180,14 @@ const MIN_SPEED: f64 = 0.2;
 /// Time step of [`keeps_clear`] (s).
 const CLEARANCE_STEP: f64 = 0.05;
 
-/// Whether a robot driving `route` from arc `s` at `speed` keeps `margin` from an
-/// obstacle that keeps its heading and speed, over `horizon` seconds.
+/// Whether a robot driving `route` from arc `s`, `travelled(t)` along it after `t`
+/// seconds, keeps `margin` from an obstacle that keeps its heading and speed, over
+/// `horizon` seconds. The travel is the speed profile the robot will really drive (a
+/// detour checked at cruise speed is not safe for a robot that starts it from rest).
 pub fn keeps_clear(
     route: &Route,
     s: f64,
-    speed: f64,
+    travelled: &dyn Fn(f64) -> f64,
     footprint: &Footprint,
     obstacle: &Mover,
     margin: f64,
@@ -108,7 +198,7 @@ pub fn keeps_clear(
     let steps = (horizon / dt).ceil() as usize;
     (0..=steps).all(|k| {
         let t = k as f64 * dt;
-        let pose = route.pose_at(s + speed * t);
+        let pose = route.pose_at(s + travelled(t));
         let d = obstacle.speed * t;
         let o = &obstacle.pose;
         let o_pose = Pose2::new(o.x + d * o.theta.cos(), o.y + d * o.theta.sin(), o.theta);
@@ -121,6 +211,21 @@ pub fn keeps_clear(
         .unwrap_or(0.0);
         distance >= margin
     })
+}
+
+/// The distance travelled after `t` seconds by a robot that starts at `v0` and goes to
+/// `cruise` at `accel` (or down at `decel`), then keeps it: how a detour is driven.
+pub fn towards_cruise(v0: f64, cruise: f64, accel: f64, decel: f64) -> impl Fn(f64) -> f64 {
+    let rate = if cruise >= v0 { accel } else { -decel };
+    let ramp = if rate == 0.0 {
+        0.0
+    } else {
+        (cruise - v0) / rate
+    };
+    move |t: f64| {
+        let u = t.min(ramp);
+        v0 * u + 0.5 * rate * u * u + cruise * (t - u)
+    }
 }
 
 /// The GA settings of a detour.

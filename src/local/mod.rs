@@ -251,6 +251,21 @@ pub fn speed_cannot_help(
     in_lane_of(&rest, &robot.footprint, obstacle, margin)
 }
 
+/// Whether `obstacle` is one to pass rather than follow: ahead of the robot and slower
+/// than [`detour::PASSABLE_SPEED`] of the robot's cruise speed, or going the robot's way
+/// (within 30°) at less than that along it (a stopped car, a slow one). Whether it is in the robot's way
+/// is for the caller to check along the route.
+pub fn is_passable(robot: &Mover, obstacle: &Mover, limits: &SpeedLimits) -> bool {
+    let heading = robot.pose.heading();
+    let ahead = (obstacle.pose.position() - robot.pose.position()).dot(&heading) > 0.0;
+    let slow = detour::PASSABLE_SPEED * limits.cruise;
+    // standing or creeping whatever its heading, or slow along the robot's way; a mover
+    // crossing at speed passes by itself
+    let our_way = obstacle.pose.heading().dot(&heading) > ONCOMING_COS;
+    let progress = obstacle.speed * obstacle.pose.heading().dot(&heading);
+    ahead && (obstacle.speed < slow || (our_way && progress < slow))
+}
+
 /// Whether `obstacle` pursues the robot: behind it, faster than the robot's cruise speed,
 /// with the robot in its lane. Slowing down only lets it catch up.
 pub fn is_pursuer(robot: &Mover, obstacle: &Mover, limits: &SpeedLimits, margin: f64) -> bool {

@@ -1,13 +1,18 @@
-//! The detour for a head-on obstacle (docs/method.md §4): its lane made a virtual
-//! obstacle, a local GA path from the robot to a rejoin point of the global path beyond
-//! it, retried with more search and wider lanes before the robot gives up and brakes.
+//! The detour (docs/method.md §4.2): around a head-on obstacle's lane, or around an
+//! obstacle standing or creeping in the robot's way, made a virtual obstacle; a local GA
+//! path from the robot to a rejoin point of the global path beyond it, retried with more
+//! search and wider lanes before the robot gives up and keeps its speed command.
 
+use super::safety::first_contact_while_moving;
 use super::stepper::Stepper;
 use super::LocalPath;
 use crate::decision::Mover;
 use crate::ga::GaConfig;
 use crate::geometry::Pose2;
-use crate::local::detour::{keeps_clear, passing, plan_detour, DetourConfig};
+use crate::local::detour::{
+    keeps_clear, passing, passing_pursuer, passing_still, plan_detour, towards_cruise, DetourConfig,
+};
+use crate::local::{is_passable, is_pursuer};
 use crate::path::Route;
 use crate::planner::PlanRequest;
 use crate::Result;
@@ -67,7 +72,15 @@ impl Stepper<'_> {
         // more generations, a larger population, a wider passing buffer, before giving up
         // (each attempt with its own seed; the first usually succeeds)
         for (k, &(buffer, generations, population)) in DETOUR_ATTEMPTS.iter().enumerate() {
-            let Some(pass) = passing(&robot, &m, margin, clear_ahead, buffer) else {
+            let cruise = self.limits.cruise;
+            let pass = if is_passable(&robot, &m, &self.limits) {
+                passing_still(&robot, &m, margin, cruise, buffer)
+            } else if is_pursuer(&robot, &m, &self.limits, margin) {
+                passing_pursuer(&robot, &m, margin, cruise, buffer)
+            } else {
+                passing(&robot, &m, margin, clear_ahead, buffer)
+            };
+            let Some(pass) = pass else {
                 break;
             };
             let (rejoin_s, _) = global.project(&pass.rejoin);
@@ -99,16 +112,40 @@ impl Stepper<'_> {
             let candidate = route.spliced(s, &detour, global, rejoin_s);
             let horizon =
                 (detour.length() + 2.0 * self.footprint.length) / self.limits.cruise.max(0.1);
-            if !keeps_clear(
-                &candidate,
-                s,
-                self.limits.cruise,
-                &self.footprint,
-                &m,
-                margin,
-                horizon,
-            ) {
-                why = "the detour would meet the obstacle on its way".into();
+            let l = &self.limits;
+            let driven = towards_cruise(self.last_speed, l.cruise, l.max_accel, l.max_decel);
+            // every mover in view, at the speed profile the detour will be driven with
+            let range = self.scenario.robot.sensor_range;
+            let meets = movers.iter().enumerate().find_map(|(j, other)| {
+                let other =
+                    other.filter(|o| (o.pose.position() - pose.position()).norm() <= range)?;
+                // the detour's obstacle at the safety margin, the others without contact
+                let keep = if j == obstacle { margin } else { 0.0 };
+                (!keeps_clear(
+                    &candidate,
+                    s,
+                    &driven,
+                    &self.footprint,
+                    &other,
+                    keep,
+                    horizon,
+                ))
+                .then_some(j)
+            });
+            // and passive safety carries over: braking at once on the detour touches no
+            // mover while moving (the fallback the next step relies on)
+            let sensed = self.sensed(pose, movers);
+            let brake = self.profile(s, self.last_speed, -l.max_decel);
+            let meets = meets.or_else(|| {
+                first_contact_while_moving(&candidate, &brake, &self.footprint, &sensed)
+                    .map(|(j, _)| j)
+            });
+            if let Some(j) = meets {
+                why = if j == obstacle {
+                    "the detour would meet the obstacle on its way".into()
+                } else {
+                    format!("the detour would meet obstacle {j} on its way")
+                };
                 continue;
             }
             let detail = format!(

@@ -12,7 +12,8 @@ use crate::decision::{
     assess, assess_along_path, Action, Assessment, DecisionParams, Encounter, Mover,
 };
 use crate::geometry::{Footprint, Pose2};
-use crate::local::{respond, speed_cannot_help, Command, SpeedLimits};
+use crate::local::detour::{keeps_clear, towards_cruise};
+use crate::local::{is_passable, is_pursuer, respond, speed_cannot_help, Command, SpeedLimits};
 use crate::path::Route;
 use crate::planner::PlanResult;
 use crate::scenario::{DecisionMode, Scenario, MAX_SIM_STEPS};
@@ -31,6 +32,9 @@ struct Contact {
     s: f64,
     v: f64,
 }
+
+/// How long after a failed detour search for a mover the next one may start (s).
+const DETOUR_RETRY: f64 = 0.5;
 
 /// Conservative-advancement iterations within one step at most.
 const MAX_ADVANCES: usize = 10_000;
@@ -59,6 +63,9 @@ pub(super) struct Stepper<'a> {
     pub(super) fallback: Option<Command>,
     /// The mover the passive-safety check brakes for, while it does.
     pub(super) safety_braking: Option<usize>,
+    /// For every mover, the time before which no new detour is searched for it (one
+    /// failed search is not repeated every step).
+    pub(super) detour_retry: Vec<f64>,
 }
 
 impl<'a> Stepper<'a> {
@@ -94,6 +101,7 @@ impl<'a> Stepper<'a> {
             last_speed: r.speed,
             fallback: None,
             safety_braking: None,
+            detour_retry: vec![0.0; n],
         }
     }
 }
@@ -355,6 +363,7 @@ impl Stepper<'_> {
         let robot = Mover::new(*pose, v, self.footprint);
         let range = self.scenario.robot.sensor_range;
         let mut command = Command::Cruise;
+        let mut detour: Option<usize> = None;
         for (i, m) in movers.iter().enumerate() {
             let Some(m) = m else { continue };
             if (m.pose.position() - pose.position()).norm() > range {
@@ -411,7 +420,10 @@ impl Stepper<'_> {
                     )
                     .probability
                     > 0.0;
-            let clear = matches!(a.encounter, Encounter::Separating | Encounter::NoConflict)
+            // no risk now and none at cruise speed: a crossing that has passed is clear
+            // before it is classified as separating
+            let clear = (a.probability <= 0.0
+                || matches!(a.encounter, Encounter::Separating | Encounter::NoConflict))
                 && !resume_risky;
             if a.probability > 0.0 {
                 self.risky[i] = true;
@@ -427,7 +439,18 @@ impl Stepper<'_> {
                 );
             }
             if self.detour_for.is_some_and(|(o, _)| o == i) {
-                continue;
+                if self.detour_still_clear(m, (route, s), v) {
+                    continue;
+                }
+                // a change of speed (for another obstacle) broke the check it was taken on
+                self.detour_for = None;
+                self.event(
+                    t,
+                    Some(i),
+                    EventKind::Assessed,
+                    Some(&a),
+                    "the detour no longer keeps clear of it at this speed: assessed again".into(),
+                );
             }
             let mut c = respond(i, &a, &robot, m, &self.limits, self.params.safety_margin);
             if c == Command::Cruise && resume_risky {
@@ -437,10 +460,18 @@ impl Stepper<'_> {
                 c,
                 Command::EmergencyBrake | Command::Decelerate(_) | Command::Accelerate(_)
             );
-            if speed_only && speed_cannot_help(&robot, m, &self.limits, self.params.safety_margin) {
-                // try a detour; should none be found, the speed command still stands
-                self.fallback = Some(c);
-                c = Command::Detour { obstacle: i };
+            let slows_down = matches!(
+                c,
+                Command::EmergencyBrake | Command::Decelerate(_) | Command::Hold
+            );
+            let margin = self.params.safety_margin;
+            let detour_helps = (speed_only && speed_cannot_help(&robot, m, &self.limits, margin))
+                || (slows_down && self.blocks_the_way(m, (route, s), &robot))
+                || self.cannot_outrun(m, &robot);
+            if detour_helps && t >= self.detour_retry[i] && detour.is_none() {
+                // a detour, checked against every sensed mover; should none be found, the
+                // speed command for this obstacle still stands
+                detour = Some(i);
             }
             if c == Command::EmergencyBrake {
                 self.held[i] = true;
@@ -454,7 +485,15 @@ impl Stepper<'_> {
             }
             command = command.most_restrictive(c);
         }
-        command
+        // Decided together: the detour (checked against every mover in view before it is
+        // taken) over the speed commands, which remain the fallback.
+        match detour {
+            Some(obstacle) => {
+                self.fallback = Some(command);
+                Command::Detour { obstacle }
+            }
+            None => command,
+        }
     }
 
     /// The decision algorithm for `robot` and one obstacle, in the scenario's mode (the
@@ -494,6 +533,7 @@ impl Stepper<'_> {
                     return Ok(command);
                 }
                 Err(why) => {
+                    self.detour_retry[obstacle] = t + DETOUR_RETRY;
                     command = self.fallback.take().unwrap_or(Command::EmergencyBrake);
                     self.held[obstacle] = command == Command::EmergencyBrake;
                     let robot = Mover::new(*pose, self.last_speed, self.footprint);
@@ -530,8 +570,19 @@ impl Stepper<'_> {
 }
 
 impl Stepper<'_> {
+    /// The movers in sensor range of the robot at `pose`, with their indices.
+    pub(super) fn sensed(&self, pose: &Pose2, movers: &[Option<Mover>]) -> Vec<(usize, Mover)> {
+        let range = self.scenario.robot.sensor_range;
+        movers
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| m.map(|m| (i, m)))
+            .filter(|(_, m)| (m.pose.position() - pose.position()).norm() <= range)
+            .collect()
+    }
+
     /// One control step at `a` from arc `s` at speed `v`, then braking to rest.
-    fn profile(&self, s: f64, v: f64, a: f64) -> BrakingProfile {
+    pub(super) fn profile(&self, s: f64, v: f64, a: f64) -> BrakingProfile {
         let l = &self.limits;
         BrakingProfile::new(s, v, a, self.scenario.sim.dt, l.max_speed, l.max_decel)
     }
@@ -548,13 +599,7 @@ impl Stepper<'_> {
         v: f64,
         movers: &[Option<Mover>],
     ) -> f64 {
-        let range = self.scenario.robot.sensor_range;
-        let sensed: Vec<(usize, Mover)> = movers
-            .iter()
-            .enumerate()
-            .filter_map(|(i, m)| m.map(|m| (i, m)))
-            .filter(|(_, m)| (m.pose.position() - pose.position()).norm() <= range)
-            .collect();
+        let sensed = self.sensed(pose, movers);
         let brake = -self.limits.max_decel;
         let (footprint, profile_of) = (self.footprint, |a: f64| self.profile(s, v, a));
         let contact =
@@ -600,5 +645,58 @@ impl Stepper<'_> {
         }
         self.safety_braking = Some(i);
         brake
+    }
+}
+
+impl Stepper<'_> {
+    /// Whether `m` stands or creeps in the robot's way: passable (see
+    /// [`crate::local::is_passable`]) and within the safety margin of the robot driving
+    /// its route at cruise speed as far as the sensor reaches.
+    fn blocks_the_way(&self, m: &Mover, (route, s): (&Route, f64), robot: &Mover) -> bool {
+        let cruise = self.limits.cruise.max(1e-3);
+        is_passable(robot, m, &self.limits)
+            && !keeps_clear(
+                route,
+                s,
+                &|t| cruise * t,
+                &self.footprint,
+                m,
+                self.params.safety_margin,
+                self.scenario.robot.sensor_range / cruise,
+            )
+    }
+
+    /// Whether `m` pursues the robot in its lane and speeding up will not keep it off:
+    /// it is faster than the robot may go, or the robot is braking (for it or another).
+    fn cannot_outrun(&self, m: &Mover, robot: &Mover) -> bool {
+        let l = &self.limits;
+        let braking = self.safety_braking.is_some()
+            || matches!(
+                self.last_command,
+                Command::EmergencyBrake | Command::Decelerate(_) | Command::Hold
+            );
+        is_pursuer(robot, m, l, self.params.safety_margin)
+            && (m.speed * m.pose.heading().dot(&robot.pose.heading()) >= l.max_speed || braking)
+    }
+
+    /// Whether the rest of the detour, driven from speed `v` back to cruise speed, still
+    /// keeps the safety margin from `m`, the obstacle it was planned for: a detour is
+    /// valid only for the speed profile it was checked with.
+    fn detour_still_clear(&self, m: &Mover, (route, s): (&Route, f64), v: f64) -> bool {
+        let Some((_, end)) = self.detour_for else {
+            return false;
+        };
+        let l = &self.limits;
+        let driven = towards_cruise(v, l.cruise, l.max_accel, l.max_decel);
+        let horizon = ((end - s).max(0.0) + 2.0 * self.footprint.length) / l.cruise.max(0.1);
+        keeps_clear(
+            route,
+            s,
+            &driven,
+            &self.footprint,
+            m,
+            self.params.safety_margin,
+            horizon,
+        )
     }
 }
