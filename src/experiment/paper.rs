@@ -9,7 +9,7 @@ use super::{place_on_plan, planned_track, MoverKind, Placement};
 use crate::cancel::Cancel;
 use crate::na::Point2;
 use crate::planner::{plan_with_observer, PlanResult};
-use crate::scenario::{MovingObstacle, Scenario};
+use crate::scenario::{MovingObstacle, PlannerMode, Scenario};
 use crate::sim::simulate_cancellable;
 use crate::world::World;
 use crate::Result;
@@ -88,9 +88,17 @@ pub fn paper_experiment(seed: u64, cancel: &Cancel) -> Result<(Scenario, PlanRes
     let mut scenario = Scenario::from_json(PAPER_WORLD)?;
     scenario.moving_obstacles.clear();
     scenario.planner.seed = seed;
+    // The paper's planner: one GA run, `K` fixed (the extended planner is the default).
+    scenario.planner.mode = PlannerMode::Paper;
     scenario.name = Some("paper_experiment".into());
+    let (k, init) = (
+        scenario.planner.control_points,
+        scenario.planner.init.as_str(),
+    );
     scenario.description = Some(format!(
-        "The paper's experiment (Xidias 2021, Figures 10-14), seed {seed}: robot speed 1; \
+        "The paper's experiment (Xidias 2021, Figures 10-14), seed {seed}: the path planned \
+         by the paper's planner (planner.mode = \"paper\", {k} control points fixed, init = \
+         \"{init}\"); robot speed 1; \
          a mover at 1.4 crosses the path at right angles {CROSSING_LEAD} s after the robot \
          would reach the crossing (the robot accelerates), a second comes head-on along the \
          path after it (the robot detours)."

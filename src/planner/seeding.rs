@@ -25,83 +25,188 @@ pub fn coarse_route(
     goal: Point2<f64>,
     d_safe: f64,
 ) -> Option<Vec<Point2<f64>>> {
-    let bump = world.bump_surface();
-    let ng = bump.ng();
-    let n = world.normalization();
-    let bounds = world.bounds();
-    let margin = node_margin(world, d_safe);
-    let nodes: Vec<Point2<f64>> = bump
-        .net()
-        .iter()
-        .map(|p| n.to_world(&Point2::new(p.x, p.y)))
-        .collect();
-    let free: Vec<bool> = nodes
-        .iter()
-        .map(|p| {
-            bounds.inner_distance(p) >= margin
-                && world.planning_obstacles().distance_to_point(p) >= margin
-        })
-        .collect();
-    let nearest_free = |target: Point2<f64>| {
-        (0..nodes.len()).filter(|&i| free[i]).min_by(|&a, &b| {
-            (nodes[a] - target)
-                .norm()
-                .total_cmp(&(nodes[b] - target).norm())
-        })
-    };
-    let (from, to) = (nearest_free(start)?, nearest_free(goal)?);
+    distinct_routes(world, start, goal, d_safe, 1)
+        .into_iter()
+        .next()
+}
 
-    // A* on the 8-connected grid, costs in world units; f64 costs ordered by their bits
-    // (valid for non-negative floats) keep the heap deterministic.
-    let h = |i: usize| (nodes[i] - nodes[to]).norm();
-    let mut g = vec![f64::INFINITY; nodes.len()];
-    let mut parent = vec![usize::MAX; nodes.len()];
-    let mut open = BinaryHeap::new();
-    g[from] = 0.0;
-    open.push(Reverse((h(from).to_bits(), from)));
-    while let Some(Reverse((_, i))) = open.pop() {
-        if i == to {
+/// How much more a step costs near an earlier route, when looking for another one.
+const DETOUR_PENALTY: f64 = 4.0;
+
+/// Up to `count` coarse routes (see [`coarse_route`]) that go different ways round the
+/// obstacles: the first is the shortest; each next one is the shortest when every grid
+/// node near an earlier route (within two node margins, the ends excepted) costs
+/// [`DETOUR_PENALTY`] times more, and is kept only when it strays from every earlier route
+/// by more than that distance somewhere. Different routes seed different homotopy
+/// classes, so one short class that the curvature bound cannot follow does not take the
+/// whole population.
+pub fn distinct_routes(
+    world: &World,
+    start: Point2<f64>,
+    goal: Point2<f64>,
+    d_safe: f64,
+    count: usize,
+) -> Vec<Vec<Point2<f64>>> {
+    let Some(grid) = FreeGrid::new(world, start, goal, d_safe) else {
+        return Vec::new();
+    };
+    let near = 2.0 * grid.margin;
+    let mut weight = vec![1.0; grid.nodes.len()];
+    let mut routes: Vec<Vec<Point2<f64>>> = Vec::new();
+    // A few more searches than routes wanted: a penalised search may find a known way.
+    for _ in 0..2 * count {
+        if routes.len() == count {
             break;
         }
-        let (r, c) = ((i / ng) as isize, (i % ng) as isize);
-        for (dr, dc) in [
-            (-1, -1),
-            (-1, 0),
-            (-1, 1),
-            (0, -1),
-            (0, 1),
-            (1, -1),
-            (1, 0),
-            (1, 1),
-        ] {
-            let (nr, nc) = (r + dr, c + dc);
-            if nr < 0 || nc < 0 || nr >= ng as isize || nc >= ng as isize {
-                continue;
+        let Some(route) = grid.search(&weight) else {
+            break;
+        };
+        let strays =
+            |other: &Vec<Point2<f64>>| route.iter().any(|p| distance_to_polyline(p, other) > near);
+        if routes.iter().all(strays) {
+            for (i, node) in grid.nodes.iter().enumerate() {
+                let by_ends = (node - start).norm() < near || (node - goal).norm() < near;
+                if !by_ends && distance_to_polyline(node, &route) < near {
+                    weight[i] = DETOUR_PENALTY;
+                }
             }
-            let j = nr as usize * ng + nc as usize;
-            if !free[j] {
-                continue;
-            }
-            let cost = g[i] + (nodes[j] - nodes[i]).norm();
-            if cost < g[j] {
-                g[j] = cost;
-                parent[j] = i;
-                open.push(Reverse(((cost + h(j)).to_bits(), j)));
+            routes.push(route);
+        } else {
+            // Known already: push the search further off it.
+            for w in weight.iter_mut().filter(|w| **w > 1.0) {
+                *w *= DETOUR_PENALTY;
             }
         }
     }
-    if !g[to].is_finite() {
-        return None;
+    routes
+}
+
+/// Distance from a point to a polyline.
+fn distance_to_polyline(p: &Point2<f64>, line: &[Point2<f64>]) -> f64 {
+    line.windows(2)
+        .map(|w| {
+            let d = w[1] - w[0];
+            let t = ((p - w[0]).dot(&d) / d.norm_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+            (w[0] + d * t - p).norm()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The Bump-Surface grid's nodes with room for the robot, and the ends of the query.
+struct FreeGrid {
+    ng: usize,
+    nodes: Vec<Point2<f64>>,
+    free: Vec<bool>,
+    margin: f64,
+    start: Point2<f64>,
+    goal: Point2<f64>,
+    from: usize,
+    to: usize,
+}
+
+impl FreeGrid {
+    fn new(world: &World, start: Point2<f64>, goal: Point2<f64>, d_safe: f64) -> Option<Self> {
+        let bump = world.bump_surface();
+        let ng = bump.ng();
+        let n = world.normalization();
+        let bounds = world.bounds();
+        let margin = node_margin(world, d_safe);
+        let nodes: Vec<Point2<f64>> = bump
+            .net()
+            .iter()
+            .map(|p| n.to_world(&Point2::new(p.x, p.y)))
+            .collect();
+        let free: Vec<bool> = nodes
+            .iter()
+            .map(|p| {
+                bounds.inner_distance(p) >= margin
+                    && world.planning_obstacles().distance_to_point(p) >= margin
+            })
+            .collect();
+        let nearest_free = |target: Point2<f64>| {
+            (0..nodes.len()).filter(|&i| free[i]).min_by(|&a, &b| {
+                (nodes[a] - target)
+                    .norm()
+                    .total_cmp(&(nodes[b] - target).norm())
+            })
+        };
+        let (from, to) = (nearest_free(start)?, nearest_free(goal)?);
+        Some(FreeGrid {
+            ng,
+            nodes,
+            free,
+            margin,
+            start,
+            goal,
+            from,
+            to,
+        })
     }
-    let mut route = vec![goal, nodes[to]];
-    let mut i = to;
-    while i != from {
-        i = parent[i];
-        route.push(nodes[i]);
+
+    /// The cheapest route when a step into node `j` costs its length times `weight[j]`.
+    fn search(&self, weight: &[f64]) -> Option<Vec<Point2<f64>>> {
+        let FreeGrid {
+            ng,
+            ref nodes,
+            ref free,
+            start,
+            goal,
+            from,
+            to,
+            ..
+        } = *self;
+        // A* on the 8-connected grid, costs in world units; f64 costs ordered by their bits
+        // (valid for non-negative floats) keep the heap deterministic.
+        let h = |i: usize| (nodes[i] - nodes[to]).norm();
+        let mut g = vec![f64::INFINITY; nodes.len()];
+        let mut parent = vec![usize::MAX; nodes.len()];
+        let mut open = BinaryHeap::new();
+        g[from] = 0.0;
+        open.push(Reverse((h(from).to_bits(), from)));
+        while let Some(Reverse((_, i))) = open.pop() {
+            if i == to {
+                break;
+            }
+            let (r, c) = ((i / ng) as isize, (i % ng) as isize);
+            for (dr, dc) in [
+                (-1, -1),
+                (-1, 0),
+                (-1, 1),
+                (0, -1),
+                (0, 1),
+                (1, -1),
+                (1, 0),
+                (1, 1),
+            ] {
+                let (nr, nc) = (r + dr, c + dc);
+                if nr < 0 || nc < 0 || nr >= ng as isize || nc >= ng as isize {
+                    continue;
+                }
+                let j = nr as usize * ng + nc as usize;
+                if !free[j] {
+                    continue;
+                }
+                let cost = g[i] + weight[j] * (nodes[j] - nodes[i]).norm();
+                if cost < g[j] {
+                    g[j] = cost;
+                    parent[j] = i;
+                    open.push(Reverse(((cost + h(j)).to_bits(), j)));
+                }
+            }
+        }
+        if !g[to].is_finite() {
+            return None;
+        }
+        let mut route = vec![goal, nodes[to]];
+        let mut i = to;
+        while i != from {
+            i = parent[i];
+            route.push(nodes[i]);
+        }
+        route.push(start);
+        route.reverse();
+        Some(route)
     }
-    route.push(start);
-    route.reverse();
-    Some(route)
 }
 
 /// `count` points spread at equal arc length along the inside of a polyline (its ends

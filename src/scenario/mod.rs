@@ -19,8 +19,8 @@ mod validate;
 
 pub use schema::json_schema;
 pub use types::{
-    DecisionConfig, DecisionMode, InitKind, MovingObstacle, PlannerConfig, Pose, Robot, Scenario,
-    SimConfig, StaticObstacle, WorldBounds,
+    DecisionConfig, DecisionMode, InitKind, MovingObstacle, PlannerConfig, PlannerMode, Pose,
+    Robot, Scenario, SimConfig, StaticObstacle, WorldBounds,
 };
 pub use validate::{
     max_grid, validate, MAX_CONTROL_POINTS, MAX_GENERATIONS, MAX_GRID_BYTES, MAX_OBSTACLE_VERTICES,

@@ -255,6 +255,16 @@ pub struct PlannerConfig {
     /// a coarse A* route on the Bump-Surface grid; "random" draws every chromosome
     /// uniformly, as the paper does.
     pub init: InitKind,
+    /// Which planner runs: "extended" (default) runs the GA as configured and, when its
+    /// best path is infeasible, runs it again with more control points, seeded from
+    /// several distinct A* routes and the best path so far, up to
+    /// `max_control_points`, then polishes the feasible best; "paper" runs the GA once
+    /// with `control_points` fixed, as the paper does (docs/method.md §3, §6).
+    pub mode: PlannerMode,
+    /// The most control points the extended planner goes to (>= `control_points`, at
+    /// most 256). Ignored by the paper's mode. Default 24.
+    #[schemars(range(min = 3, max = 256))]
+    pub max_control_points: usize,
     /// Best chromosomes copied unchanged into the next generation (< `population`).
     /// Default 2.
     pub elitism: usize,
@@ -283,9 +293,34 @@ impl Default for PlannerConfig {
             threads: 2,
             fill_narrow_passages: true,
             init: InitKind::Seeded,
+            mode: PlannerMode::Extended,
+            max_control_points: 24,
             elitism: 2,
             stall_generations: None,
             time_limit: None,
+        }
+    }
+}
+
+/// Which global planner runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum PlannerMode {
+    /// The paper's planner: one GA run with `control_points` fixed.
+    Paper,
+    /// The paper's GA run first; when its path is infeasible, runs with more control
+    /// points from several distinct A* routes, and a final polish (an extension beyond the
+    /// paper, docs/method.md §6).
+    #[default]
+    Extended,
+}
+
+impl PlannerMode {
+    /// The mode's name in files and results.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            PlannerMode::Paper => "paper",
+            PlannerMode::Extended => "extended",
         }
     }
 }
@@ -301,6 +336,16 @@ pub enum InitKind {
     /// than the paper's random start, with the same GA otherwise.
     #[default]
     Seeded,
+}
+
+impl InitKind {
+    /// The kind's name in files and results.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            InitKind::Random => "random",
+            InitKind::Seeded => "seeded",
+        }
+    }
 }
 
 /// Settings of the decision algorithm (paper section 4.1) and of the local planner's

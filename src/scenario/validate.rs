@@ -237,6 +237,18 @@ fn check_planner(planner: &PlannerConfig) -> Result<()> {
         3,
         MAX_CONTROL_POINTS,
     )?;
+    require(
+        planner.max_control_points >= planner.control_points,
+        "planner.max_control_points",
+        format!(">= planner.control_points = {}", planner.control_points),
+        planner.max_control_points,
+    )?;
+    within(
+        "planner.max_control_points",
+        planner.max_control_points,
+        3,
+        MAX_CONTROL_POINTS,
+    )?;
     if let Some(samples) = planner.samples {
         within("planner.samples", samples, 3, MAX_SAMPLES)?;
     }

@@ -1,0 +1,141 @@
+//! The outcome of a planning query and its JSON.
+
+use serde::Serialize;
+use serde_json::{json, Value};
+
+use super::PlanStatus;
+use crate::ga::GenerationStats;
+use crate::path::{EvaluatedPath, PathLimits};
+use crate::scenario::PlannerMode;
+
+/// One GA run of a query.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Attempt {
+    /// Control points `K` of its paths.
+    pub control_points: usize,
+    /// Its seed.
+    pub seed: u64,
+    /// Generations run after the initial population.
+    pub generations: usize,
+    /// Chromosomes scored.
+    pub evaluations: usize,
+    /// What its best path was worth.
+    pub status: PlanStatus,
+}
+
+/// The outcome of a planning query.
+#[derive(Debug, Clone)]
+pub struct PlanResult {
+    /// What the path is worth.
+    pub status: PlanStatus,
+    /// Why, in words, when the status is not `Exact`.
+    pub reason: Option<String>,
+    /// The best path found, evaluated in full; `None` for an invalid start or goal.
+    pub path: Option<EvaluatedPath>,
+    /// The planner that found it.
+    pub mode: PlannerMode,
+    /// The GA runs, in order (one in the paper's mode; none for an invalid start or goal
+    /// or an adopted path).
+    pub attempts: Vec<Attempt>,
+    /// Per generation, the initial population first; the runs one after another.
+    pub history: Vec<GenerationStats>,
+    /// Chromosomes scored.
+    pub evaluations: usize,
+    /// Wall-clock time of the query.
+    pub elapsed_s: f64,
+    /// The seed used.
+    pub seed: u64,
+    /// Worker threads used.
+    pub threads: usize,
+    /// The bounds the path was held to.
+    pub limits: PathLimits,
+    /// Things the caller should know (a capped thread count, say).
+    pub warnings: Vec<String>,
+}
+
+impl PlanResult {
+    /// Whether the path meets every constraint.
+    pub fn feasible(&self) -> bool {
+        self.path.as_ref().is_some_and(|p| p.evaluation.feasible)
+    }
+
+    /// The result in one line: status, path figures against their bounds, search effort.
+    pub fn summary(&self) -> String {
+        let Some(path) = &self.path else {
+            return format!(
+                "{}: {}",
+                self.status.as_str(),
+                self.reason.as_deref().unwrap_or("")
+            );
+        };
+        let e = &path.evaluation;
+        let mut text = format!(
+            "{} ({} planner{}): path of {} control points, length {:.3} ({:.3} on the Bump-Surface), max curvature {:.3} of {:.3} allowed, min clearance {:.3} (d_safe {}); {} generations, {} evaluations in {:.2} s with {} thread(s), seed {}.",
+            self.status.as_str(),
+            self.mode.as_str(),
+            match self.attempts.len() {
+                0 | 1 => String::new(),
+                n => format!(", {n} runs"),
+            },
+            path.control_points.len(),
+            e.length,
+            e.surface_length,
+            e.max_curvature,
+            self.limits.max_curvature,
+            e.min_clearance,
+            self.limits.d_safe,
+            self.generations(),
+            self.evaluations,
+            self.elapsed_s,
+            self.threads,
+            self.seed
+        );
+        if let Some(reason) = &self.reason {
+            text.push(' ');
+            text.push_str(reason);
+        }
+        text
+    }
+
+    /// Generations run after the initial populations, over every run.
+    pub fn generations(&self) -> usize {
+        self.history
+            .len()
+            .saturating_sub(self.attempts.len().max(1))
+    }
+
+    /// The result as JSON: the path's fields (`null` figures and empty arrays without a
+    /// path) and the search's.
+    pub fn to_value(&self) -> Value {
+        let mut value = match &self.path {
+            Some(path) => path.to_value(),
+            None => json!({
+                "feasible": false, "length": null, "surface_length": null,
+                "max_curvature": null, "max_curvature_discrete": null, "min_clearance": null,
+                "violations": null, "curvature_limit": self.limits.max_curvature,
+                "d_safe": self.limits.d_safe, "samples": 0, "sample_spacing": null,
+                "control_points": [], "poses": [], "curvature": [], "clearance": [],
+            }),
+        };
+        let search = json!({
+            "status": self.status.as_str(),
+            "reason": self.reason,
+            "history": self.history.iter().map(|h| h.best_fitness).collect::<Vec<_>>(),
+            "mean_fitness": self.history.iter().map(|h| h.mean_fitness).collect::<Vec<_>>(),
+            "feasible_count": self.history.iter().map(|h| h.feasible).collect::<Vec<_>>(),
+            "best_feasible": self.history.iter().map(|h| h.best_feasible).collect::<Vec<_>>(),
+            "generations": self.generations(),
+            "mode": self.mode,
+            "attempts": self.attempts,
+            "evaluations": self.evaluations,
+            "elapsed_s": self.elapsed_s,
+            "seed": self.seed,
+            "threads": self.threads,
+            "warnings": self.warnings,
+        });
+        if let (Value::Object(v), Value::Object(s)) = (&mut value, search) {
+            v.extend(s);
+        }
+        value
+    }
+}
