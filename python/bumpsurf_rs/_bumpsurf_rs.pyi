@@ -12,6 +12,7 @@ from bumpsurf_rs.types import (
     Action,
     AssessmentArrays,
     AssessmentColumns,
+    AttemptDict,
     DecisionDict,
     Encounter,
     EventDict,
@@ -168,6 +169,10 @@ class PlanResult(PathEvaluation):
     ) -> Literal["exact", "approximate", "invalid_start", "invalid_goal", "timeout"]: ...
     @property
     def reason(self) -> str | None: ...
+    @property
+    def mode(self) -> Literal["extended", "paper"]: ...
+    @property
+    def attempts(self) -> list[AttemptDict]: ...
     @property
     def history(self) -> FloatArray: ...
     @property

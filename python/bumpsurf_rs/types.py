@@ -12,6 +12,7 @@ __all__ = [
     "Action",
     "AssessmentArrays",
     "AssessmentColumns",
+    "AttemptDict",
     "DecisionDict",
     "Encounter",
     "EventDict",
@@ -86,9 +87,21 @@ class PlannerDict(TypedDict):
     threads: int
     fill_narrow_passages: bool
     init: Literal["random", "seeded"]
+    mode: Literal["extended", "paper"]
+    max_control_points: int
     elitism: int
     stall_generations: int | None
     time_limit: float | None
+
+
+class AttemptDict(TypedDict):
+    """One GA run of a plan (``PlanResult.attempts``)."""
+
+    control_points: int
+    seed: int
+    generations: int
+    evaluations: int
+    status: Literal["exact", "approximate", "invalid_start", "invalid_goal", "timeout"]
 
 
 class DecisionDict(TypedDict):

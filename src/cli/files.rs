@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+use serde::Deserialize;
+
 use crate::na::Point2;
 use crate::planner::{adopt_path, PlanResult};
 use crate::scenario::Scenario;
@@ -71,6 +73,13 @@ pub fn check_writable(out: &Path) -> Result<(), Error> {
     Ok(())
 }
 
+/// What is read back of a saved plan: its control polygon, `[x, y]` rows (exactly two
+/// numbers each: a third column is a mistake, not something to drop).
+#[derive(Deserialize)]
+struct SavedPlan {
+    control_points: Vec<[f64; 2]>,
+}
+
 /// The plan saved by `bumpsurf plan -o` (only its `control_points` are read), evaluated
 /// again in `scenario`'s world, so that a plan from another scenario is scored honestly.
 pub fn read_plan(scenario: &Scenario, file: &Path) -> Result<PlanResult, Error> {
@@ -79,27 +88,15 @@ pub fn read_plan(scenario: &Scenario, file: &Path) -> Result<PlanResult, Error> 
         path: path.clone(),
         source,
     })?;
-    let value: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| Error::argument("--plan", format!("{path}: {e}")))?;
-    let rows = value["control_points"].as_array().ok_or_else(|| {
-        Error::argument(
-            "--plan",
-            format!("{path}: no control_points list of [x, y] rows"),
-        )
+    let mut reader = serde_json::Deserializer::from_str(&text);
+    let plan: SavedPlan = serde_path_to_error::deserialize(&mut reader).map_err(|e| {
+        let at = e.path().to_string();
+        Error::argument("--plan", format!("{path}: {at}: {}", e.into_inner()))
     })?;
-    let mut points = Vec::with_capacity(rows.len());
-    for (i, row) in rows.iter().enumerate() {
-        // Exactly two numbers: a third column is a mistake, not something to drop.
-        let xy = row
-            .as_array()
-            .filter(|r| r.len() == 2)
-            .and_then(|r| Some(Point2::new(r[0].as_f64()?, r[1].as_f64()?)));
-        points.push(xy.ok_or_else(|| {
-            Error::argument(
-                "--plan",
-                format!("{path}: control_points[{i}] must be [x, y], got {row}"),
-            )
-        })?);
-    }
+    let points: Vec<Point2<f64>> = plan
+        .control_points
+        .iter()
+        .map(|&[x, y]| Point2::new(x, y))
+        .collect();
     adopt_path(scenario, &points)
 }

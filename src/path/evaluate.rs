@@ -22,7 +22,7 @@
 
 use parry2d_f64::na::{Point2, Vector2};
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use super::certify::{certify, Grade, Probe, Station, Target};
 use crate::geometry::Pose2;
@@ -131,32 +131,120 @@ pub struct EvaluatedPath {
 }
 
 impl EvaluatedPath {
-    /// The path as JSON (arrays as nested lists).
+    /// The path as JSON (arrays as nested lists): its [`PathRecord`].
     pub fn to_value(&self) -> Value {
-        let e = &self.evaluation;
-        let s = &self.samples;
-        json!({
-            "feasible": e.feasible,
-            "length": e.length,
-            "surface_length": e.surface_length,
-            "max_curvature": e.max_curvature,
-            "max_curvature_discrete": e.max_curvature_discrete,
-            "min_clearance": e.min_clearance,
-            "violations": {
-                "curvature_excess": e.curvature_excess,
-                "clearance_shortfall": e.clearance_shortfall,
-                "clearance_stretches": e.clearance_violations,
-            },
-            "curvature_limit": self.limits.max_curvature,
-            "d_safe": self.limits.d_safe,
-            "samples": e.samples,
-            "clearance_checks": e.clearance_checks,
-            "sample_spacing": e.sample_spacing,
-            "control_points": self.control_points.iter().map(|p| [p.x, p.y]).collect::<Vec<_>>(),
-            "poses": s.poses.iter().map(|p| [p.x, p.y, p.theta]).collect::<Vec<_>>(),
-            "curvature": s.curvature,
-            "clearance": s.clearance,
-        })
+        serde_json::to_value(PathRecord::of(self)).expect("a path record is JSON")
+    }
+}
+
+impl Serialize for EvaluatedPath {
+    fn serialize<S: serde::Serializer>(
+        &self,
+        serializer: S,
+    ) -> std::result::Result<S::Ok, S::Error> {
+        PathRecord::of(self).serialize(serializer)
+    }
+}
+
+/// What a path's JSON holds: its figures against its bounds and its samples as plain
+/// lists. [`PathRecord::none`] is the same record for no path at all: every figure
+/// `null`, every list empty, so a result has the same keys with or without a path.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PathRecord<'a> {
+    /// Whether every constraint holds.
+    pub feasible: bool,
+    /// Length in the plane.
+    pub length: Option<f64>,
+    /// Length on the Bump-Surface.
+    pub surface_length: Option<f64>,
+    /// Largest curvature (closed form on every span).
+    pub max_curvature: Option<f64>,
+    /// Largest curvature at the samples.
+    pub max_curvature_discrete: Option<f64>,
+    /// Smallest clearance, certified.
+    pub min_clearance: Option<f64>,
+    /// By how much the bounds are missed.
+    pub violations: Option<Violations>,
+    /// The curvature bound.
+    pub curvature_limit: f64,
+    /// The clearance bound.
+    pub d_safe: f64,
+    /// Samples of the evaluation.
+    pub samples: usize,
+    /// Clearance queries made.
+    pub clearance_checks: usize,
+    /// Arc length between samples.
+    pub sample_spacing: Option<f64>,
+    /// The control polygon, `[x, y]` rows.
+    pub control_points: Vec<[f64; 2]>,
+    /// The samples' poses, `[x, y, theta]` rows.
+    pub poses: Vec<[f64; 3]>,
+    /// Curvature at each sample.
+    pub curvature: &'a [f64],
+    /// Clearance at each sample.
+    pub clearance: &'a [f64],
+}
+
+/// By how much a path misses its bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Violations {
+    /// Relative excess of the largest curvature over the bound (0 when within).
+    pub curvature_excess: f64,
+    /// Total clearance shortfall below `d_safe`.
+    pub clearance_shortfall: f64,
+    /// Stretches closer than `d_safe`.
+    pub clearance_stretches: usize,
+}
+
+impl<'a> PathRecord<'a> {
+    /// The record of a path.
+    pub fn of(path: &'a EvaluatedPath) -> Self {
+        let e = &path.evaluation;
+        let s = &path.samples;
+        PathRecord {
+            feasible: e.feasible,
+            length: Some(e.length),
+            surface_length: Some(e.surface_length),
+            max_curvature: Some(e.max_curvature),
+            max_curvature_discrete: Some(e.max_curvature_discrete),
+            min_clearance: Some(e.min_clearance),
+            violations: Some(Violations {
+                curvature_excess: e.curvature_excess,
+                clearance_shortfall: e.clearance_shortfall,
+                clearance_stretches: e.clearance_violations,
+            }),
+            curvature_limit: path.limits.max_curvature,
+            d_safe: path.limits.d_safe,
+            samples: e.samples,
+            clearance_checks: e.clearance_checks,
+            sample_spacing: Some(e.sample_spacing),
+            control_points: path.control_points.iter().map(|p| [p.x, p.y]).collect(),
+            poses: s.poses.iter().map(|p| [p.x, p.y, p.theta]).collect(),
+            curvature: &s.curvature,
+            clearance: &s.clearance,
+        }
+    }
+
+    /// The record of no path under `limits`.
+    pub fn none(limits: &PathLimits) -> Self {
+        PathRecord {
+            feasible: false,
+            length: None,
+            surface_length: None,
+            max_curvature: None,
+            max_curvature_discrete: None,
+            min_clearance: None,
+            violations: None,
+            curvature_limit: limits.max_curvature,
+            d_safe: limits.d_safe,
+            samples: 0,
+            clearance_checks: 0,
+            sample_spacing: None,
+            control_points: Vec::new(),
+            poses: Vec::new(),
+            curvature: &[],
+            clearance: &[],
+        }
     }
 }
 

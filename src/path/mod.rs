@@ -9,6 +9,7 @@ pub mod route;
 
 pub use encoding::PathEncoding;
 pub use evaluate::{
-    EvaluatedPath, Evaluation, PathEvaluator, PathLimits, PathSamples, PieceFigures, Scratch,
+    EvaluatedPath, Evaluation, PathEvaluator, PathLimits, PathRecord, PathSamples, PieceFigures,
+    Scratch, Violations,
 };
 pub use route::Route;

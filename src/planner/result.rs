@@ -1,11 +1,11 @@
 //! The outcome of a planning query and its JSON.
 
 use serde::Serialize;
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use super::PlanStatus;
 use crate::ga::GenerationStats;
-use crate::path::{EvaluatedPath, PathLimits};
+use crate::path::{EvaluatedPath, PathLimits, PathRecord};
 use crate::scenario::PlannerMode;
 
 /// One GA run of a query.
@@ -70,13 +70,8 @@ impl PlanResult {
         };
         let e = &path.evaluation;
         let mut text = format!(
-            "{} ({} planner{}): path of {} control points, length {:.3} ({:.3} on the Bump-Surface), max curvature {:.3} of {:.3} allowed, min clearance {:.3} (d_safe {}); {} generations, {} evaluations in {:.2} s with {} thread(s), seed {}.",
+            "{}: path of {} control points, length {:.3} ({:.3} on the Bump-Surface), max curvature {:.3} of {:.3} allowed, min clearance {:.3} (d_safe {}); {} generations, {} evaluations in {:.2} s with {} thread(s), seed {}; the {} planner{}.",
             self.status.as_str(),
-            self.mode.as_str(),
-            match self.attempts.len() {
-                0 | 1 => String::new(),
-                n => format!(", {n} runs"),
-            },
             path.control_points.len(),
             e.length,
             e.surface_length,
@@ -88,7 +83,12 @@ impl PlanResult {
             self.evaluations,
             self.elapsed_s,
             self.threads,
-            self.seed
+            self.seed,
+            self.mode.as_str(),
+            match self.attempts.len() {
+                0 | 1 => String::new(),
+                n => format!(", {n} GA runs"),
+            },
         );
         if let Some(reason) = &self.reason {
             text.push(' ');
@@ -104,38 +104,60 @@ impl PlanResult {
             .saturating_sub(self.attempts.len().max(1))
     }
 
-    /// The result as JSON: the path's fields (`null` figures and empty arrays without a
-    /// path) and the search's.
+    /// The result as JSON: its [`Serialize`] record.
     pub fn to_value(&self) -> Value {
-        let mut value = match &self.path {
-            Some(path) => path.to_value(),
-            None => json!({
-                "feasible": false, "length": null, "surface_length": null,
-                "max_curvature": null, "max_curvature_discrete": null, "min_clearance": null,
-                "violations": null, "curvature_limit": self.limits.max_curvature,
-                "d_safe": self.limits.d_safe, "samples": 0, "sample_spacing": null,
-                "control_points": [], "poses": [], "curvature": [], "clearance": [],
-            }),
-        };
-        let search = json!({
-            "status": self.status.as_str(),
-            "reason": self.reason,
-            "history": self.history.iter().map(|h| h.best_fitness).collect::<Vec<_>>(),
-            "mean_fitness": self.history.iter().map(|h| h.mean_fitness).collect::<Vec<_>>(),
-            "feasible_count": self.history.iter().map(|h| h.feasible).collect::<Vec<_>>(),
-            "best_feasible": self.history.iter().map(|h| h.best_feasible).collect::<Vec<_>>(),
-            "generations": self.generations(),
-            "mode": self.mode,
-            "attempts": self.attempts,
-            "evaluations": self.evaluations,
-            "elapsed_s": self.elapsed_s,
-            "seed": self.seed,
-            "threads": self.threads,
-            "warnings": self.warnings,
-        });
-        if let (Value::Object(v), Value::Object(s)) = (&mut value, search) {
-            v.extend(s);
-        }
-        value
+        serde_json::to_value(self).expect("a plan result is JSON")
     }
+
+    /// What the result's JSON holds.
+    fn record(&self) -> ResultRecord<'_> {
+        ResultRecord {
+            path: self
+                .path
+                .as_ref()
+                .map_or_else(|| PathRecord::none(&self.limits), PathRecord::of),
+            status: self.status,
+            reason: self.reason.as_deref(),
+            mode: self.mode,
+            attempts: &self.attempts,
+            history: self.history.iter().map(|h| h.best_fitness).collect(),
+            mean_fitness: self.history.iter().map(|h| h.mean_fitness).collect(),
+            feasible_count: self.history.iter().map(|h| h.feasible).collect(),
+            best_feasible: self.history.iter().map(|h| h.best_feasible).collect(),
+            generations: self.generations(),
+            evaluations: self.evaluations,
+            elapsed_s: self.elapsed_s,
+            seed: self.seed,
+            threads: self.threads,
+            warnings: &self.warnings,
+        }
+    }
+}
+
+impl Serialize for PlanResult {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        self.record().serialize(serializer)
+    }
+}
+
+/// A result's JSON: the path's record (nulls and empty lists without a path), then the
+/// search's figures, the history as one list per figure.
+#[derive(Serialize)]
+struct ResultRecord<'a> {
+    #[serde(flatten)]
+    path: PathRecord<'a>,
+    status: PlanStatus,
+    reason: Option<&'a str>,
+    mode: PlannerMode,
+    attempts: &'a [Attempt],
+    history: Vec<f64>,
+    mean_fitness: Vec<f64>,
+    feasible_count: Vec<usize>,
+    best_feasible: Vec<bool>,
+    generations: usize,
+    evaluations: usize,
+    elapsed_s: f64,
+    seed: u64,
+    threads: usize,
+    warnings: &'a [String],
 }

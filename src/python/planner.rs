@@ -193,7 +193,22 @@ impl PyPlanResult {
         self.inner.reason.clone()
     }
 
-    /// Best fitness per generation, the initial population first.
+    /// `"extended"` or `"paper"`: the planner that ran (`planner.mode`).
+    #[getter]
+    fn mode(&self) -> &'static str {
+        self.inner.mode.as_str()
+    }
+
+    /// The GA runs in order, each a dict: `control_points`, `seed`, `generations`,
+    /// `evaluations`, `status`.
+    #[getter]
+    fn attempts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let value = serde_json::to_value(&self.inner.attempts).expect("attempts are JSON");
+        from_json(py, &value)
+    }
+
+    /// Best fitness per generation, the initial population first (the runs one after
+    /// another).
     #[getter]
     fn history<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array1(
@@ -217,7 +232,7 @@ impl PyPlanResult {
         self.inner.history.iter().map(|h| h.feasible).collect()
     }
 
-    /// Generations run after the initial population.
+    /// Generations run after the initial populations, over every run.
     #[getter]
     fn generations(&self) -> usize {
         self.inner.generations()

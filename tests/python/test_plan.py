@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import signal
 import threading
 import time
@@ -33,9 +34,91 @@ def test_example_scenarios_plan_feasibly(name: str) -> None:
     assert result.min_clearance >= result.d_safe
     assert result.control_points.shape == (scenario.planner["control_points"], 2)
     assert result.generations == scenario.planner["generations"]
-    assert result.evaluations == scenario.planner["population"] * (result.generations + 1)
+    assert result.mode == "extended" and len(result.attempts) == 1
+    # the GA's scores, then the polish's
+    assert result.evaluations > scenario.planner["population"] * (result.generations + 1)
     assert len(result.history) == result.generations + 1
     assert_drivable_and_safe(scenario, result)
+
+
+def test_paper_mode_is_one_run_with_k_fixed() -> None:
+    scenario = bs.Scenario.load(SCENARIOS / "crossing.json").replace(
+        {"planner": {"mode": "paper", "init": "random", "generations": 40}}
+    )
+    result = bs.plan(scenario)
+    assert result.mode == "paper"
+    assert result.control_points.shape == (8, 2)
+    assert result.evaluations == 250 * 41
+    assert result.attempts == [
+        {
+            "control_points": 8,
+            "seed": scenario.planner["seed"],
+            "generations": 40,
+            "evaluations": 250 * 41,
+            "status": result.status,
+        }
+    ]
+    d = result.to_dict()
+    assert d["mode"] == "paper" and d["attempts"] == result.attempts
+
+
+def test_a_slalom_the_paper_mode_misses_gets_more_control_points() -> None:
+    """Three staggered walls: 8 control points cannot bend often enough, so the paper's
+    planner returns an honest `approximate`; the extended one runs again with 12 control
+    points and finds a path the oracle accepts, the same with 1 and 2 threads."""
+    base = bs.random_scenario("slalom", 4)
+    paper = bs.plan(base.replace({"planner": {"mode": "paper"}}))
+    assert paper.status == "approximate" and not paper.feasible
+    assert paper.reason is not None and "no feasible path" in paper.reason
+    one = bs.plan(base.replace({"planner": {"threads": 1}}))
+    two = bs.plan(base.replace({"planner": {"threads": 2}}))
+    assert one.status == "exact" and one.mode == "extended"
+    ks = [a["control_points"] for a in one.attempts]
+    assert ks[0] == 8 and ks == sorted(ks) and len(ks) >= 2, ks
+    assert [a["status"] for a in one.attempts][:-1] == ["approximate"] * (len(ks) - 1)
+    assert one.control_points.shape == (ks[-1], 2)
+    assert len(one.history) == one.generations + len(ks)
+    assert_drivable_and_safe(base, one)
+    assert np.array_equal(one.control_points, two.control_points)
+    assert np.array_equal(one.history, two.history)
+    assert one.evaluations == two.evaluations
+
+
+def test_the_extended_planner_is_honest_when_nothing_fits() -> None:
+    """A walled-in goal: every run fails, up to max_control_points, and the result says
+    so."""
+    walls = [
+        [[8.4, 2.2], [9.9, 2.2], [9.9, 2.4], [8.4, 2.4]],
+        [[8.4, 3.6], [9.9, 3.6], [9.9, 3.8], [8.4, 3.8]],
+        [[8.4, 2.2], [8.6, 2.2], [8.6, 3.8], [8.4, 3.8]],
+        [[9.7, 2.2], [9.9, 2.2], [9.9, 3.8], [9.7, 3.8]],
+    ]
+    s = make_scenario(
+        walls,
+        world=(0, 0, 10, 6),
+        start=(0.8, 3.0, 0.0),
+        goal=(9.2, 3.0, 0.0),
+        planner={"generations": 20, "population": 40, "max_control_points": 12},
+    )
+    result = bs.plan(s)
+    assert result.status == "approximate" and not result.feasible
+    assert [a["control_points"] for a in result.attempts] == [8, 12]
+    assert result.reason is not None and "after 2 GA runs with 8 to 12 control points" in result.reason
+
+
+@pytest.mark.parametrize(
+    ("planner", "message"),
+    [
+        ({"max_control_points": 6}, "planner.max_control_points: must be >= planner.control_points = 8, got 6"),
+        ({"max_control_points": 300}, "planner.max_control_points: must be <= 256, got 300"),
+        ({"mode": "fast"}, "planner.mode: unknown variant `fast`"),
+    ],
+)
+def test_extended_planner_settings_are_validated(planner: dict[str, Any], message: str) -> None:
+    base = bs.Scenario.load(SCENARIOS / "crossing.json").to_dict()
+    base["planner"].update(planner)
+    with pytest.raises(bs.ScenarioError, match=re.escape(message)):
+        bs.Scenario.from_dict(base)
 
 
 def test_narrow_gap_path_goes_around_the_gap() -> None:
@@ -238,24 +321,25 @@ def test_evaluate_path_refuses_a_path_that_misses_the_start_or_goal_pose() -> No
 
 
 def test_random_batch_feasible_rate() -> None:
-    """50 random worlds of every kind; every feasible path passes the shapely oracle. With
-    this budget (population 100, 150 generations) at least 48 are feasible: only slalom
-    worlds, whose walls leave tight turns, may be missed."""
+    """10 random worlds of every kind (slalom included) with the default planner and its
+    default settings: at least 98% are feasible (59 of 60), every feasible path passes the
+    shapely oracle, and every other one says why."""
     kinds = bs.random_kinds()
     feasible = 0
     failures: list[Any] = []
-    for seed in range(50):
-        kind = kinds[seed % len(kinds)]
-        s = bs.random_scenario(kind, seed).replace(
-            {"planner": {"population": 100, "generations": 150}}
-        )
-        result = bs.plan(s)
-        if result.feasible:
-            assert_drivable_and_safe(s, result)
-            feasible += 1
-        else:
-            failures.append((kind, seed, result.status))
-    assert feasible >= 48, failures
+    for seed in range(10):
+        for kind in kinds:
+            s = bs.random_scenario(kind, 100 + seed)
+            result = bs.plan(s)
+            assert result.mode == "extended"
+            if result.feasible:
+                assert result.status == "exact"
+                assert_drivable_and_safe(s, result)
+                feasible += 1
+            else:
+                assert result.status != "exact" and result.reason
+                failures.append((kind, seed, result.status))
+    assert feasible >= 59, failures
 
 
 def test_a_robot_of_another_shape_is_planned_for_its_own_size() -> None:

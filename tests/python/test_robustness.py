@@ -456,7 +456,8 @@ def test_units_do_not_matter_to_the_planner(k: float) -> None:
     assert one.status == other.status == "exact"
     assert other.length == pytest.approx(one.length * k, rel=0.03)
     assert other.min_clearance >= base.planner["d_safe"] * k
-    assert other.evaluations == one.evaluations
+    # the same GA runs; the polish's count follows the path it starts from
+    assert [a["evaluations"] for a in other.attempts] == [a["evaluations"] for a in one.attempts]
 
 
 @pytest.mark.parametrize("k", [1e4, 1e-4])
