@@ -103,13 +103,18 @@ def test_the_extended_planner_is_honest_when_nothing_fits() -> None:
     result = bs.plan(s)
     assert result.status == "approximate" and not result.feasible
     assert [a["control_points"] for a in result.attempts] == [8, 12]
-    assert result.reason is not None and "after 2 GA runs with 8 to 12 control points" in result.reason
+    assert (
+        result.reason is not None and "after 2 GA runs with 8 to 12 control points" in result.reason
+    )
 
 
 @pytest.mark.parametrize(
     ("planner", "message"),
     [
-        ({"max_control_points": 6}, "planner.max_control_points: must be >= planner.control_points = 8, got 6"),
+        (
+            {"max_control_points": 6},
+            "planner.max_control_points: must be >= planner.control_points = 8, got 6",
+        ),
         ({"max_control_points": 300}, "planner.max_control_points: must be <= 256, got 300"),
         ({"mode": "fast"}, "planner.mode: unknown variant `fast`"),
     ],
