@@ -199,6 +199,15 @@ pub fn demo(args: DemoArgs, face: &mut Face<'_>) -> Result<(), Failure> {
     write_scenario(&args.out.join("scenario.json"), &scenario)?;
     write_json(&args.out.join("plan.json"), &result.global_plan.to_value())?;
     write_json(&args.out.join("sim.json"), &result.to_value())?;
+    let p = &scenario.planner;
+    println!(
+        "global path: the {} planner (planner.mode = \"{}\", {} control points, init = \"{}\"), {}",
+        p.mode.planner_name(),
+        p.mode.as_str(),
+        p.control_points,
+        p.init.as_str(),
+        result.global_plan.status.as_str()
+    );
     println!("{}", result.report());
     println!(
         "wrote scenario.json, plan.json and sim.json to {}",

@@ -84,7 +84,7 @@ impl PlanResult {
             self.elapsed_s,
             self.threads,
             self.seed,
-            self.mode.as_str(),
+            self.mode.planner_name(),
             match self.attempts.len() {
                 0 | 1 => String::new(),
                 n => format!(", {n} GA runs"),

@@ -323,6 +323,14 @@ impl PlannerMode {
             PlannerMode::Extended => "extended",
         }
     }
+
+    /// The planner's name in a sentence ("the paper's planner").
+    pub fn planner_name(&self) -> &'static str {
+        match self {
+            PlannerMode::Paper => "paper's",
+            PlannerMode::Extended => "extended",
+        }
+    }
 }
 
 /// How the genetic algorithm makes its first generation.
