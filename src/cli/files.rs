@@ -91,7 +91,15 @@ pub fn read_plan(scenario: &Scenario, file: &Path) -> Result<PlanResult, Error> 
     let mut reader = serde_json::Deserializer::from_str(&text);
     let plan: SavedPlan = serde_path_to_error::deserialize(&mut reader).map_err(|e| {
         let at = e.path().to_string();
-        Error::argument("--plan", format!("{path}: {at}: {}", e.into_inner()))
+        let why = e.into_inner();
+        let text = if at == "." {
+            format!("{path}: needs control_points, a list of [x, y] rows ({why})")
+        } else if at.starts_with("control_points[") {
+            format!("{path}: {at} must be [x, y], two numbers ({why})")
+        } else {
+            format!("{path}: {at}: {why}")
+        };
+        Error::argument("--plan", text)
     })?;
     let points: Vec<Point2<f64>> = plan
         .control_points

@@ -37,7 +37,8 @@ const DETOUR_PENALTY: f64 = 4.0;
 /// obstacles: the first is the shortest; each next one is the shortest when every grid
 /// node near an earlier route (within two node margins, the ends excepted) costs
 /// [`DETOUR_PENALTY`] times more, and is kept only when it strays from every earlier route
-/// by more than that distance somewhere. Different routes seed different homotopy
+/// by more than that distance somewhere: it goes the other way round an obstacle, through
+/// another gap, or wider round the same side. Different routes seed different homotopy
 /// classes, so one short class that the curvature bound cannot follow does not take the
 /// whole population.
 pub fn distinct_routes(
@@ -226,4 +227,60 @@ pub fn spread_along(route: &[Point2<f64>], count: usize) -> Vec<Point2<f64>> {
             *route.last().expect("a route has two points at least")
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    /// One block in the middle of a 10 × 10 world, start and goal on either side of it.
+    fn block_world() -> World {
+        let scenario = Scenario::from_json(
+            r#"{
+                "world": {"xmin": 0, "ymin": 0, "xmax": 10, "ymax": 10},
+                "robot": {"length": 0.5, "width": 0.25, "wheelbase": 0.35,
+                          "rear_overhang": 0.075, "max_steer": 0.5},
+                "start": {"x": 1, "y": 5, "theta": 0},
+                "goal": {"x": 9, "y": 5, "theta": 0},
+                "static_obstacles": [{"polygon": [[4, 3], [6, 3], [6, 7], [4, 7]]}]
+            }"#,
+        )
+        .unwrap();
+        World::new(&scenario).unwrap()
+    }
+
+    #[test]
+    fn distinct_routes_go_round_either_side_of_a_block() {
+        let world = block_world();
+        let (start, goal) = (Point2::new(1.0, 5.0), Point2::new(9.0, 5.0));
+        let routes = distinct_routes(&world, start, goal, 0.05, 3);
+        assert!((2..=3).contains(&routes.len()), "{} routes", routes.len());
+        // Where each route crosses x = 5, the block's middle.
+        let side = |route: &Vec<Point2<f64>>| {
+            let at = route
+                .iter()
+                .min_by(|a, b| (a.x - 5.0).abs().total_cmp(&(b.x - 5.0).abs()))
+                .unwrap();
+            at.y > 5.0
+        };
+        // Both ways round are among them (a third may go wider round one side).
+        let above = routes.iter().filter(|r| side(r)).count();
+        assert!(
+            above >= 1 && above < routes.len(),
+            "{above} of {} above",
+            routes.len()
+        );
+        for route in &routes {
+            assert_eq!((route[0], *route.last().unwrap()), (start, goal));
+            assert!(route
+                .iter()
+                .all(|p| !(4.0..=6.0).contains(&p.x) || !(3.0..=7.0).contains(&p.y)));
+        }
+        // The first is the shortest, the one coarse_route gives.
+        assert_eq!(
+            coarse_route(&world, start, goal, 0.05).as_ref(),
+            Some(&routes[0])
+        );
+    }
 }

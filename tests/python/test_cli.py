@@ -169,3 +169,26 @@ def test_ctrl_c_stops_a_plan_run_in_process_within_a_generation(tmp_path: Path) 
     assert time.perf_counter() - sent < 5  # the full plan would take minutes
     assert p.returncode == 0 and out == "code 130\n", (out, err)
     assert err == "python -m bumpsurf_rs: interrupted\n"
+
+
+def test_a_saved_plan_is_read_by_its_control_points_only(
+    files: dict[str, str], tmp_path: Path
+) -> None:
+    """`simulate --plan` reads the `control_points` of `plan -o`'s file; a row of three
+    numbers or a missing list is refused with exit 2 and the place named."""
+    done = run([BUMPSURF], ["plan", files["quick"], "-o", "plan.json", "--quiet"], tmp_path)
+    assert done.returncode == 0, done.stderr
+    saved = json.loads((tmp_path / "plan.json").read_text())
+    assert saved["mode"] == "extended" and saved["attempts"][0]["control_points"] == 8
+    again = run([BUMPSURF], ["simulate", files["quick"], "--plan", "plan.json"], tmp_path)
+    assert again.returncode == 0, again.stderr
+    bad = dict(
+        saved, control_points=[[*saved["control_points"][0], 0.0], *saved["control_points"][1:]]
+    )
+    (tmp_path / "bad.json").write_text(json.dumps(bad))
+    refused = run([BUMPSURF], ["simulate", files["quick"], "--plan", "bad.json"], tmp_path)
+    assert refused.returncode == 2
+    assert "--plan" in refused.stderr and "control_points[0]" in refused.stderr, refused.stderr
+    (tmp_path / "none.json").write_text(json.dumps({"status": "exact"}))
+    missing = run([BUMPSURF], ["simulate", files["quick"], "--plan", "none.json"], tmp_path)
+    assert missing.returncode == 2 and "control_points" in missing.stderr, missing.stderr
