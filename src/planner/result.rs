@@ -32,7 +32,8 @@ pub struct PlanResult {
     pub reason: Option<String>,
     /// The best path found, evaluated in full; `None` for an invalid start or goal.
     pub path: Option<EvaluatedPath>,
-    /// The planner that found it.
+    /// The planner that found it (`Paper` also for a path adopted from elsewhere, which
+    /// no GA searched: its `attempts` are empty).
     pub mode: PlannerMode,
     /// The GA runs, in order (one in the paper's mode; none for an invalid start or goal
     /// or an adopted path).

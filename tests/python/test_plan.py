@@ -369,3 +369,13 @@ def test_a_robot_of_another_shape_is_planned_for_its_own_size() -> None:
     usual = np.array([clearance(p, ROBOT) for p in result.poses])
     np.testing.assert_allclose(result.clearance, own, atol=1e-9)
     assert np.abs(result.clearance - usual).max() > 0.1  # the sizes do matter here
+
+
+def test_the_paper_experiment_uses_and_names_the_paper_mode() -> None:
+    scenario, plan = bs.paper_experiment()
+    assert plan.mode == "paper" and len(plan.attempts) == 1
+    assert plan.control_points.shape == (8, 2)
+    assert scenario.planner["mode"] == "paper"
+    description = scenario.to_dict()["description"]
+    assert 'planner.mode = "paper"' in description and "8 control points fixed" in description
+    assert "the paper's planner" in plan.summary()
