@@ -161,9 +161,10 @@ def test_monte_carlo_batch_has_no_collision() -> None:
     outcomes: dict[str, int] = {}
     for world_seed in range(16):
         # The paper's planner (one GA run, K fixed): the dynamic phase is what is under test
-        # here. On the extended planner's path of world 15, encounter 5 (overtaking) ends in
-        # a contact the simulation reports (collided): the robot brakes for a crossing
-        # assessment with the faster mover behind it.
+        # here. On the extended planner's path of world 15, encounters 5 and 8 (overtaking)
+        # end in a contact the simulation reports (collided): the robot stops for a
+        # crossing assessment with the faster mover behind it (passive safety holds: it
+        # stands when hit; moving out of a pursuer's way is not done yet).
         base = bs.random_scenario("sparse", world_seed, static_count=2).replace(
             {
                 "planner": {"population": 80, "generations": 60, "mode": "paper"},
