@@ -26,6 +26,8 @@ use crate::path::Route;
 
 /// Conservative-advancement iterations along one profile at most.
 const MAX_ADVANCES: usize = 10_000;
+/// The gap that counts as contact, in units of the robot's smaller side.
+const CONTACT_SLIVER: f64 = 1e-3;
 
 /// A speed profile along the route: one control step of `dt` at acceleration `a` (the
 /// speed kept within `0..=max_speed`), then braking at `decel` to rest.
@@ -114,6 +116,9 @@ pub fn first_contact_while_moving(
     let smallest = footprint.width.min(footprint.length);
     let floor = (duration * 1e-4).max(smallest * 1e-4 / (robot_rate + 1.0));
     let cuboid = footprint.cuboid();
+    // a contact is any gap below a sliver of the robot's size: the floored advance may
+    // skip that much, so a robot coming to rest just as a mover arrives counts as moving
+    let sliver = smallest * CONTACT_SLIVER;
     let mut tau = 0.0_f64;
     for _ in 0..MAX_ADVANCES {
         let (s, v) = profile.at(tau);
@@ -135,17 +140,18 @@ pub fn first_contact_while_moving(
                 &m.footprint.cuboid(),
             )
             .unwrap_or(f64::INFINITY);
-            if gap <= 0.0 {
+            if gap <= sliver {
                 return Some((*i, tau));
             }
-            step = step.min(gap / (robot_rate + m.speed));
+            step = step.min((gap - sliver) / (robot_rate + m.speed));
         }
         tau += step.max(floor);
         if tau >= duration {
             return None;
         }
     }
-    None
+    // undecided within the budget: not shown safe
+    sensed.first().map(|(i, _)| (*i, tau))
 }
 
 #[cfg(test)]
