@@ -32,6 +32,7 @@ from __future__ import annotations
 import argparse
 import math
 import statistics
+import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,6 +44,9 @@ import shapely
 from numpy.typing import NDArray
 from scipy.interpolate import BSpline
 from shapely.geometry import Polygon, box
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+from continuous_oracle import footprints  # noqa: E402  (the tests' one rectangle)
 
 SPACING = 0.005
 """Arc length between two measured poses (world units)."""
@@ -79,17 +83,6 @@ def bspline_poses(control_points: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.column_stack([curve(s), np.arctan2(d[:, 1], d[:, 0])])
 
 
-def footprints(robot: dict[str, Any], poses: NDArray[np.float64]) -> NDArray[np.object_]:
-    """The robot's rectangle (rear axle at the pose, ``rear_overhang`` behind it)."""
-    rear, front = -robot["rear_overhang"], robot["length"] - robot["rear_overhang"]
-    half = robot["width"] / 2
-    local = np.array([[rear, -half], [front, -half], [front, half], [rear, half]])
-    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    x = poses[:, 0, None] + c[:, None] * local[:, 0] - s[:, None] * local[:, 1]
-    y = poses[:, 1, None] + s[:, None] * local[:, 0] + c[:, None] * local[:, 1]
-    return shapely.polygons(np.stack([x, y], axis=-1))
-
-
 class Judge:
     """The one measure of every path in a scenario: the real obstacles and the border
     (virtual obstacles are bumpsurf's own device and do not count here)."""
@@ -106,7 +99,7 @@ class Judge:
         self.d_safe = float(scenario.planner["d_safe"])
 
     def clearance(self, poses: NDArray[np.float64]) -> NDArray[np.float64]:
-        shapes = footprints(self.scenario.robot, poses)
+        shapes = footprints(self.scenario, poses)
         inside = shapely.contains(self.world, shapes)
         border = np.where(inside, shapely.distance(shapes, self.world.exterior), 0.0)
         if self.obstacles.is_empty:
