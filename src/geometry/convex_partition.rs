@@ -253,6 +253,7 @@ fn edges(piece: &[u32]) -> impl Iterator<Item = (u32, u32)> + '_ {
 mod tests {
     use super::*;
     use crate::geometry::polygon::signed_area;
+    use crate::geometry::test_shapes::crowded_star;
 
     fn area(polygon: &[Point2<f64>], piece: &[u32]) -> f64 {
         let xy: Vec<[f64; 2]> = piece
@@ -268,17 +269,6 @@ mod tests {
             let [p, q, r] = [i, (i + 1) % n, (i + 2) % n].map(|k| polygon[piece[k] as usize]);
             (q - p).perp(&(r - q)) >= -1e-12
         })
-    }
-
-    /// A star of `n` vertices alternating between radii 1 and 1.3: n/2 reflex vertices.
-    fn star(n: usize) -> Vec<Point2<f64>> {
-        (0..n)
-            .map(|i| {
-                let a = std::f64::consts::TAU * i as f64 / n as f64;
-                let r = if i % 2 == 0 { 1.0 } else { 1.3 };
-                Point2::new(5.0 + r * a.cos(), 5.0 + r * a.sin())
-            })
-            .collect()
     }
 
     fn check_tiling(polygon: &[Point2<f64>], pieces: &[Vec<u32>], max: usize) {
@@ -311,7 +301,7 @@ mod tests {
     #[test]
     fn a_star_is_tiled_by_capped_convex_pieces() {
         for n in [10, 101, 2000] {
-            let s = star(n);
+            let s = crowded_star(n);
             for max in [3, 4, 16] {
                 let pieces = convex_partition(&s, max).unwrap();
                 check_tiling(&s, &pieces, max);

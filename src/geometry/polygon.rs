@@ -351,6 +351,7 @@ fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::test_shapes::crowded_star;
 
     const SQUARE: [[f64; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
     /// An L shape: simple, not convex.
@@ -367,20 +368,9 @@ mod tests {
         pts.iter().rev().copied().collect()
     }
 
-    /// A star whose `n / 2` spikes are long and thin: the grid's cells crowd with edges.
-    fn crowded_star(n: usize) -> Vec<[f64; 2]> {
-        (0..n)
-            .map(|k| {
-                let a = std::f64::consts::TAU * k as f64 / n as f64;
-                let r = if k % 2 == 0 { 1.0 } else { 1.3 };
-                [5.0 + r * a.cos(), 5.0 + r * a.sin()]
-            })
-            .collect()
-    }
-
     #[test]
     fn crowded_edges_go_to_the_triangulation_which_finds_a_real_crossing() {
-        let star = crowded_star(20_000);
+        let star: Vec<[f64; 2]> = crowded_star(20_000).iter().map(|p| [p.x, p.y]).collect();
         let tol = Tolerance::for_polygon(&star);
         assert_eq!(
             first_crossing_in_grid(&star, &tol),
