@@ -55,6 +55,53 @@ impl Route {
         })
     }
 
+    /// A route through dense `points` in order (a manoeuvre built point by point):
+    /// arc lengths from the chords, headings from central differences, the signed
+    /// curvature from the turn between neighbouring chords over their mean length.
+    /// `None` with fewer than two distinct points.
+    pub fn from_points(points: &[Point2<f64>]) -> Option<Self> {
+        let mut kept: Vec<Point2<f64>> = Vec::with_capacity(points.len());
+        for p in points {
+            if kept.last().is_none_or(|q| (p - q).norm() > 1e-12) {
+                kept.push(*p);
+            }
+        }
+        let n = kept.len();
+        if n < 2 {
+            return None;
+        }
+        let mut s = vec![0.0];
+        for w in kept.windows(2) {
+            s.push(s.last().copied().unwrap_or(0.0) + (w[1] - w[0]).norm());
+        }
+        let unit = |v: Vector2<f64>| v / v.norm();
+        let headings: Vec<Vector2<f64>> = (0..n)
+            .map(|i| unit(kept[(i + 1).min(n - 1)] - kept[i.saturating_sub(1)]))
+            .collect();
+        let curvature = (0..n)
+            .map(|i| {
+                if i == 0 || i == n - 1 {
+                    return 0.0;
+                }
+                let (a, b) = (kept[i] - kept[i - 1], kept[i + 1] - kept[i]);
+                let turn = a.perp(&b).atan2(a.dot(&b));
+                turn / (0.5 * (a.norm() + b.norm()))
+            })
+            .collect::<Vec<f64>>();
+        // the ends take their neighbours' curvature
+        let mut curvature = curvature;
+        if n > 2 {
+            curvature[0] = curvature[1];
+            curvature[n - 1] = curvature[n - 2];
+        }
+        Some(Route {
+            s,
+            points: kept,
+            headings,
+            curvature,
+        })
+    }
+
     /// The largest absolute curvature over the samples.
     pub fn max_curvature(&self) -> f64 {
         self.curvature.iter().fold(0.0, |m, k| m.max(k.abs()))

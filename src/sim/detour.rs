@@ -69,6 +69,8 @@ impl Stepper<'_> {
             },
         };
         let mut why = String::from("too close to leave the obstacle's line");
+        // whether the route keeps a way out or an escape: asked once, if at all
+        let mut route_is_better: Option<bool> = None;
         // more generations, a larger population, a wider passing buffer, before giving up
         // (each attempt with its own seed; the first usually succeeds)
         for (k, &(buffer, generations, population)) in DETOUR_ATTEMPTS.iter().enumerate() {
@@ -140,6 +142,18 @@ impl Stepper<'_> {
                 first_contact_while_moving(&candidate, &brake, &self.footprint, &sensed)
                     .map(|(j, _)| j)
             });
+            // nor may it take away the way out, or the escape, the robot has on its route
+            let v = self.last_speed;
+            if meets.is_none() && !self.keeps_way_out(&candidate, s, v, &sensed) {
+                let better = *route_is_better.get_or_insert_with(|| {
+                    self.keeps_way_out(route, s, v, &sensed)
+                        || self.has_escape(t, route, s, v, &sensed, obstacle)
+                });
+                if better {
+                    why = "the detour would leave the robot no way out".into();
+                    continue;
+                }
+            }
             if let Some(j) = meets {
                 why = if j == obstacle {
                     "the detour would meet the obstacle on its way".into()

@@ -12,6 +12,8 @@
 //! as it happened: the simulation stops there.
 
 mod detour;
+mod escape;
+mod manoeuvre;
 mod result;
 pub mod safety;
 mod stepper;

@@ -53,6 +53,9 @@ pub enum EventKind {
     SafetyBrake,
     /// Contact while moving cannot be avoided any more by braking: logged before it.
     Unavoidable,
+    /// Neither braking to rest nor driving on keeps clear of a mover: the robot takes
+    /// an escape (a shift to one side, a speed) that does.
+    Escape,
     /// A detour was planned and is driven.
     Replan,
     /// Back to cruise speed, or back on the global path after a detour.
@@ -79,6 +82,7 @@ impl EventKind {
             EventKind::EmergencyBrake => "emergency_brake",
             EventKind::SafetyBrake => "safety_brake",
             EventKind::Unavoidable => "unavoidable",
+            EventKind::Escape => "escape",
             EventKind::Replan => "replan",
             EventKind::Resume => "resume",
             EventKind::Cleared => "cleared",

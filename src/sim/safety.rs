@@ -18,6 +18,7 @@
 //! on that route. When (2) fails, braking is still the best the robot can do, and the
 //! encounter is flagged `unavoidable` before the contact.
 
+use parry2d_f64::na::Vector2;
 use parry2d_f64::query;
 
 use crate::decision::Mover;
@@ -93,65 +94,189 @@ impl BrakingProfile {
     }
 }
 
+/// How the robot's speed evolves along its route from now: the arc and speed after
+/// `tau`, its highest speed, and when it comes to rest for good.
+pub trait SpeedProfile {
+    /// Arc and speed at `tau` from the start.
+    fn at(&self, tau: f64) -> (f64, f64);
+    /// The highest speed of the profile.
+    fn top_speed(&self) -> f64;
+    /// The time from which the robot stands still for good; `None` when it keeps moving.
+    fn rest_from(&self) -> Option<f64>;
+}
+
+impl SpeedProfile for BrakingProfile {
+    fn at(&self, tau: f64) -> (f64, f64) {
+        BrakingProfile::at(self, tau)
+    }
+    fn top_speed(&self) -> f64 {
+        BrakingProfile::top_speed(self)
+    }
+    fn rest_from(&self) -> Option<f64> {
+        Some(self.duration())
+    }
+}
+
+/// A possible contact of the robot with a sensed mover.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hit {
+    /// The mover's index in the scenario.
+    pub obstacle: usize,
+    /// Time from now of the first possible contact.
+    pub t: f64,
+    /// Whether the robot still moves then (a robot at rest is hit, it does not hit).
+    pub moving: bool,
+}
+
 /// The first sensed mover the robot could touch while still moving along `profile` on
 /// `route`, with the time from now of that first possible contact; `None` when the
 /// profile comes to rest touching nothing.
-///
-/// Each mover is predicted at constant velocity from its sensed pose. The search is
-/// conservative advancement: a separation `d` cannot close faster than the robot's points
-/// move (at most `v (1 + κ r)`, `κ` the route's largest curvature, `r` the footprint's
-/// reach) plus the mover's speed, so the next `d / rate` seconds are free of contact.
 pub fn first_contact_while_moving(
     route: &Route,
     profile: &BrakingProfile,
     footprint: &Footprint,
     sensed: &[(usize, Mover)],
 ) -> Option<(usize, f64)> {
-    let duration = profile.duration();
+    let sliver = footprint.width.min(footprint.length) * CONTACT_SLIVER;
+    first_contact(
+        route,
+        profile,
+        footprint,
+        sensed,
+        profile.duration(),
+        false,
+        sliver,
+    )
+    .map(|h| (h.obstacle, h.t))
+}
+
+/// The first contact the robot could have with a sensed mover within `horizon` seconds,
+/// driving `route` at `profile`: while it moves and, when `standing` is asked, while it
+/// stands too (a mover that runs into the robot at rest); any separation of `gap` or
+/// less counts as contact (at least a sliver of the robot's size, which the floored
+/// advance may skip). `None` when there is none, or when the robot reaches the route's
+/// end (the goal) first.
+///
+/// Each mover is predicted at constant velocity from its sensed pose. While the robot may
+/// move the search is conservative advancement: a separation `d` cannot close faster than
+/// the robot's points move (at most `v (1 + κ r)`, `κ` the route's largest curvature,
+/// `r` the footprint's reach) plus the mover's speed, so the next `d / rate` seconds are
+/// free of contact. Once the robot is at rest for good, each mover's straight sweep
+/// towards it is a shape cast (parry's time of impact).
+pub fn first_contact<P: SpeedProfile>(
+    route: &Route,
+    profile: &P,
+    footprint: &Footprint,
+    sensed: &[(usize, Mover)],
+    horizon: f64,
+    standing: bool,
+    gap: f64,
+) -> Option<Hit> {
     let top = profile.top_speed();
-    if sensed.is_empty() || top <= 0.0 {
+    if sensed.is_empty() || (top <= 0.0 && !standing) {
         return None;
     }
+    let rest = profile.rest_from().unwrap_or(f64::INFINITY);
+    let moving_until = rest.min(horizon);
     let robot_rate = top * (1.0 + route.max_curvature() * footprint.reach());
     let smallest = footprint.width.min(footprint.length);
-    let floor = (duration * 1e-4).max(smallest * 1e-4 / (robot_rate + 1.0));
+    let scale = if moving_until.is_finite() {
+        moving_until
+    } else {
+        horizon
+    };
+    let floor = (scale * 1e-4).max(smallest * 1e-4 / (robot_rate + 1.0));
     let cuboid = footprint.cuboid();
-    // a contact is any gap below a sliver of the robot's size: the floored advance may
-    // skip that much, so a robot coming to rest just as a mover arrives counts as moving
-    let sliver = smallest * CONTACT_SLIVER;
+    // a robot coming to rest just as a mover arrives counts as moving
+    let sliver = gap.max(smallest * CONTACT_SLIVER);
+    let predicted = |m: &Mover, tau: f64| {
+        let (d, heading) = (m.speed * tau, m.pose.heading());
+        let mut pose = m.pose;
+        pose.x += d * heading.x;
+        pose.y += d * heading.y;
+        pose
+    };
     let mut tau = 0.0_f64;
+    let mut settled = false;
     for _ in 0..MAX_ADVANCES {
+        if tau >= moving_until {
+            settled = true;
+            break;
+        }
         let (s, v) = profile.at(tau);
-        if v <= 0.0 && tau > 0.0 {
+        if s >= route.length() - 1e-9 && tau > 0.0 {
+            return None; // the goal: the run ends there
+        }
+        if !standing && v <= 0.0 && tau > 0.0 && rest <= tau + 1e-12 {
             return None; // at rest: what touches it now touches a robot that stands
         }
         let iso = footprint.isometry(&route.pose_at(s.min(route.length())));
         let mut step = f64::INFINITY;
         for (i, m) in sensed {
-            let d = m.speed * tau;
-            let heading = m.pose.heading();
-            let mut pose = m.pose;
-            pose.x += d * heading.x;
-            pose.y += d * heading.y;
             let gap = query::distance(
                 &iso,
                 &cuboid,
-                &m.footprint.isometry(&pose),
+                &m.footprint.isometry(&predicted(m, tau)),
                 &m.footprint.cuboid(),
             )
             .unwrap_or(f64::INFINITY);
-            if gap <= sliver {
-                return Some((*i, tau));
+            if gap <= sliver && (standing || v > 0.0) {
+                return Some(Hit {
+                    obstacle: *i,
+                    t: tau,
+                    moving: v > 0.0,
+                });
             }
-            step = step.min((gap - sliver) / (robot_rate + m.speed));
+            step = step.min((gap - sliver).max(0.0) / (robot_rate + m.speed));
         }
         tau += step.max(floor);
-        if tau >= duration {
-            return None;
-        }
     }
-    // undecided within the budget: not shown safe
-    sensed.first().map(|(i, _)| (*i, tau))
+    if !settled {
+        // undecided within the budget: not shown safe
+        return sensed.first().map(|(i, _)| Hit {
+            obstacle: *i,
+            t: tau,
+            moving: true,
+        });
+    }
+    if !standing || rest >= horizon {
+        return None;
+    }
+    // at rest for good from `rest`: each mover sweeps straight at the standing robot
+    let (s, _) = profile.at(rest);
+    if s >= route.length() - 1e-9 {
+        return None;
+    }
+    let iso = footprint.isometry(&route.pose_at(s));
+    let still = Vector2::zeros();
+    let options = query::ShapeCastOptions {
+        max_time_of_impact: horizon - rest,
+        target_distance: sliver,
+        stop_at_penetration: true,
+        compute_impact_geometry_on_penetration: false,
+    };
+    sensed
+        .iter()
+        .filter_map(|(i, m)| {
+            let velocity = m.pose.heading() * m.speed;
+            let hit = query::cast_shapes(
+                &iso,
+                &still,
+                &cuboid,
+                &m.footprint.isometry(&predicted(m, rest)),
+                &velocity,
+                &m.footprint.cuboid(),
+                options,
+            )
+            .ok()
+            .flatten()?;
+            Some(Hit {
+                obstacle: *i,
+                t: rest + hit.time_of_impact,
+                moving: false,
+            })
+        })
+        .min_by(|a, b| a.t.total_cmp(&b.t))
 }
 
 #[cfg(test)]

@@ -15,7 +15,7 @@ use crate::geometry::{Footprint, Pose2};
 use crate::local::detour::{keeps_clear, towards_cruise};
 use crate::local::{is_passable, is_pursuer, respond, speed_cannot_help, Command, SpeedLimits};
 use crate::path::Route;
-use crate::planner::PlanResult;
+use crate::planner::{PlanRequest, PlanResult};
 use crate::scenario::{DecisionMode, Scenario, MAX_SIM_STEPS};
 use crate::world::World;
 use crate::{Error, Result};
@@ -66,6 +66,16 @@ pub(super) struct Stepper<'a> {
     /// For every mover, the time before which no new detour is searched for it (one
     /// failed search is not repeated every step).
     pub(super) detour_retry: Vec<f64>,
+    /// The escape being driven, if any (see [`super::escape`]).
+    pub(super) escape: Option<super::escape::Escape>,
+    /// The time before which no new escape is searched after a failed search.
+    pub(super) escape_retry: f64,
+    /// The route's curvature bound, `tan(max_steer) / wheelbase`.
+    pub(super) max_curvature: f64,
+    /// Since when the robot has stood still, if it does.
+    pub(super) standing_since: Option<f64>,
+    /// The shifted lane an escape put the robot in, until it is back on its route.
+    pub(super) lane: Option<super::escape::Lane>,
 }
 
 impl<'a> Stepper<'a> {
@@ -102,6 +112,11 @@ impl<'a> Stepper<'a> {
             fallback: None,
             safety_braking: None,
             detour_retry: vec![0.0; n],
+            escape: None,
+            escape_retry: 0.0,
+            max_curvature: PlanRequest::from_scenario(scenario).limits.max_curvature,
+            standing_since: None,
+            lane: None,
         }
     }
 }
@@ -215,6 +230,7 @@ impl Stepper<'_> {
                     .clamp(-self.limits.max_decel, self.limits.max_accel),
             };
             let a = self.passively_safe(a, t, (&route, s), &pose, v, &movers);
+            let a = self.actively_safe(a, t, &mut route, s, &pose, v, &movers)?;
             // the same kinematics as the safety check's: the speed stops at its bounds
             let (s_next, v_next) = self.profile(s, v, a).at(dt);
             // Between two steps as well: no contact may slip through a coarse dt.
@@ -523,10 +539,17 @@ impl Stepper<'_> {
         global: &Route,
     ) -> Result<Command> {
         let mut command = command;
+        if matches!(command, Command::Detour { .. }) && self.escape.is_some() {
+            // an escape is being driven: it keeps clear of every sensed mover already
+            command = self.fallback.take().unwrap_or(Command::Cruise);
+        }
         if let Command::Detour { obstacle } = command {
             match self.detour(t, s, pose, movers, obstacle, route, global)? {
                 Ok(detail) => {
                     self.event(t, Some(obstacle), EventKind::Replan, None, detail);
+                    // an escape's policy and lane belong to the route it was checked on
+                    self.escape = None;
+                    self.lane = None;
                     // the detour is driven at cruise speed
                     command = Command::Cruise;
                     self.last_command = command;

@@ -1,0 +1,569 @@
+//! Active avoidance (docs/method.md §4.3): standing still is no refuge from a mover that
+//! comes at the robot. Every step the command is kept only where, after one step of it,
+//! the robot keeps a way out: braking to rest and standing touches nothing, or driving on
+//! towards cruise speed touches nothing. Where neither holds, the robot takes the first
+//! escape among simple motions, each checked against every sensed mover (predicted at
+//! constant velocity) over a horizon, standing included, and against the static world:
+//! its route or a copy shifted to either side and back, driven on at a speed, stopped
+//! and driven on later, or pulled over beside the lane. Only when none exists is the
+//! encounter `unavoidable`, logged before the contact.
+
+use super::manoeuvre::{shifted, Policy, Shift, SpeedPlan};
+use super::safety::{first_contact, Hit, SpeedProfile};
+use super::stepper::Stepper;
+use super::EventKind;
+use crate::decision::Mover;
+use crate::geometry::Pose2;
+use crate::local::is_passable;
+use crate::path::Route;
+use crate::Result;
+
+/// Lateral offsets of the shifted routes, in robot widths (0.35 to 1.5 for the default
+/// 0.25-wide robot), nearest first; each to either side.
+const OFFSETS_IN_WIDTHS: [f64; 4] = [1.4, 2.8, 4.0, 6.0];
+/// How long a shifted route holds its offset, in robot lengths; the last stands for "as
+/// long as the route allows" (back just before the goal).
+const HOLDS_IN_LENGTHS: [f64; 3] = [4.0, 12.0, f64::INFINITY];
+/// Waits of the stop-and-go motions (s).
+const WAITS: [f64; 3] = [1.0, 2.0, 4.0];
+/// How long after a failed search the next may start (s).
+const ESCAPE_RETRY: f64 = 0.25;
+/// Speeds below this fraction of cruise speed count as standing.
+const STANDING: f64 = 0.02;
+/// How long the robot stands with nothing threatening it before it looks for a way on
+/// (s), and how long it waits to look again when there is none.
+const STUCK_TIME: f64 = 1.0;
+/// The separation a way out keeps from every mover, in robot widths: a way out that
+/// grazes a mover is lost to the smallest deviation. An escape is let go only once a
+/// way out with twice this separation is kept without it (hysteresis).
+const WAY_OUT_GAP_IN_WIDTHS: f64 = 0.1;
+
+/// The escape being driven: its speed policy along the route it put in place.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Escape {
+    /// The speed policy.
+    pub(super) policy: Policy,
+    /// The mover that made it necessary.
+    pub(super) obstacle: usize,
+    /// The arc where a shifted route is back on the route it left (where it started,
+    /// for an escape on the route itself).
+    back: f64,
+    /// Whether it gets a robot that stood in its way going again (kept until `back`).
+    unblocks: bool,
+    /// The shifted lane it drives, if it left its route.
+    lane: Option<Lane>,
+}
+
+/// A route shifted sideways and back: the route it left, where, and how.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Lane {
+    base: Route,
+    s0: f64,
+    shift: Shift,
+}
+
+/// A speed policy on a shifted route, its arcs not yet known.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum ShiftPolicy {
+    /// Drive on at this speed.
+    Go(f64),
+    /// Drive at this speed and stand beside the lane, just past the way out.
+    PullOver(f64),
+}
+
+impl Stepper<'_> {
+    /// How far ahead the ways out are checked (s): long enough for the robot to cross
+    /// the sensed disc three times at cruise speed, so that a pursuer has passed.
+    pub(super) fn escape_horizon(&self) -> f64 {
+        let cruise = self.limits.cruise.max(1e-3);
+        (3.0 * self.scenario.robot.sensor_range / cruise).clamp(6.0, 30.0)
+    }
+
+    /// The acceleration to apply: `a` where it keeps a way out; else that of the escape
+    /// being driven, while it stays clear; else that of a new escape (which may change
+    /// `route`); else `a`, with the encounter flagged `unavoidable`.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn actively_safe(
+        &mut self,
+        a: f64,
+        t: f64,
+        route: &mut Route,
+        s: f64,
+        pose: &Pose2,
+        v: f64,
+        movers: &[Option<Mover>],
+    ) -> Result<f64> {
+        let sensed = self.sensed(pose, movers);
+        let dt = self.scenario.sim.dt;
+        if self
+            .lane
+            .as_ref()
+            .is_some_and(|l| s >= l.s0 + l.shift.length())
+        {
+            self.lane = None; // back on the route it left
+        }
+        if v > STANDING * self.limits.cruise {
+            self.standing_since = None;
+        } else if self.standing_since.is_none() {
+            self.standing_since = Some(t);
+        }
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
+        let release_gap = if self.escape.is_some() {
+            2.0 * gap
+        } else {
+            gap
+        };
+        let threat = self.no_way_out(a, route, s, v, &sensed, release_gap);
+        if let Some(e) = self.escape.take() {
+            let plan = e.policy.plan(s, v, t, &self.limits);
+            // kept while a threat lasts, or until the robot that it got going is past
+            // what blocked it; and only while it keeps clear
+            let needed = threat.is_some() || (e.unblocks && s < e.back);
+            if needed && self.clear(route, &plan, &sensed) {
+                self.escape = Some(e);
+                return Ok(plan.first_step(dt));
+            }
+            if threat.is_none() {
+                self.event(
+                    t,
+                    Some(e.obstacle),
+                    EventKind::Resume,
+                    None,
+                    "a way out is kept without the escape: the decision algorithm drives again"
+                        .into(),
+                );
+            }
+        }
+        let Some(threat) = threat else {
+            return self.unblock(a, t, route, s, v, &sensed);
+        };
+        if t < self.escape_retry {
+            return Ok(a);
+        }
+        self.cancel.check()?;
+        let policies = self.threat_policies(t, v);
+        match self.find_escape(t, route, s, v, &sensed, threat.obstacle, policies) {
+            Some((escape, plan, candidate, what)) => {
+                if let Some(r) = candidate {
+                    *route = r;
+                    self.lane = escape.lane.clone();
+                }
+                self.event(t, Some(escape.obstacle), EventKind::Escape, None, what);
+                self.escape = Some(escape);
+                Ok(plan.first_step(dt))
+            }
+            None => {
+                self.escape = None;
+                self.escape_retry = t + ESCAPE_RETRY;
+                if self.result.unavoidable.is_none() {
+                    let why = format!(
+                        "obstacle {} would touch the robot in {:.2} s, and no escape (its route \
+                         or one shifted by up to {:.2} to either side, at any speed from \
+                         standing to {}) keeps clear of every sensed mover",
+                        threat.obstacle,
+                        threat.t,
+                        OFFSETS_IN_WIDTHS[OFFSETS_IN_WIDTHS.len() - 1] * self.footprint.width,
+                        self.limits.max_speed
+                    );
+                    self.event(
+                        t,
+                        Some(threat.obstacle),
+                        EventKind::Unavoidable,
+                        None,
+                        why.clone(),
+                    );
+                    self.result.unavoidable = Some(why);
+                }
+                Ok(a)
+            }
+        }
+    }
+
+    /// `a`, unless the robot has stood for [`STUCK_TIME`] with no threat and `a` would
+    /// not get it going: then the first motion that drives on clear of every sensed
+    /// mover, on its route or around what blocks it (no deadlock behind a stopped car).
+    fn unblock(
+        &mut self,
+        a: f64,
+        t: f64,
+        route: &mut Route,
+        s: f64,
+        v: f64,
+        sensed: &[(usize, Mover)],
+    ) -> Result<f64> {
+        if a > 0.0 || t < self.escape_retry || sensed.is_empty() {
+            return Ok(a);
+        }
+        let stuck = self
+            .standing_since
+            .is_some_and(|since| t - since >= STUCK_TIME);
+        let pose = route.pose_at(s);
+        let blocker = if stuck {
+            sensed
+                .iter()
+                .min_by(|(_, m), (_, n)| {
+                    let d = |x: &Mover| (x.pose.position() - pose.position()).norm();
+                    d(m).total_cmp(&d(n))
+                })
+                .map(|(i, _)| *i)
+        } else {
+            self.blocked_by(route, s, v, sensed)
+        };
+        let Some(blocker) = blocker else {
+            return Ok(a);
+        };
+        self.cancel.check()?;
+        let policies = self.unblock_policies();
+        let mut found = self.find_escape(t, route, s, v, sensed, blocker, policies);
+        if found.is_none() {
+            if let Some(stop_at) = self.short_of(route, s, v, sensed) {
+                // no way past yet: closer, with room left to steer around it from there
+                let policy = Policy::PullOver {
+                    stop_at,
+                    speed: self.limits.cruise,
+                };
+                found = self
+                    .find_escape(t, route, s, v, sensed, blocker, (vec![policy], Vec::new()))
+                    .map(|(mut e, plan, r, what)| {
+                        e.back = stop_at;
+                        (e, plan, r, what)
+                    });
+            }
+        }
+        let Some((mut escape, plan, candidate, what)) = found else {
+            self.escape_retry = t + if stuck { STUCK_TIME } else { ESCAPE_RETRY };
+            return Ok(a);
+        };
+        let on_route = candidate.is_none();
+        if let Some(r) = candidate {
+            *route = r;
+            self.lane = escape.lane.clone();
+        }
+        escape.unblocks = true;
+        if on_route && escape.back <= s {
+            // driving on along the route: for as far as the sensor reaches
+            escape.back = s + self.scenario.robot.sensor_range;
+        }
+        let why = match self.standing_since {
+            Some(since) => format!("stood {:.1} s", t - since),
+            None => "slowing down behind it".into(),
+        };
+        self.event(
+            t,
+            Some(blocker),
+            EventKind::Escape,
+            None,
+            format!("{why}: {what}"),
+        );
+        self.escape = Some(escape);
+        Ok(plan.first_step(self.scenario.sim.dt))
+    }
+
+    /// Where to stop when driving on would run into something standing in the way: far
+    /// enough short of it to shift around it from there (two transitions of the
+    /// smallest shift); `None` when nothing stands in the way, or when that is behind.
+    fn short_of(&self, route: &Route, s: f64, v: f64, sensed: &[(usize, Mover)]) -> Option<f64> {
+        let mut on = SpeedPlan::new(s, v, self.limits.max_speed);
+        on.reach(self.limits.cruise, &self.limits);
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
+        let horizon = self.escape_horizon();
+        let hit = first_contact(route, &on, &self.footprint, sensed, horizon, false, gap)?;
+        let (_, m) = sensed.iter().find(|(i, _)| *i == hit.obstacle)?;
+        let smallest = Shift::new(
+            OFFSETS_IN_WIDTHS[0] * self.footprint.width,
+            0.0,
+            self.max_curvature,
+        );
+        let stop_at = on.at(hit.t).0 - 2.0 * smallest.transition;
+        (m.speed <= 0.0 && stop_at > s + self.footprint.length).then_some(stop_at)
+    }
+
+    /// The obstacle standing or creeping in the robot's way (see
+    /// [`crate::local::is_passable`]) that driving on towards cruise speed would run
+    /// into, if any: the robot slowing down behind it looks for a way past before it
+    /// stands too close to steer around it.
+    fn blocked_by(
+        &self,
+        route: &Route,
+        s: f64,
+        v: f64,
+        sensed: &[(usize, Mover)],
+    ) -> Option<usize> {
+        let robot = Mover::new(route.pose_at(s), v, self.footprint);
+        let mut on = SpeedPlan::new(s, v, self.limits.max_speed);
+        on.reach(self.limits.cruise, &self.limits);
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
+        let hit = first_contact(
+            route,
+            &on,
+            &self.footprint,
+            sensed,
+            self.escape_horizon(),
+            false,
+            gap,
+        )?;
+        let (_, m) = sensed.iter().find(|(i, _)| *i == hit.obstacle)?;
+        is_passable(&robot, m, &self.limits).then_some(hit.obstacle)
+    }
+
+    /// Whether the robot, driving `route` from arc `s` at speed `v` towards cruise speed,
+    /// keeps a way out (see [`Stepper::actively_safe`]): what a new route must not take
+    /// away where the present one has it.
+    pub(super) fn keeps_way_out(
+        &self,
+        route: &Route,
+        s: f64,
+        v: f64,
+        sensed: &[(usize, Mover)],
+    ) -> bool {
+        let l = &self.limits;
+        let a = ((l.cruise - v) / self.scenario.sim.dt).clamp(-l.max_decel, l.max_accel);
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
+        self.no_way_out(a, route, s, v, sensed, gap).is_none()
+    }
+
+    /// Whether an escape from `threat` exists on `route` (see [`Stepper::find_escape`]).
+    pub(super) fn has_escape(
+        &self,
+        t: f64,
+        route: &Route,
+        s: f64,
+        v: f64,
+        sensed: &[(usize, Mover)],
+        threat: usize,
+    ) -> bool {
+        let policies = self.threat_policies(t, v);
+        self.find_escape(t, route, s, v, sensed, threat, policies)
+            .is_some()
+    }
+
+    /// `None` when, after one step at `a`, braking to rest and standing or driving on
+    /// towards cruise speed keeps `gap` from every sensed mover within the horizon; else
+    /// the first contact of braking to rest (the way out the robot would otherwise take).
+    fn no_way_out(
+        &self,
+        a: f64,
+        route: &Route,
+        s: f64,
+        v: f64,
+        sensed: &[(usize, Mover)],
+        gap: f64,
+    ) -> Option<Hit> {
+        if sensed.is_empty() {
+            return None;
+        }
+        let horizon = self.escape_horizon();
+        let fp = &self.footprint;
+        let brake = self.profile(s, v, a);
+        let stop = first_contact(route, &brake, fp, sensed, horizon, true, gap)?;
+        let mut on = SpeedPlan::new(s, v, self.limits.max_speed);
+        on.phase(self.scenario.sim.dt, a);
+        on.reach(self.limits.cruise, &self.limits);
+        first_contact(route, &on, fp, sensed, horizon, true, gap).map(|_| stop)
+    }
+
+    /// Whether `plan` along `route` keeps clear of every sensed mover within the horizon,
+    /// standing included. Such a plan supersedes the passive-safety brake: it touches
+    /// nothing at all, where braking might be hit.
+    fn clear(&self, route: &Route, plan: &SpeedPlan, sensed: &[(usize, Mover)]) -> bool {
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
+        let horizon = self.escape_horizon();
+        first_contact(route, plan, &self.footprint, sensed, horizon, true, gap).is_none()
+    }
+
+    /// The escapes from a threat, in order: on the route, driving on and standing
+    /// first (one of the two was a way out a step ago), then faster, slower, and
+    /// standing a while; on a shift, driving on, pulling over beside the lane, slower.
+    fn threat_policies(&self, t: f64, v: f64) -> (Vec<Policy>, Vec<ShiftPolicy>) {
+        let l = self.limits;
+        let go = |speed: f64| Policy::Go { speed };
+        let mut on_route = vec![
+            go(l.cruise),
+            Policy::StopThenGo {
+                resume_at: f64::INFINITY,
+                speed: l.cruise,
+            },
+            go(l.max_speed),
+            go(0.5 * l.cruise),
+            go(0.25 * l.cruise),
+        ];
+        on_route.extend(WAITS.iter().map(|w| Policy::StopThenGo {
+            resume_at: t + w,
+            speed: l.cruise,
+        }));
+        let on_shift = vec![
+            ShiftPolicy::Go(l.cruise),
+            ShiftPolicy::Go(l.max_speed),
+            ShiftPolicy::PullOver(v.max(0.5 * l.cruise)),
+            ShiftPolicy::Go(0.5 * l.cruise),
+            ShiftPolicy::Go(0.25 * l.cruise),
+        ];
+        (on_route, on_shift)
+    }
+
+    /// The motions that get a robot standing in its way going again: driving on at
+    /// cruise speed or at half of it, on its route or around what blocks it.
+    fn unblock_policies(&self) -> (Vec<Policy>, Vec<ShiftPolicy>) {
+        let c = self.limits.cruise;
+        (
+            vec![Policy::Go { speed: c }, Policy::Go { speed: 0.5 * c }],
+            vec![ShiftPolicy::Go(c), ShiftPolicy::Go(0.5 * c)],
+        )
+    }
+
+    /// The first escape that keeps clear, in order: the route itself at every policy of
+    /// `on_route`, then shifts nearest first, away from `threat` first, at every policy
+    /// of `on_shift`. With it, its plan now, the new route if it is shifted, and a line
+    /// for the event log.
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
+    fn find_escape(
+        &self,
+        t: f64,
+        route: &Route,
+        s: f64,
+        v: f64,
+        sensed: &[(usize, Mover)],
+        threat: usize,
+        (on_route, on_shift): (Vec<Policy>, Vec<ShiftPolicy>),
+    ) -> Option<(Escape, SpeedPlan, Option<Route>, String)> {
+        let l = self.limits;
+        let escape = |policy, back| Escape {
+            policy,
+            obstacle: threat,
+            back,
+            unblocks: false,
+            lane: None,
+        };
+        let try_policy = |route: &Route, policy: Policy| {
+            let plan = policy.plan(s, v, t, &l);
+            self.clear(route, &plan, sensed).then_some(plan)
+        };
+        for policy in on_route {
+            if let Some(plan) = try_policy(route, policy) {
+                return Some((escape(policy, s), plan, None, describe(&policy, None)));
+            }
+        }
+        if on_shift.is_empty() {
+            return None;
+        }
+        let pose = route.pose_at(s);
+        let side = sensed
+            .iter()
+            .find(|(i, _)| *i == threat)
+            .map(|(_, m)| pose.heading().perp(&(m.pose.position() - pose.position())))
+            .unwrap_or(0.0);
+        let spacing = self.route_spacing();
+        for lane in self.lanes(route, s, side) {
+            let Some((candidate, back)) = shifted(
+                &lane.base,
+                lane.s0,
+                &lane.shift,
+                spacing,
+                self.max_curvature,
+            ) else {
+                continue;
+            };
+            let end = lane.s0 + lane.shift.length();
+            if !self.statically_clear(&candidate, s, end, spacing) {
+                continue;
+            }
+            for p in &on_shift {
+                let policy = match *p {
+                    ShiftPolicy::Go(speed) => Policy::Go { speed },
+                    ShiftPolicy::PullOver(speed) => Policy::PullOver {
+                        stop_at: s.max(lane.s0 + lane.shift.transition) + self.footprint.length,
+                        speed,
+                    },
+                };
+                if let Some(plan) = try_policy(&candidate, policy) {
+                    let what = describe(&policy, Some(&lane.shift));
+                    let mut e = escape(policy, back);
+                    e.lane = Some(lane);
+                    return Some((e, plan, Some(candidate), what));
+                }
+            }
+        }
+        None
+    }
+
+    /// The shifted lanes to try from arc `s` of `route`: first the lane the robot is in
+    /// held longer (it need not leave it to pass what stands beside it), then new shifts
+    /// nearest first, away from the side `side` (of the threat: positive left) first,
+    /// each held a few robot lengths or as long as the route allows.
+    fn lanes(&self, route: &Route, s: f64, side: f64) -> Vec<Lane> {
+        let fp = &self.footprint;
+        let mut out = Vec::new();
+        let hold_for = |shift: &Shift, s0: f64, base: &Route, lengths: f64| {
+            if lengths.is_finite() {
+                lengths * fp.length
+            } else {
+                base.length() - s0 - 2.0 * shift.transition - fp.length
+            }
+        };
+        if let Some(lane) = self.lane.as_ref().filter(|l| s < l.s0 + l.shift.length()) {
+            // still before the way back: the same lane, its hold reaching further
+            let held = (s - lane.s0 - lane.shift.transition).max(0.0);
+            for lengths in HOLDS_IN_LENGTHS {
+                let mut shift = lane.shift;
+                shift.hold = held + hold_for(&shift, lane.s0 + held, &lane.base, lengths);
+                if shift.hold > lane.shift.hold {
+                    out.push(Lane {
+                        shift,
+                        ..lane.clone()
+                    });
+                }
+            }
+        }
+        // away from the threat first
+        let away = if side > 0.0 { -1.0 } else { 1.0 };
+        for k in OFFSETS_IN_WIDTHS {
+            for sign in [away, -away] {
+                for lengths in HOLDS_IN_LENGTHS {
+                    let mut shift = Shift::new(sign * k * fp.width, 0.0, self.max_curvature);
+                    shift.hold = hold_for(&shift, s, route, lengths);
+                    if shift.hold >= 0.0 {
+                        out.push(Lane {
+                            base: route.clone(),
+                            s0: s,
+                            shift,
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Whether the robot's rectangle keeps off every static obstacle along `route` from
+    /// arc `from` to `to`: at every sample by more than the most any of its points can
+    /// move between two samples, so nothing touches in between either.
+    fn statically_clear(&self, route: &Route, from: f64, to: f64, spacing: f64) -> bool {
+        let reach = self.footprint.reach();
+        let need = spacing * (1.0 + self.max_curvature * reach);
+        let n = ((to - from) / spacing).ceil() as usize;
+        (0..=n).all(|k| {
+            let pose = route.pose_at(from + (to - from) * k as f64 / n.max(1) as f64);
+            self.world.clearance_below(&pose, false, 2.0 * need) > need
+        })
+    }
+}
+
+/// The event line of an escape.
+fn describe(policy: &Policy, shift: Option<&Shift>) -> String {
+    let speed = match policy {
+        Policy::Go { speed } => format!("drives on at {speed:.2}"),
+        Policy::StopThenGo { resume_at, speed } => {
+            format!("stops, and drives on at {speed:.2} from t = {resume_at:.2} s")
+        }
+        Policy::PullOver { .. } => "pulls over and stands".into(),
+    };
+    match shift {
+        None => format!("escape on its route: {speed}"),
+        Some(sh) => format!(
+            "escape {:.2} to the {} for {:.2} and back: {speed}",
+            sh.offset.abs(),
+            if sh.offset > 0.0 { "left" } else { "right" },
+            sh.hold
+        ),
+    }
+}
