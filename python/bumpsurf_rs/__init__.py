@@ -32,6 +32,7 @@ from bumpsurf_rs._bumpsurf_rs import (
     random_scenario,
     scenario_schema,
     simulate,
+    simulate_many,
 )
 
 __all__ = [
@@ -61,4 +62,5 @@ __all__ = [
     "random_scenario",
     "scenario_schema",
     "simulate",
+    "simulate_many",
 ]

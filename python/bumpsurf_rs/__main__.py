@@ -3,10 +3,12 @@
 Every subcommand of ``bumpsurf`` is here, run by the same Rust code and printing the same
 text (``bumpsurf --help`` lists them); ``demo`` also draws the experiment's pictures, and
 ``plot`` draws a scenario's. The pictures need the ``plot`` extra (matplotlib, pillow).
+``study`` runs a study (``bumpsurf_rs.study``, docs/studies.md; the ``study`` extra).
 
     python -m bumpsurf_rs demo [--out demo] [--seed N]
     python -m bumpsurf_rs plot scenarios/head_on.json [--out DIR]
     python -m bumpsurf_rs info scenarios/paper_like.json
+    python -m bumpsurf_rs study studies/safety.toml --out runs/safety [--limit N] [--ray]
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from pathlib import Path
 
 import bumpsurf_rs as bs
 from bumpsurf_rs._bumpsurf_rs import cli_main
+from bumpsurf_rs.study.command import HELP as STUDY_HELP
+from bumpsurf_rs.study.command import main as study_command
 
 PROG = "python -m bumpsurf_rs"
 
@@ -25,6 +29,7 @@ PROG = "python -m bumpsurf_rs"
 PYTHON_COMMANDS = {
     "plot": "Plan and drive a scenario, and draw its world, Bump-Surface, convergence, "
     "speed and TTC profiles as PNG files (matplotlib)",
+    "study": STUDY_HELP,
 }
 
 NO_MATPLOTLIB = "matplotlib is missing: no pictures (pip install 'bumpsurf_rs[plot]')"
@@ -113,8 +118,10 @@ def main(argv: list[str] | None = None) -> int:
     """Runs ``python -m bumpsurf_rs ARGS...``; returns the exit code."""
     argv = sys.argv[1:] if argv is None else list(argv)
     try:
-        if argv and argv[0] in PYTHON_COMMANDS:
+        if argv and argv[0] == "plot":
             return plot_command(argv[1:])
+        if argv and argv[0] == "study":
+            return study_command(argv[1:], prog=PROG)
         sys.stdout.flush()  # the core writes to the same stdout, unbuffered by Python
         return cli_main(
             argv,

@@ -1,7 +1,7 @@
 """Typed stub of the compiled module (checked by ``python -m mypy.stubtest``)."""
 
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, Literal, final
 
@@ -266,6 +266,9 @@ class SimResult:
     def report(self) -> str: ...
 
 def simulate(scenario: Scenario, plan: PlanResult | None = None) -> SimResult: ...
+def simulate_many(
+    scenarios: Sequence[Scenario], plans: Sequence[PlanResult | None] | None = None
+) -> list[SimResult]: ...
 def place_mover(
     scenario: Scenario,
     plan: PlanResult,

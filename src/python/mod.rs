@@ -40,6 +40,7 @@ fn _bumpsurf_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::assess, m)?)?;
     m.add_function(wrap_pyfunction!(sim::assess_many, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sim::simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(sim::place_mover, m)?)?;
     Ok(())
 }

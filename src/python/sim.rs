@@ -1,5 +1,5 @@
-//! `bumpsurf_rs.assess`, `assess_many` and `simulate`: the decision algorithm and the
-//! dynamic phase.
+//! `bumpsurf_rs.assess`, `assess_many`, `simulate` and `simulate_many`: the decision
+//! algorithm and the dynamic phase.
 
 use numpy::{PyArray2, PyArray3};
 use pyo3::prelude::*;
@@ -370,6 +370,46 @@ pub fn simulate(
         sim::simulate_cancellable(&s, given, cancel)
     })?;
     Ok(PySimResult::new(inner))
+}
+
+/// Drives several scenarios in one call, one after the other on a worker thread with the
+/// GIL released: `plans[i]` is the global path of `scenarios[i]` (a `PlanResult` of it, or
+/// None to plan it first). What a study's chunk of trials runs, so that one Python call
+/// covers many runs; each run is exactly what `simulate` gives.
+#[pyfunction]
+#[pyo3(signature = (scenarios, plans = None))]
+pub fn simulate_many(
+    py: Python<'_>,
+    scenarios: Vec<Bound<'_, PyScenario>>,
+    plans: Option<Vec<Option<Bound<'_, PyPlanResult>>>>,
+) -> PyResult<Vec<PySimResult>> {
+    let plans = plans.unwrap_or_else(|| vec![None; scenarios.len()]);
+    if plans.len() != scenarios.len() {
+        return Err(argument_error(
+            "plans",
+            format!(
+                "must hold one plan (or None) per scenario, {} of them, got {}",
+                scenarios.len(),
+                plans.len()
+            ),
+        ));
+    }
+    let runs: Vec<_> = scenarios
+        .iter()
+        .zip(&plans)
+        .map(|(s, p)| {
+            (
+                s.get().inner.clone(),
+                p.as_ref().map(|p| p.get().result().clone()),
+            )
+        })
+        .collect();
+    let results = interruptible(py, move |cancel| {
+        runs.into_iter()
+            .map(|(s, given)| sim::simulate_cancellable(&s, given, cancel))
+            .collect::<crate::Result<Vec<SimResult>>>()
+    })?;
+    Ok(results.into_iter().map(PySimResult::new).collect())
 }
 
 /// A copy of `scenario` with one more moving obstacle of `kind` (`"crossing"`,

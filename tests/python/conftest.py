@@ -1,9 +1,11 @@
-"""Shared helpers: scenario builders and random polygons for the cross-checks."""
+"""Shared helpers: scenario builders and random polygons for the cross-checks.
+
+The rectangles of the robot and of the movers (``rectangle``, ``footprint_polygon``) are
+shapely's, built in ``bumpsurf_rs.study.contacts`` from docs/method.md §0."""
 
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -92,31 +94,6 @@ def random_star(rng: np.random.Generator, center: np.ndarray, radius: float) -> 
     radii = radius * rng.uniform(0.35, 1.0, size=n)
     pts = center + np.c_[radii * np.cos(angles), radii * np.sin(angles)]
     return [[float(x), float(y)] for x, y in pts]
-
-
-def rectangle(
-    x: float, y: float, theta: float, length: float, width: float, rear_overhang: float
-) -> Any:
-    """A vehicle's rectangle at a pose, built here from docs/method.md §0."""
-    from shapely.geometry import Polygon
-
-    t = np.array([math.cos(theta), math.sin(theta)])
-    n = np.array([-t[1], t[0]])
-    p = np.array([x, y])
-    rear, front, half = -rear_overhang, length - rear_overhang, width / 2
-    corners = [
-        p + t * rear - n * half,
-        p + t * front - n * half,
-        p + t * front + n * half,
-        p + t * rear + n * half,
-    ]
-    return Polygon([tuple(c) for c in corners])
-
-
-def footprint_polygon(pose: np.ndarray, robot: Mapping[str, float]) -> Any:
-    """The rectangle of ``robot`` (a scenario's ``robot`` section) at a pose."""
-    x, y, th = pose
-    return rectangle(x, y, th, robot["length"], robot["width"], robot["rear_overhang"])
 
 
 @pytest.fixture

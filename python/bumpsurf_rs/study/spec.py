@@ -1,0 +1,360 @@
+"""A study's spec: which random encounters, under which parameter sets.
+
+A study is a scenario spec (world kinds, obstacle counts, seeds, the mix of movers and how
+many trials each world gets) crossed with a parameter grid: any scenario field, named by
+its dotted path (``planner.population``, ``decision.mode``, ``decision.ttc_critical``),
+with a list of values. The file is TOML or JSON; docs/studies.md describes every field.
+
+Every trial is fully determined by its id (:meth:`StudySpec.trial`): the ids run over
+world index (slowest), world kind, grid point, trial of that world (fastest), so the first
+``N`` trials cover the first worlds of every kind under every parameter set.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import tomllib
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, cast
+
+import bumpsurf_rs as bs
+from bumpsurf_rs.study.encounters import MOVER_KINDS, MoverKind
+
+__all__ = ["Movers", "SpecError", "StudySpec", "Trial", "Worlds", "load_spec"]
+
+#: trial seeds are ``1000 * world_seed + trial``: at most this many trials per world
+MAX_TRIALS_PER_WORLD = 1000
+#: the most movers one trial may ask for
+MAX_MOVERS = 20
+#: grids larger than this are not checked point by point when the spec is read
+MAX_CHECKED_POINTS = 4096
+
+
+class SpecError(bs.ScenarioError):
+    """A study spec's field is wrong; the message starts with the field's path in the spec
+    (``grid.planner.population[1]``) and names the value."""
+
+
+@dataclass(frozen=True)
+class Worlds:
+    """The random worlds: ``count`` of each kind; world ``w`` of the ``k``-th kind has the
+    seed ``seed + kind_stride * k + w``."""
+
+    kinds: tuple[str, ...]
+    count: int
+    seed: int = 0
+    kind_stride: int = 1000
+    #: static obstacles per world; None: the kind's own number
+    static_count: int | None = None
+
+
+@dataclass(frozen=True)
+class Movers:
+    """The movers of each trial: a number drawn from ``count`` (inclusive), each of a kind
+    drawn from ``kinds`` (a kind listed twice is drawn twice as often)."""
+
+    count: tuple[int, int] = (2, 4)
+    kinds: tuple[MoverKind, ...] = MOVER_KINDS
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial: where it is in the study and the seeds that make it."""
+
+    trial_id: int
+    world_kind: str
+    world_index: int
+    world_seed: int
+    grid_index: int
+    params: Mapping[str, Any]
+    trial_index: int
+    trial_seed: int
+
+
+@dataclass(frozen=True)
+class StudySpec:
+    """A parsed and checked study spec (:func:`load_spec`, :meth:`from_dict`)."""
+
+    name: str
+    trials_per_world: int
+    worlds: Worlds
+    movers: Movers = Movers()
+    #: changes merged into every world (nested sections, as ``Scenario.replace`` takes)
+    scenario: Mapping[str, Any] = field(default_factory=dict)
+    #: the swept fields, in the order given, each with its values
+    grid: tuple[tuple[str, tuple[Any, ...]], ...] = ()
+    description: str = ""
+
+    @property
+    def grid_points(self) -> int:
+        """How many parameter sets the grid holds (1 without a grid)."""
+        return math.prod(len(values) for _, values in self.grid)
+
+    @property
+    def total(self) -> int:
+        """How many trials the study holds."""
+        w = self.worlds
+        return w.count * len(w.kinds) * self.grid_points * self.trials_per_world
+
+    def params(self, grid_index: int) -> dict[str, Any]:
+        """The parameter set ``grid_index`` (row-major: the last field changes fastest)."""
+        point: dict[str, Any] = {}
+        for path, values in reversed(self.grid):
+            grid_index, i = divmod(grid_index, len(values))
+            point[path] = values[i]
+        return {path: point[path] for path, _ in self.grid}
+
+    def trial(self, trial_id: int) -> Trial:
+        """Trial ``trial_id`` of the documented order (world index, kind, grid point, trial)."""
+        if not 0 <= trial_id < self.total:
+            raise bs.ArgumentError(f"trial_id: must be in [0, {self.total}), got {trial_id}")
+        rest, t = divmod(trial_id, self.trials_per_world)
+        rest, g = divmod(rest, self.grid_points)
+        w, k = divmod(rest, len(self.worlds.kinds))
+        world_seed = self.worlds.seed + self.worlds.kind_stride * k + w
+        return Trial(
+            trial_id=trial_id,
+            world_kind=self.worlds.kinds[k],
+            world_index=w,
+            world_seed=world_seed,
+            grid_index=g,
+            params=self.params(g),
+            trial_index=t,
+            trial_seed=MAX_TRIALS_PER_WORLD * world_seed + t,
+        )
+
+    def changes(self, grid_index: int) -> list[dict[str, Any]]:
+        """What a trial of parameter set ``grid_index`` merges into its random world: the
+        spec's ``[scenario]``, then the grid point."""
+        return [dict(self.scenario), nest(self.params(grid_index))]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The spec as plain values (what :meth:`from_dict` reads back, and what a study's
+        folder keeps in ``spec.json`` to tell whether a restart is the same study)."""
+        return {
+            "name": self.name,
+            "description": self.description,
+            "trials_per_world": self.trials_per_world,
+            "worlds": {
+                "kinds": list(self.worlds.kinds),
+                "count": self.worlds.count,
+                "seed": self.worlds.seed,
+                "kind_stride": self.worlds.kind_stride,
+                "static_count": self.worlds.static_count,
+            },
+            "movers": {"count": list(self.movers.count), "kinds": list(self.movers.kinds)},
+            "scenario": json.loads(json.dumps(self.scenario)),
+            "grid": {path: list(values) for path, values in self.grid},
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> StudySpec:
+        """Reads and checks a spec; a bad field raises :class:`SpecError` naming it."""
+        return _parse(data)
+
+
+def load_spec(path: str | Path) -> StudySpec:
+    """Reads a study spec from a TOML (``.toml``) or JSON file."""
+    path = Path(path)
+    try:
+        raw = path.read_bytes()
+    except OSError as e:
+        raise bs.FileError(f"{path}: cannot read the study spec: {e.strerror or e}") from e
+    try:
+        if path.suffix == ".json":
+            data = json.loads(raw)
+        else:
+            data = tomllib.loads(raw.decode("utf-8"))
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise SpecError(
+            f"{path}: not a valid {'JSON' if path.suffix == '.json' else 'TOML'} file: {e}"
+        ) from e
+    if not isinstance(data, Mapping):
+        raise SpecError(f"{path}: a study spec is a table of fields, got {type(data).__name__}")
+    spec = _parse(data)
+    if "name" not in data:
+        spec = dataclasses.replace(spec, name=path.stem)
+    return spec
+
+
+def nest(flat: Mapping[str, Any]) -> dict[str, Any]:
+    """``{"planner.population": 80}`` as ``{"planner": {"population": 80}}``."""
+    out: dict[str, Any] = {}
+    for path, value in flat.items():
+        *sections, key = path.split(".")
+        node = out
+        for s in sections:
+            node = node.setdefault(s, {})
+        node[key] = value
+    return out
+
+
+def _flatten(table: Mapping[str, Any], prefix: str, leaf: type | None) -> Iterator[tuple[str, Any]]:
+    """The dotted paths of a (possibly nested) table and their values; a value that is a
+    ``leaf`` (or any non-table when ``leaf`` is None) ends a path."""
+    for key, value in table.items():
+        path = f"{prefix}{key}"
+        if isinstance(value, Mapping) and not (leaf is not None and isinstance(value, leaf)):
+            yield from _flatten(value, f"{path}.", leaf)
+        else:
+            yield path, value
+
+
+def _fields(where: str, data: Any, allowed: Sequence[str]) -> Mapping[str, Any]:
+    if not isinstance(data, Mapping):
+        raise SpecError(f"{where}: must be a table, got {data!r}")
+    for key in data:
+        if key not in allowed:
+            raise SpecError(
+                f"{where + '.' if where else ''}{key}: unknown field "
+                f"(expected one of {', '.join(allowed)})"
+            )
+    return cast(Mapping[str, Any], data)
+
+
+def _int(path: str, value: Any, lo: int, hi: int | None = None) -> int:
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int)
+        or value < lo
+        or (hi is not None and value > hi)
+    ):
+        bound = f"in [{lo}, {hi}]" if hi is not None else f">= {lo}"
+        raise SpecError(f"{path}: must be an integer {bound}, got {value!r}")
+    return value
+
+
+def _names(path: str, value: Any, allowed: Sequence[str]) -> tuple[str, ...]:
+    if not isinstance(value, list) or not value:
+        raise SpecError(f"{path}: must be a non-empty list of names, got {value!r}")
+    for i, name in enumerate(value):
+        if name not in allowed:
+            raise SpecError(
+                f"{path}[{i}]: unknown kind {name!r} (expected one of {', '.join(allowed)})"
+            )
+    return tuple(value)
+
+
+def _column_type(path: str, values: list[Any]) -> None:
+    """Every value of a swept field is of one type: a table column each."""
+    for i, v in enumerate(values):
+        if not isinstance(v, bool | int | float | str):
+            raise SpecError(
+                f"{path}[{i}]: a swept value must be a number, a string or a boolean, got {v!r}"
+            )
+    kinds = {
+        "bool" if isinstance(v, bool) else "str" if isinstance(v, str) else "number" for v in values
+    }
+    if len(kinds) > 1:
+        raise SpecError(f"{path}: the values must all be of one type, got {values!r}")
+    if len(set(map(repr, values))) != len(values):
+        raise SpecError(f"{path}: a value is listed twice in {values!r}")
+
+
+def _parse(data: Mapping[str, Any]) -> StudySpec:
+    top = _fields(
+        "",
+        data,
+        ("name", "description", "trials_per_world", "worlds", "movers", "scenario", "grid"),
+    )
+    name = top.get("name", "study")
+    if not isinstance(name, str) or not name:
+        raise SpecError(f"name: must be a non-empty string, got {name!r}")
+    description = top.get("description", "")
+    if not isinstance(description, str):
+        raise SpecError(f"description: must be a string, got {description!r}")
+    if "trials_per_world" not in top:
+        raise SpecError("trials_per_world: missing (how many trials each world gets)")
+    trials = _int("trials_per_world", top["trials_per_world"], 1, MAX_TRIALS_PER_WORLD)
+
+    if "worlds" not in top:
+        raise SpecError("worlds: missing (the table of world kinds, count and seeds)")
+    w = _fields("worlds", top["worlds"], ("kinds", "count", "seed", "kind_stride", "static_count"))
+    if "kinds" not in w or "count" not in w:
+        raise SpecError("worlds: needs `kinds` (a list of world kinds) and `count` (per kind)")
+    kinds = _names("worlds.kinds", w["kinds"], bs.random_kinds())
+    if len(set(kinds)) != len(kinds):
+        raise SpecError(f"worlds.kinds: a kind is listed twice in {list(kinds)!r}")
+    stride = _int("worlds.kind_stride", w.get("kind_stride", 1000), 1)
+    count = _int("worlds.count", w["count"], 1, stride)
+    seed = _int("worlds.seed", w.get("seed", 0), 0)
+    static_count = w.get("static_count")
+    if static_count is not None:
+        static_count = _int("worlds.static_count", static_count, 0, 10_000)
+    worlds = Worlds(kinds, count, seed, stride, static_count)
+
+    m = _fields("movers", top.get("movers", {}), ("count", "kinds"))
+    raw_count = m.get("count", [2, 4])
+    if isinstance(raw_count, int) and not isinstance(raw_count, bool):
+        raw_count = [raw_count, raw_count]
+    if not isinstance(raw_count, list) or len(raw_count) != 2:
+        raise SpecError(f"movers.count: must be a number or [least, most], got {raw_count!r}")
+    lo = _int("movers.count[0]", raw_count[0], 0, MAX_MOVERS)
+    hi = _int("movers.count[1]", raw_count[1], lo, MAX_MOVERS)
+    mover_kinds = _names("movers.kinds", m.get("kinds", list(MOVER_KINDS)), MOVER_KINDS)
+    movers = Movers((lo, hi), cast(tuple[MoverKind, ...], mover_kinds))
+
+    raw_scenario = top.get("scenario", {})
+    if not isinstance(raw_scenario, Mapping):
+        raise SpecError(f"scenario: must be a table of scenario fields, got {raw_scenario!r}")
+    scenario_fields = dict(_flatten(raw_scenario, "", None))
+    raw_grid = top.get("grid", {})
+    if not isinstance(raw_grid, Mapping):
+        raise SpecError(f"grid: must be a table of fields and their values, got {raw_grid!r}")
+    grid: list[tuple[str, tuple[Any, ...]]] = []
+    for path, values in _flatten(raw_grid, "", list):
+        if not isinstance(values, list) or not values:
+            raise SpecError(f"grid.{path}: must be a non-empty list of values, got {values!r}")
+        _column_type(f"grid.{path}", values)
+        if path in scenario_fields:
+            raise SpecError(f"grid.{path}: is also set in [scenario]; set it in one place")
+        grid.append((path, tuple(values)))
+    spec = StudySpec(
+        name=name,
+        description=description,
+        trials_per_world=trials,
+        worlds=worlds,
+        movers=movers,
+        scenario=nest(scenario_fields),
+        grid=tuple(grid),
+    )
+    _check_fields(spec, scenario_fields)
+    return spec
+
+
+def _message(e: Exception, path: str) -> str:
+    """The core's message without its leading field path when that is ``path``."""
+    text = str(e)
+    return text[len(path) + 2 :] if text.startswith(f"{path}: ") else text
+
+
+def _check_fields(spec: StudySpec, scenario_fields: Mapping[str, Any]) -> None:
+    """Merges the spec's scenario fields and grid values into one of its worlds, so that a
+    field the scenario format does not have, or a value it refuses, is named now rather
+    than in the middle of a run."""
+    template = bs.random_scenario(spec.worlds.kinds[0], spec.worlds.seed, spec.worlds.static_count)
+    for path, value in scenario_fields.items():
+        try:
+            template.replace(nest({path: value}))
+        except bs.BumpsurfError as e:
+            raise SpecError(f"scenario.{path} = {value!r}: {_message(e, path)}") from e
+    try:
+        template = template.replace(spec.scenario)
+    except bs.BumpsurfError as e:
+        raise SpecError(f"scenario: {e}") from e
+    for path, values in spec.grid:
+        for i, value in enumerate(values):
+            try:
+                template.replace(nest({path: value}))
+            except bs.BumpsurfError as e:
+                raise SpecError(f"grid.{path}[{i}] = {value!r}: {_message(e, path)}") from e
+    if spec.grid_points <= MAX_CHECKED_POINTS:
+        for g in range(spec.grid_points):
+            try:
+                template.replace(nest(spec.params(g)))
+            except bs.BumpsurfError as e:
+                raise SpecError(f"grid: the parameter set {spec.params(g)}: {e}") from e

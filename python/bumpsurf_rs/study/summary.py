@@ -1,0 +1,108 @@
+"""A study's summary: safety rates with 95% Wilson bounds, as markdown tables.
+
+One table by world kind (with every trial as ``all``), one by mover kind (a run counts for
+every kind it holds) and one per swept parameter. Rates are over the runs that were
+simulated (a world without a feasible global path has its trials counted as *no path*).
+The text depends on the rows' deterministic columns only.
+"""
+
+from __future__ import annotations
+
+import statistics
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+from bumpsurf_rs.study.encounters import MOVER_KINDS
+from bumpsurf_rs.study.spec import StudySpec
+from bumpsurf_rs.study.stats import wilson
+
+__all__ = ["RATES", "summarize"]
+
+Row = Mapping[str, Any]
+
+
+def _moving(r: Row) -> bool:
+    return bool(r["contacts_moving"])
+
+
+def _standing(r: Row) -> bool:
+    return bool(r["contacts_standing"]) and not r["contacts_moving"]
+
+
+#: (column title, which simulated runs count)
+RATES: tuple[tuple[str, Callable[[Row], bool]], ...] = (
+    ("contact while moving", _moving),
+    ("contact while standing", _standing),
+    (
+        "of which flagged unavoidable before",
+        lambda r: _standing(r) and r["unavoidable"] is not None,
+    ),
+    ("goal reached", lambda r: bool(r["reached_goal"])),
+    ("timeout", lambda r: r["outcome"] == "timeout"),
+)
+
+
+def _rate(k: int, n: int) -> str:
+    if n == 0:
+        return "—"
+    lo, hi = wilson(k, n)
+    return f"{k} · {100 * k / n:.1f}% [{100 * lo:.1f}, {100 * hi:.1f}]"
+
+
+def _table(title: str, groups: Sequence[tuple[str, Sequence[Row]]]) -> str:
+    head = ["trials", "no path", "runs", *(name for name, _ in RATES), "time lost, median s"]
+    lines = [
+        f"| {title} | " + " | ".join(head) + " |",
+        "|---" * (len(head) + 1) + "|",
+    ]
+    for name, rows in groups:
+        runs = [r for r in rows if r["outcome"] != "no_path"]
+        lost = [r["time_lost"] for r in runs if r["time_lost"] is not None]
+        cells = [str(len(rows)), str(len(rows) - len(runs)), str(len(runs))]
+        cells += [_rate(sum(map(counts, runs)), len(runs)) for _, counts in RATES]
+        cells.append(f"{statistics.median(lost):.2f}" if lost else "—")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _judges(rows: Sequence[Row]) -> str:
+    used = sorted({r["judged_by"] for r in rows})
+    if used == ["shapely"]:
+        return (
+            "Contacts were found by shapely on each run's trajectory, with the movers' "
+            "positions recomputed from the scenario (independent of the simulation's check)."
+        )
+    if used == ["simulation"]:
+        return (
+            "Contacts are the simulation's own (shapely is not installed): not an "
+            "independent check."
+        )
+    return (
+        "Contacts were found by shapely in some runs and taken from the simulation in others "
+        "(a worker without shapely); the `judged_by` column says which."
+    )
+
+
+def summarize(spec: StudySpec, rows: Sequence[Row]) -> str:
+    """The summary of ``rows`` (trials of ``spec``) as markdown."""
+    parts = [f"# Study `{spec.name}`"]
+    if spec.description:
+        parts.append(spec.description.strip())
+    runs = sum(r["outcome"] != "no_path" for r in rows)
+    parts.append(
+        f"{len(rows)} of the spec's {spec.total} trials; {runs} simulated, "
+        f"{len(rows) - runs} in worlds without a feasible global path. "
+        "Each rate is the count, its share of the simulated runs and its 95% Wilson score "
+        "interval. " + (_judges(rows) if rows else "")
+    )
+    kinds = [(k, [r for r in rows if r["world_kind"] == k]) for k in spec.worlds.kinds]
+    parts.append(_table("world", [*kinds, ("all", rows)]))
+    movers = [(m, [r for r in rows if m in r["mover_kinds"]]) for m in MOVER_KINDS]
+    parts.append(_table("with a mover", [(m, rs) for m, rs in movers if rs]))
+    for path, values in spec.grid:
+        groups = [
+            (f"{v!r}" if isinstance(v, str) else f"{v}", [r for r in rows if r[path] == v])
+            for v in values
+        ]
+        parts.append(_table(f"`{path}`", groups))
+    return "\n\n".join(parts) + "\n"

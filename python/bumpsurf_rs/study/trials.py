@@ -1,0 +1,145 @@
+"""Running trials: one row per trial, from nothing but the spec and the trial's id.
+
+Trials of one world and parameter set share their world, its global path and the run of
+that world without movers (what time lost is measured against): those are made once per
+world and parameter set in a call, and since each is fully determined by its seeds the
+rows do not depend on how the trials are split into calls. The runs of a call are driven
+by one ``simulate_many`` call into the core, the GIL released.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from collections.abc import Iterator, Sequence
+from typing import Any, Literal
+
+import bumpsurf_rs as bs
+from bumpsurf_rs.study.contacts import have_shapely
+from bumpsurf_rs.study.encounters import add_movers, judge, random_world
+from bumpsurf_rs.study.spec import StudySpec, Trial
+
+__all__ = ["chunks", "run_trials"]
+
+
+def chunks(ids: Sequence[int], size: int) -> list[list[int]]:
+    """``ids`` (in order) cut into calls of at most ``size`` trials."""
+    return [list(ids[i : i + size]) for i in range(0, len(ids), size)]
+
+
+def _groups(spec: StudySpec, ids: Sequence[int]) -> Iterator[list[Trial]]:
+    """Consecutive trials of one world and parameter set."""
+    trials = (spec.trial(i) for i in ids)
+    for _, group in itertools.groupby(
+        trials, key=lambda t: (t.world_kind, t.world_index, t.grid_index)
+    ):
+        yield list(group)
+
+
+def run_trials(spec: StudySpec, ids: Sequence[int]) -> list[dict[str, Any]]:
+    """The rows of trials ``ids`` of ``spec`` (the columns of :mod:`bumpsurf_rs.study.table`)."""
+    judged_by: Literal["shapely", "simulation"] = "shapely" if have_shapely() else "simulation"
+    rows: list[dict[str, Any]] = []
+    for group in _groups(spec, ids):
+        rows.extend(_run_world(spec, group, judged_by))
+    return rows
+
+
+def _identity(trial: Trial) -> dict[str, Any]:
+    return {
+        "trial_id": trial.trial_id,
+        "world_kind": trial.world_kind,
+        "world_index": trial.world_index,
+        "world_seed": trial.world_seed,
+        "trial_index": trial.trial_index,
+        "trial_seed": trial.trial_seed,
+        **trial.params,
+    }
+
+
+def _finite(x: float | None) -> float | None:
+    return x if x is not None and math.isfinite(x) else None
+
+
+def _run_world(
+    spec: StudySpec, trials: list[Trial], judged_by: Literal["shapely", "simulation"]
+) -> list[dict[str, Any]]:
+    """The trials of one world and parameter set."""
+    first = trials[0]
+    base = random_world(
+        first.world_kind,
+        first.world_seed,
+        spec.worlds.static_count,
+        spec.changes(first.grid_index),
+    )
+    plan = bs.plan(base)
+    path = {
+        "plan_status": plan.status,
+        "plan_feasible": plan.feasible,
+        "plan_length": _finite(plan.length),
+        "plan_time_s": plan.elapsed_s,
+    }
+    if not plan.feasible:
+        return [
+            {
+                **_identity(t),
+                **path,
+                "mover_kinds": [],
+                "movers": 0,
+                "outcome": "no_path",
+                "reached_goal": False,
+                "collided": False,
+                "contacts_moving": 0,
+                "contacts_standing": 0,
+                "judged_by": judged_by,
+                "wall_time_s": 0.0,
+            }
+            for t in trials
+        ]
+    placed, placing = [], []
+    for t in trials:
+        started = time.perf_counter()
+        placed.append(add_movers(base, plan, t.trial_seed, spec.movers.count, spec.movers.kinds))
+        placing.append(time.perf_counter() - started)
+    free, *runs = bs.simulate_many([base, *(s for s, _ in placed)], [plan] * (len(trials) + 1))
+    rows = []
+    for t, (scenario, kinds), run, placing_s in zip(trials, placed, runs, placing, strict=True):
+        started = time.perf_counter()
+        judged = judge(scenario, run, kinds, judged_by)
+        contacts = sorted(
+            [(c, True) for c in judged.contacts_moving]
+            + [(c, False) for c in judged.contacts_standing]
+        )
+        (first_t, first_obstacle), first_moving = contacts[0] if contacts else ((None, None), None)
+        lost = (
+            run.time_to_goal - free.time_to_goal
+            if run.time_to_goal is not None and free.time_to_goal is not None
+            else None
+        )
+        rows.append(
+            {
+                **_identity(t),
+                **path,
+                "mover_kinds": kinds,
+                "movers": len(kinds),
+                "outcome": run.outcome,
+                "reached_goal": run.reached_goal,
+                "collided": run.collided,
+                "contacts_moving": len(judged.contacts_moving),
+                "contacts_standing": len(judged.contacts_standing),
+                "first_contact_t": first_t,
+                "first_contact_obstacle": first_obstacle,
+                "first_contact_moving": first_moving,
+                "unavoidable": run.unavoidable,
+                "time_to_goal": run.time_to_goal,
+                "free_time_to_goal": free.time_to_goal,
+                "time_lost": lost,
+                "detours": len(run.local_paths),
+                "min_separation": _finite(run.min_separation),
+                "max_path_deviation": run.max_path_deviation,
+                "judged_by": judged_by,
+                "wall_time_s": run.elapsed_s + placing_s + time.perf_counter() - started,
+            }
+        )
+    return rows
