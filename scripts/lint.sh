@@ -9,4 +9,4 @@ ruff check python tests benches examples scripts
 ruff format --check python tests benches examples
 python -m mypy --strict python/bumpsurf_rs
 python -m mypy --strict examples
-python -m mypy.stubtest bumpsurf_rs --allowlist stubtest-allowlist.txt
+python -m mypy.stubtest bumpsurf_rs --allowlist stubtest-allowlist.txt --mypy-config-file pyproject.toml

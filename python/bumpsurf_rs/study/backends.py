@@ -7,7 +7,6 @@ only, so either backend, with any chunking, gives the same rows.
 
 from __future__ import annotations
 
-import functools
 import json
 import multiprocessing
 import signal
@@ -26,9 +25,15 @@ __all__ = ["Done", "run_chunk", "run_local", "run_ray"]
 Done = Callable[[list[dict[str, Any]], float], None]
 
 
-@functools.lru_cache(maxsize=4)
+#: the specs a worker has read, by their JSON text (a worker runs chunks of one study)
+_SPECS: dict[str, StudySpec] = {}
+
+
 def _spec(text: str) -> StudySpec:
-    return StudySpec.from_dict(json.loads(text))
+    if text not in _SPECS:
+        _SPECS.clear()
+        _SPECS[text] = StudySpec.from_dict(json.loads(text))
+    return _SPECS[text]
 
 
 def run_chunk(spec: str, ids: Sequence[int]) -> tuple[list[dict[str, Any]], float]:
