@@ -84,6 +84,10 @@ def test_the_wilson_bound_refuses_more_successes_than_trials() -> None:
         ({"grid": {"decision.mode": "paper"}}, r"^grid.decision.mode: must be a non-empty list"),
         ({"grid": {"decision.delta": [1.0, "2"]}}, r"^grid.decision.delta: .*one type"),
         (
+            {"grid": {"decision": {"delta": [1.0]}, "decision.delta": [2.0]}},
+            r"^grid.decision.delta: given twice",
+        ),
+        (
             {"scenario": {"decision": {"delta": "soon"}}},
             r"^scenario.decision.delta = 'soon': invalid type",
         ),

@@ -51,7 +51,7 @@ def main(argv: list[str], prog: str = "python -m bumpsurf_rs") -> int:
             progress=not args.quiet,
         )
     except bs.BumpsurfError as e:
-        print(f"{prog}: {args.spec}: {e}".replace("\n", " "), file=sys.stderr)
+        print(f"{prog}: {e}".replace("\n", " "), file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"{prog}: interrupted; run the same command again to resume", file=sys.stderr)

@@ -38,8 +38,12 @@ class StudyRun:
     seconds: float
     backend: str
     workers: int
-    #: trials per second of one worker: the median over this run's chunks of trials / seconds
+    #: trials per second of one worker: this run's trials over the summed seconds of its
+    #: chunks (what sizes a cluster)
     per_core: float | None
+    #: the median over this run's chunks of trials / seconds (a chunk of a world without a
+    #: path, or of quick encounters, runs faster than the mean)
+    median_chunk_rate: float | None
 
 
 def _progress(total: int, initial: int, enabled: bool) -> Any:
@@ -95,11 +99,11 @@ def run_study(
     done_before = folder.done_ids()
     pending = [i for i in range(total) if i not in done_before]
     bar = _progress(total, total - len(pending), progress)
-    rates: list[float] = []
+    timed: list[tuple[int, float]] = []
 
     def done(rows: list[dict[str, Any]], seconds: float) -> None:
         folder.write_part(rows)
-        rates.append(len(rows) / seconds if seconds > 0 else float("inf"))
+        timed.append((len(rows), seconds))
         if bar is not None:
             bar.update(len(rows))
 
@@ -117,17 +121,20 @@ def run_study(
 
     table = folder.merge(range(total))
     summary = summarize(spec, table.to_pylist())
-    per_core = statistics.median(rates) if rates else None
+    busy = sum(s for _, s in timed)
+    per_core = sum(n for n, _ in timed) / busy if busy > 0 else None
+    median_rate = statistics.median(n / s for n, s in timed if s > 0) if busy > 0 else None
     used = "ray" if backend == "ray" or address else "local"
     ran = len(pending)
     lines = [
         f"{ran} trials run now in {seconds:.1f} s on the {used} backend with {workers} "
         f"worker(s), {total - ran} found done in {folder.parts}.",
     ]
-    if per_core is not None and ran:
+    if per_core is not None and median_rate is not None and ran:
         lines.append(
-            f"Throughput: {ran / seconds:.2f} trials/s in all; per core (the median over "
-            f"chunks of trials / seconds) {per_core:.2f} trials/s."
+            f"Throughput: {ran / seconds:.2f} trials/s in all; per core {per_core:.2f} "
+            f"trials/s (the trials over the chunks' summed seconds), the median chunk "
+            f"{median_rate:.2f} trials/s."
         )
     text = summary + f"\n{RUN_HEADING}\n\n" + " ".join(lines) + "\n"
     folder.write_summary(text)
@@ -141,4 +148,5 @@ def run_study(
         backend=used,
         workers=workers,
         per_core=per_core,
+        median_chunk_rate=median_rate,
     )

@@ -193,15 +193,27 @@ def nest(flat: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def _flatten(table: Mapping[str, Any], prefix: str, leaf: type | None) -> Iterator[tuple[str, Any]]:
-    """The dotted paths of a (possibly nested) table and their values; a value that is a
-    ``leaf`` (or any non-table when ``leaf`` is None) ends a path."""
+def _flatten(table: Mapping[str, Any], prefix: str = "") -> Iterator[tuple[str, Any]]:
+    """The dotted paths of a (possibly nested) table and their values: a value that is not
+    a table ends a path (``{"planner": {"population": 80}}`` and ``{"planner.population":
+    80}`` give the same)."""
     for key, value in table.items():
         path = f"{prefix}{key}"
-        if isinstance(value, Mapping) and not (leaf is not None and isinstance(value, leaf)):
-            yield from _flatten(value, f"{path}.", leaf)
+        if isinstance(value, Mapping):
+            yield from _flatten(value, f"{path}.")
         else:
             yield path, value
+
+
+def _paths(where: str, table: Mapping[str, Any]) -> list[tuple[str, Any]]:
+    """:func:`_flatten`, refusing a field given twice (once dotted, once nested)."""
+    paths = list(_flatten(table))
+    seen: set[str] = set()
+    for path, _ in paths:
+        if path in seen:
+            raise SpecError(f"{where}.{path}: given twice (dotted and nested)")
+        seen.add(path)
+    return paths
 
 
 def _fields(where: str, data: Any, allowed: Sequence[str]) -> Mapping[str, Any]:
@@ -301,12 +313,12 @@ def _parse(data: Mapping[str, Any]) -> StudySpec:
     raw_scenario = top.get("scenario", {})
     if not isinstance(raw_scenario, Mapping):
         raise SpecError(f"scenario: must be a table of scenario fields, got {raw_scenario!r}")
-    scenario_fields = dict(_flatten(raw_scenario, "", None))
+    scenario_fields = dict(_paths("scenario", raw_scenario))
     raw_grid = top.get("grid", {})
     if not isinstance(raw_grid, Mapping):
         raise SpecError(f"grid: must be a table of fields and their values, got {raw_grid!r}")
     grid: list[tuple[str, tuple[Any, ...]]] = []
-    for path, values in _flatten(raw_grid, "", list):
+    for path, values in _paths("grid", raw_grid):
         if not isinstance(values, list) or not values:
             raise SpecError(f"grid.{path}: must be a non-empty list of values, got {values!r}")
         _column_type(f"grid.{path}", values)
