@@ -1,7 +1,7 @@
 """Shared helpers: scenario builders and random polygons for the cross-checks.
 
-The rectangles of the robot and of the movers (``rectangle``, ``footprint_polygon``) are
-shapely's, built in ``bumpsurf_rs.study.contacts`` from docs/method.md §0."""
+``footprint_polygon``, the robot's rectangle at a pose (shapely, from docs/method.md §0), is
+the one the studies judge contacts with (``bumpsurf_rs.study.contacts``)."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from typing import Any
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
+from bumpsurf_rs.study.contacts import footprint_polygon  # noqa: F401  (the tests take it from here)
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIOS = ROOT / "scenarios"

@@ -100,7 +100,7 @@ def run_ray(
     done: Done,
 ) -> None:
     """Runs ``chunks`` as Ray tasks of one CPU each: on the cluster at ``address``, else on
-    a Ray started here with ``workers`` CPUs on the loopback interface only. A Ray that
+    a one-node Ray started here with ``workers`` CPUs and the node address 127.0.0.1. A Ray that
     is already initialised in this process is used as it is."""
     try:
         import ray
