@@ -69,6 +69,7 @@ impl Stepper<'_> {
             },
         };
         let mut why = String::from("too close to leave the obstacle's line");
+        let sensed = self.sensed(t, pose, movers);
         // whether the route keeps a way out or an escape: asked once, if at all
         let mut route_is_better: Option<bool> = None;
         // more generations, a larger population, a wider passing buffer, before giving up
@@ -116,11 +117,8 @@ impl Stepper<'_> {
                 (detour.length() + 2.0 * self.footprint.length) / self.limits.cruise.max(0.1);
             let l = &self.limits;
             let driven = towards_cruise(self.last_speed, l.cruise, l.max_accel, l.max_decel);
-            // every mover in view, at the speed profile the detour will be driven with
-            let range = self.scenario.robot.sensor_range;
-            let meets = movers.iter().enumerate().find_map(|(j, other)| {
-                let other =
-                    other.filter(|o| (o.pose.position() - pose.position()).norm() <= range)?;
+            // every mover known, at the speed profile the detour will be driven with
+            let meets = sensed.iter().find_map(|&(j, other)| {
                 // the detour's obstacle at the safety margin, the others without contact
                 let keep = if j == obstacle { margin } else { 0.0 };
                 (!keeps_clear(
@@ -136,7 +134,6 @@ impl Stepper<'_> {
             });
             // and passive safety carries over: braking at once on the detour touches no
             // mover while moving (the fallback the next step relies on)
-            let sensed = self.sensed(pose, movers);
             let brake = self.profile(s, self.last_speed, -l.max_decel);
             let meets = meets.or_else(|| {
                 first_contact_while_moving(&candidate, &brake, &self.footprint, &sensed)

@@ -93,7 +93,7 @@ impl Stepper<'_> {
         v: f64,
         movers: &[Option<Mover>],
     ) -> Result<f64> {
-        let sensed = self.sensed(pose, movers);
+        let sensed = self.sensed(t, pose, movers);
         let dt = self.scenario.sim.dt;
         if self
             .lane
@@ -135,6 +135,7 @@ impl Stepper<'_> {
             }
         }
         let Some(threat) = threat else {
+            self.withdraw_unavoidable(t, "a way out exists again");
             return self.unblock(a, t, route, s, v, &sensed);
         };
         if t < self.escape_retry {
@@ -148,6 +149,7 @@ impl Stepper<'_> {
                     *route = r;
                     self.lane = escape.lane.clone();
                 }
+                self.withdraw_unavoidable(t, "an escape exists");
                 self.event(t, Some(escape.obstacle), EventKind::Escape, None, what);
                 self.escape = Some(escape);
                 Ok(plan.first_step(dt))
@@ -176,6 +178,20 @@ impl Stepper<'_> {
                 }
                 Ok(a)
             }
+        }
+    }
+
+    /// Takes back an `unavoidable` flag once the robot has a way out or an escape again:
+    /// the flag says what holds when the contact comes, the events what held before.
+    fn withdraw_unavoidable(&mut self, t: f64, why: &str) {
+        if self.result.unavoidable.take().is_some() {
+            self.event(
+                t,
+                None,
+                EventKind::Resume,
+                None,
+                format!("{why}: the encounter is no longer unavoidable"),
+            );
         }
     }
 

@@ -76,6 +76,8 @@ pub(super) struct Stepper<'a> {
     pub(super) standing_since: Option<f64>,
     /// The shifted lane an escape put the robot in, until it is back on its route.
     pub(super) lane: Option<super::escape::Lane>,
+    /// For every mover, when the robot last sensed it and as what.
+    pub(super) tracks: Vec<Option<(f64, Mover)>>,
 }
 
 impl<'a> Stepper<'a> {
@@ -117,6 +119,7 @@ impl<'a> Stepper<'a> {
             max_curvature: PlanRequest::from_scenario(scenario).limits.max_curvature,
             standing_since: None,
             lane: None,
+            tracks: vec![None; n],
         }
     }
 }
@@ -559,15 +562,6 @@ impl Stepper<'_> {
                     self.detour_retry[obstacle] = t + DETOUR_RETRY;
                     command = self.fallback.take().unwrap_or(Command::EmergencyBrake);
                     self.held[obstacle] = command == Command::EmergencyBrake;
-                    let robot = Mover::new(*pose, self.last_speed, self.footprint);
-                    let futile = movers[obstacle].is_some_and(|m| {
-                        speed_cannot_help(&robot, &m, &self.limits, self.params.safety_margin)
-                    });
-                    if futile && self.result.unavoidable.is_none() {
-                        self.result.unavoidable = Some(format!(
-                            "obstacle {obstacle} comes along the robot's lane and {why}: braking cannot help"
-                        ));
-                    }
                     self.event(
                         t,
                         Some(obstacle),
@@ -593,15 +587,35 @@ impl Stepper<'_> {
 }
 
 impl Stepper<'_> {
-    /// The movers in sensor range of the robot at `pose`, with their indices.
-    pub(super) fn sensed(&self, pose: &Pose2, movers: &[Option<Mover>]) -> Vec<(usize, Mover)> {
+    /// What the robot knows of the movers at time `t`, with their indices: those in
+    /// sensor range of `pose` as sensed, and those sensed before and out of range since,
+    /// predicted from their last sensing at constant velocity (a track, as a vehicle's
+    /// tracker keeps one) while they may still come within twice the range. Updates the
+    /// tracks.
+    pub(super) fn sensed(
+        &mut self,
+        t: f64,
+        pose: &Pose2,
+        movers: &[Option<Mover>],
+    ) -> Vec<(usize, Mover)> {
         let range = self.scenario.robot.sensor_range;
-        movers
-            .iter()
-            .enumerate()
-            .filter_map(|(i, m)| m.map(|m| (i, m)))
-            .filter(|(_, m)| (m.pose.position() - pose.position()).norm() <= range)
-            .collect()
+        let here = pose.position();
+        let mut out = Vec::new();
+        for (i, m) in movers.iter().enumerate() {
+            if let Some(m) = m.filter(|m| (m.pose.position() - here).norm() <= range) {
+                self.tracks[i] = Some((t, m));
+                out.push((i, m));
+            } else if let Some((seen, last)) = self.tracks[i] {
+                let mut m = last;
+                let d = last.speed * (t - seen);
+                m.pose.x += d * last.pose.heading().x;
+                m.pose.y += d * last.pose.heading().y;
+                if (m.pose.position() - here).norm() <= 2.0 * range {
+                    out.push((i, m));
+                }
+            }
+        }
+        out
     }
 
     /// One control step at `a` from arc `s` at speed `v`, then braking to rest.
@@ -622,7 +636,7 @@ impl Stepper<'_> {
         v: f64,
         movers: &[Option<Mover>],
     ) -> f64 {
-        let sensed = self.sensed(pose, movers);
+        let sensed = self.sensed(t, pose, movers);
         let brake = -self.limits.max_decel;
         let (footprint, profile_of) = (self.footprint, |a: f64| self.profile(s, v, a));
         let contact =

@@ -1,9 +1,15 @@
-"""Passive motion safety among several movers at once (docs/method.md §4.3).
+"""Safety among several movers at once (docs/method.md §4.3): passive and active.
 
 Random trials of the open world kinds with 2 to 4 movers of mixed kinds each
-(``encounters.py``), every contact found by shapely on the trajectory with the movers'
-positions recomputed from the scenario: the robot may be hit while it stands, but it is
-never moving when it touches a mover, whatever the mix.
+(``bumpsurf_rs.study.encounters``), every contact found by shapely on the trajectory with
+the movers' positions recomputed from the scenario. The robot is never moving when it
+touches a mover; every contact is flagged ``unavoidable`` before it happens; a contact
+from which a replay of simple motions (``bumpsurf_rs.study.escapes``) finds an escape,
+knowing every mover the robot had sensed by then, does not happen; the goal is reached
+in at least 95% of the runs.
+
+The strict replay, from the first sensing of the mover that hit, also knows movers the
+robot had not sensed yet: its count is bounded here and reported in docs/testing.md.
 """
 
 from __future__ import annotations
@@ -11,16 +17,25 @@ from __future__ import annotations
 from collections import Counter
 
 import bumpsurf_rs as bs
+from bumpsurf_rs.study.escapes import escape_existed
 from encounters import WORLD_KINDS, add_movers, base_world, judge
 
 #: worlds per kind and trials per world: 4 × 11 × 9 = 396 trials, less those of the worlds
 #: with no feasible global path (a few of the cluttered and non-convex ones)
 WORLDS_PER_KIND, TRIALS_PER_WORLD = 11, 9
+#: the open kinds, where a collision may end at most 2% of the runs
+OPEN_KINDS = ("sparse", "nonsquare")
 
 
-def test_the_robot_is_never_moving_when_it_touches_a_mover() -> None:
+def flagged_before(run: bs.SimResult, t_contact: float) -> bool:
+    """Whether the run's `unavoidable` flag stands and was raised before the contact."""
+    raised = [e["t"] for e in run.events if e["kind"] == "unavoidable"]
+    return run.unavoidable is not None and bool(raised) and max(raised) <= t_contact
+
+
+def test_the_robot_never_moves_into_a_mover_and_escapes_where_it_can() -> None:
     tally: Counter[str] = Counter()
-    moving: list[tuple[str, int, int, list[str], list[tuple[float, int]]]] = []
+    moving, unflagged, escapable = [], [], []
     for k, kind in enumerate(WORLD_KINDS):
         for w in range(WORLDS_PER_KIND):
             world_seed = 100 * k + w
@@ -35,12 +50,29 @@ def test_the_robot_is_never_moving_when_it_touches_a_mover() -> None:
                 run = bs.simulate(scenario, plan=plan)
                 judged = judge(scenario, run, kinds)
                 tally["runs"] += 1
+                tally[f"runs {kind}"] += 1
                 tally["movers"] += len(kinds)
+                tally["goal"] += run.reached_goal
+                contacts = sorted(judged.contacts_moving + judged.contacts_standing)
                 if judged.contacts_moving:
-                    moving.append((kind, world_seed, seed, kinds, judged.contacts_moving[:2]))
-                if judged.contacts_standing or judged.contacts_moving:
-                    # the simulation saw what shapely saw, and stopped there
-                    assert run.collided and run.outcome == "collision", (kind, seed)
+                    moving.append((kind, seed, kinds, judged.contacts_moving[:2]))
+                if not contacts:
+                    continue
+                # the simulation saw what shapely saw, and stopped there
+                assert run.collided and run.outcome == "collision", (kind, seed)
+                tally[f"collisions {kind}"] += 1
+                t, j = contacts[0]
+                if not flagged_before(run, t):
+                    unflagged.append((kind, seed, kinds, t))
+                if escape_existed(scenario, plan, run, j, since="last_news"):
+                    escapable.append((kind, seed, kinds, t))
+                tally["escapable in hindsight"] += escape_existed(scenario, plan, run, j)
     assert tally["runs"] >= 300, tally
     assert tally["movers"] >= 2.5 * tally["runs"], tally
     assert moving == [], moving
+    assert unflagged == [], unflagged
+    assert escapable == [], escapable
+    assert tally["escapable in hindsight"] <= 0.01 * tally["runs"], tally
+    for kind in OPEN_KINDS:
+        assert tally[f"collisions {kind}"] <= 0.02 * tally[f"runs {kind}"], (kind, tally)
+    assert tally["goal"] >= 0.95 * tally["runs"], tally
