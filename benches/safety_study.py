@@ -7,9 +7,12 @@ global path is planned once; then M trials each place 2 to 4 movers of mixed kin
 (crossing, head-on from any stretch, overtaking, from behind up to twice the robot's
 speed, slow ahead, stationary from t0 > 0; tests/python/encounters.py, the generator the
 tests use) and simulate the run. Contacts are found by shapely on the trajectory, with the
-movers' positions recomputed from the scenario, and told apart by the robot's speed then.
-Prints one markdown table by world kind and one by mover kind (a run counts for every kind
-it holds), with the wall time.
+movers' positions recomputed from the scenario, and told apart by the robot's speed then;
+for every contact, whether the `unavoidable` flag was raised before it, and whether a
+replay of simple motions (bumpsurf_rs.study.escapes) finds an escape, knowing the movers
+the robot had sensed by then, or in hindsight, knowing every mover from the first sensing
+of the one that hit. Prints one markdown table by world kind and one by mover kind (a run
+counts for every kind it holds), with the wall time.
 """
 
 from __future__ import annotations
@@ -23,9 +26,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 import bumpsurf_rs as bs  # noqa: E402
+from bumpsurf_rs.study.escapes import escape_existed, flagged_before  # noqa: E402
 from encounters import MOVER_KINDS, WORLD_KINDS, add_movers, base_world, judge  # noqa: E402
-
-COLUMNS = ("runs", "moving", "standing", "flagged", "goal", "timeout")
 
 
 def world_trials(job: tuple[str, int, int]) -> list[tuple[str, list[str], Counter[str]]]:
@@ -43,7 +45,12 @@ def world_trials(job: tuple[str, int, int]) -> list[tuple[str, list[str], Counte
         counts["moving"] += bool(judged.contacts_moving)
         standing = bool(judged.contacts_standing) and not judged.contacts_moving
         counts["standing"] += standing
-        counts["flagged"] += standing and judged.unavoidable is not None
+        contacts = sorted(judged.contacts_moving + judged.contacts_standing)
+        if contacts:
+            t, j = contacts[0]
+            counts["flagged"] += flagged_before(run, t)
+            counts["escapable"] += escape_existed(scenario, plan, run, j, since="last_news")
+            counts["hindsight"] += escape_existed(scenario, plan, run, j)
         counts["goal"] += judged.reached_goal
         counts["timeout"] += run.outcome == "timeout"
         rows.append((kind, kinds, counts))
@@ -53,13 +60,15 @@ def world_trials(job: tuple[str, int, int]) -> list[tuple[str, list[str], Counte
 def table(title: str, groups: dict[str, Counter[str]]) -> str:
     lines = [
         f"| {title} | runs | contact while moving | contact while standing "
-        "| of which flagged unavoidable before | goal reached | timeout |",
-        "|---|---|---|---|---|---|---|",
+        "| flagged unavoidable before | escape existed (known movers) "
+        "| escape existed (hindsight) | goal reached | timeout |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for name, c in groups.items():
         n = max(c["runs"], 1)
         lines.append(
             f"| {name} | {c['runs']} | {c['moving']} | {c['standing']} | {c['flagged']} "
+            f"| {c['escapable']} | {c['hindsight']} "
             f"| {c['goal']} ({100 * c['goal'] / n:.1f}%) | {c['timeout']} |"
         )
     return "\n".join(lines)

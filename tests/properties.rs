@@ -257,7 +257,8 @@ proptest! {
         }
         prop_assert_eq!(a.probability == 0.0, a.action == Action::None, "{:?}", a);
         prop_assert_eq!(a.collision_predicted, a.ttc < params.delta, "{:?}", a);
-        if a.ttc < params.ttc_critical {
+        // imminent, or a collision by eq. 9: brake (with a risk at all)
+        if a.probability > 0.0 && (a.ttc < params.ttc_critical || a.collision_predicted) {
             prop_assert_eq!(a.action, Action::EmergencyBrake, "{:?}", a);
         }
     }

@@ -251,7 +251,8 @@ fn choose_action(a: &Assessment, r: &Track, o: &Track, params: &DecisionParams) 
     if a.probability <= 0.0 {
         return Action::None;
     }
-    if a.ttc.is_nan() || a.ttc < params.ttc_critical {
+    // imminent (the band below `ttc_critical`), or a collision by eq. 9 (`TTC < δ`)
+    if a.ttc.is_nan() || a.ttc < params.ttc_critical || a.collision_predicted {
         return Action::EmergencyBrake;
     }
     match a.encounter {

@@ -172,7 +172,9 @@ pub struct DecisionParams {
     pub ttc_warning: f64,
     /// TTC below which a collision is imminent and the robot brakes (seconds; paper: 1).
     pub ttc_critical: f64,
-    /// eq. 9's `δ`: the two are said to collide when `TTC < delta` (seconds; paper: 1).
+    /// eq. 9's `δ`: the two are said to collide when `TTC < delta` (seconds; paper: 1),
+    /// and a predicted collision brakes at once, as an imminent one does: a `delta`
+    /// above `ttc_critical` brakes earlier (more conservative).
     pub delta: f64,
     /// Clearance added on every side of each footprint (world units; default 0.1).
     pub safety_margin: f64,
@@ -218,7 +220,8 @@ pub enum Action {
     Decelerate,
     /// Plan a local detour around the collision area (4.2 B, head-on, Fig. 9).
     Replan,
-    /// Collision imminent (`TTC < ttc_critical`): maximum deceleration.
+    /// Collision imminent (`TTC < ttc_critical`) or predicted by eq. 9 (`TTC < delta`):
+    /// maximum deceleration.
     EmergencyBrake,
 }
 

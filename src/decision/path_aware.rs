@@ -79,7 +79,7 @@ pub fn assess_along_path(
     a.collision_predicted = a.ttc < params.delta;
     a.action = if a.probability == 0.0 {
         Action::None
-    } else if a.ttc < params.ttc_critical {
+    } else if a.ttc < params.ttc_critical || a.collision_predicted {
         Action::EmergencyBrake
     } else {
         match a.encounter {

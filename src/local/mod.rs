@@ -54,6 +54,27 @@ impl SpeedLimits {
     }
 }
 
+/// A rate of speed change (positive, world units per second²): the one applied, and the
+/// paper's formula's where there is one and it differs (the applied rate is floored at
+/// `P · max_accel` and capped at the limits; the events show both).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rate {
+    /// The rate applied.
+    pub applied: f64,
+    /// What the formula gave before the floor and the cap (None: no formula).
+    pub formula: Option<f64>,
+}
+
+impl Rate {
+    /// A rate set outright, with no formula behind it.
+    pub const fn set(applied: f64) -> Self {
+        Rate {
+            applied,
+            formula: None,
+        }
+    }
+}
+
 /// What the robot should do about the obstacles, most restrictive first.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Command {
@@ -65,9 +86,9 @@ pub enum Command {
         obstacle: usize,
     },
     /// Slow down at this (positive) rate.
-    Decelerate(f64),
+    Decelerate(Rate),
     /// Speed up at this rate.
-    Accelerate(f64),
+    Accelerate(Rate),
     /// Keep the present speed: the obstacle is clear at this speed but would not be at
     /// cruise speed, so the robot does not resume yet (hysteresis against chattering).
     Hold,
@@ -91,8 +112,12 @@ impl Command {
     /// The more restrictive of two commands.
     pub fn most_restrictive(self, other: Command) -> Command {
         match (self, other) {
-            (Command::Decelerate(a), Command::Decelerate(b)) => Command::Decelerate(a.max(b)),
-            (Command::Accelerate(a), Command::Accelerate(b)) => Command::Accelerate(a.max(b)),
+            (Command::Decelerate(a), Command::Decelerate(b)) => {
+                Command::Decelerate(if b.applied > a.applied { b } else { a })
+            }
+            (Command::Accelerate(a), Command::Accelerate(b)) => {
+                Command::Accelerate(if b.applied > a.applied { b } else { a })
+            }
             _ if other.rank() > self.rank() => other,
             _ => self,
         }
@@ -195,7 +220,7 @@ pub fn respond(
 ) -> Command {
     let (pose, speed, footprint) = (&robot.pose, robot.speed, &robot.footprint);
     if is_pursuer(robot, obstacle, limits, margin) {
-        return Command::Accelerate(limits.max_accel);
+        return Command::Accelerate(Rate::set(limits.max_accel));
     }
     let windows = (assessment.collision_area, assessment.obstacle_window);
     match assessment.action {
@@ -210,11 +235,19 @@ pub fn respond(
             let firmness = assessment.probability * limits.max_accel;
             if assessment.action == Action::Accelerate {
                 if let Some(a) = accelerate_through(d_exit, speed, obstacle.entry, limits) {
-                    return Command::Accelerate(a.max(firmness).min(limits.max_accel));
+                    // the paper's a = 2 (d_rmin + h_c - |u| ct_i) / ct_i², before its floor
+                    let t = obstacle.entry;
+                    return Command::Accelerate(Rate {
+                        applied: a.max(firmness).min(limits.max_accel),
+                        formula: Some(2.0 * (d_exit - speed * t) / (t * t)),
+                    });
                 }
             }
             match decelerate_before(d_entry, speed, obstacle.exit, limits) {
-                Some(d) => Command::Decelerate(d.max(firmness).min(limits.max_decel)),
+                Some(d) => Command::Decelerate(Rate {
+                    applied: d.max(firmness).min(limits.max_decel),
+                    formula: Some(d),
+                }),
                 None => Command::EmergencyBrake,
             }
         }
@@ -311,11 +344,11 @@ mod tests {
 
     #[test]
     fn the_most_restrictive_command_wins() {
-        let c = Command::Accelerate(0.2)
-            .most_restrictive(Command::Decelerate(0.1))
-            .most_restrictive(Command::Decelerate(0.3))
+        let c = Command::Accelerate(Rate::set(0.2))
+            .most_restrictive(Command::Decelerate(Rate::set(0.1)))
+            .most_restrictive(Command::Decelerate(Rate::set(0.3)))
             .most_restrictive(Command::Cruise);
-        assert_eq!(c, Command::Decelerate(0.3));
+        assert_eq!(c, Command::Decelerate(Rate::set(0.3)));
         assert_eq!(
             c.most_restrictive(Command::EmergencyBrake),
             Command::EmergencyBrake

@@ -386,8 +386,9 @@ pub struct DecisionConfig {
     /// the paper's.
     #[schemars(range(min = 0.0))]
     pub ttc_critical: f64,
-    /// The robot and an obstacle are said to collide when their TTC is below this (seconds,
-    /// >= 0, paper eq. 9); larger is more conservative. Default 1.0.
+    /// The robot and an obstacle are said to collide when their TTC is below this
+    /// (seconds, >= 0, paper eq. 9), and the robot then brakes at once, as below
+    /// `ttc_critical`; larger is more conservative. Default 1.0.
     #[schemars(range(min = 0.0))]
     pub delta: f64,
     /// Which future of the robot the decision uses. Default "paper".

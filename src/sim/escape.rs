@@ -1,4 +1,4 @@
-//! Active avoidance (docs/method.md §4.3): standing still is no refuge from a mover that
+//! Active avoidance (docs/method.md §4.4): standing still is no refuge from a mover that
 //! comes at the robot. Every step the command is kept only where, after one step of it,
 //! the robot keeps a way out: braking to rest and standing touches nothing, or driving on
 //! towards cruise speed touches nothing. Where neither holds, the robot takes the first

@@ -1,4 +1,4 @@
-//! The simple motions the robot may escape by (docs/method.md §4.3): its route, or a
+//! The simple motions the robot may escape by (docs/method.md §4.4): its route, or a
 //! copy of it shifted sideways and back, driven at a speed policy (go on at a speed, stop
 //! and go again later, pull over and stand).
 

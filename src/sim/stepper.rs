@@ -13,7 +13,9 @@ use crate::decision::{
 };
 use crate::geometry::{Footprint, Pose2};
 use crate::local::detour::{keeps_clear, towards_cruise};
-use crate::local::{is_passable, is_pursuer, respond, speed_cannot_help, Command, SpeedLimits};
+use crate::local::{
+    is_passable, is_pursuer, respond, speed_cannot_help, Command, Rate, SpeedLimits,
+};
 use crate::path::Route;
 use crate::planner::{PlanRequest, PlanResult};
 use crate::scenario::{DecisionMode, Scenario, MAX_SIM_STEPS};
@@ -226,8 +228,8 @@ impl Stepper<'_> {
             }
             let a = match command {
                 Command::EmergencyBrake => -self.limits.max_decel,
-                Command::Decelerate(d) => -d,
-                Command::Accelerate(a) => a,
+                Command::Decelerate(d) => -d.applied,
+                Command::Accelerate(a) => a.applied,
                 Command::Hold => 0.0,
                 Command::Cruise | Command::Detour { .. } => ((self.limits.cruise - v) / dt)
                     .clamp(-self.limits.max_decel, self.limits.max_accel),
@@ -235,9 +237,12 @@ impl Stepper<'_> {
             let a = self.passively_safe(a, t, (&route, s), &pose, v, &movers);
             let a = self.actively_safe(a, t, &mut route, s, &pose, v, &movers)?;
             // the same kinematics as the safety check's: the speed stops at its bounds
-            let (s_next, v_next) = self.profile(s, v, a).at(dt);
+            let profile = self.profile(s, v, a);
+            // a step that reaches the goal ends there: the run is over at that moment
+            let step = goal_within(&profile, route.length(), dt);
+            let (s_next, v_next) = profile.at(step);
             // Between two steps as well: no contact may slip through a coarse dt.
-            if let Some(contact) = self.contact_within_step(&route, t, &self.profile(s, v, a)) {
+            if let Some(contact) = self.contact_within_step(&route, t, &profile, step) {
                 let pose = route.pose_at(contact.s);
                 self.result.trajectory.push(contact.t, &pose);
                 self.result.speed.push(contact.v);
@@ -251,12 +256,13 @@ impl Stepper<'_> {
             }
             s = s_next;
             v = v_next;
-            t += dt;
+            t += step;
         }
         Ok(())
     }
 
-    /// The first moment within a step from time `t0`, along `profile` (its first `dt`), at
+    /// The first moment within a step from time `t0`, along `profile` (its first `step`
+    /// seconds: `dt`, or less when the goal comes first), at
     /// which the robot may touch a static obstacle or a mover, found by conservative
     /// advancement: a separation `d` cannot close faster than the robot's points move (at
     /// most `v (1 + κ r)`, `r` its reach) plus the mover's speed, so the next `d / rate` is
@@ -267,8 +273,9 @@ impl Stepper<'_> {
         route: &Route,
         t0: f64,
         profile: &BrakingProfile,
+        step: f64,
     ) -> Option<Contact> {
-        let dt = self.scenario.sim.dt;
+        let dt = step;
         let top_speed = profile.top_speed();
         let kappa = route.max_curvature();
         let robot_rate = top_speed * (1.0 + kappa * self.footprint.reach());
@@ -421,8 +428,12 @@ impl Stepper<'_> {
                 self.last_action[i] = Some(a.action);
                 let mut detail = format!("{}: {}", a.encounter.as_str(), a.action.as_str());
                 if self.detour_for.is_some_and(|(o, _)| o == i) && a.action != Action::None {
-                    // the detour was checked against this obstacle in space and time
-                    detail.push_str(" (not taken: on the detour planned for it)");
+                    // the detour was checked against this obstacle in space and time, and is
+                    // checked again every step (`detour_still_clear`)
+                    detail.push_str(
+                        " (not taken: the detour planned for it keeps the safety margin from it \
+                         at the speed driven, checked every step)",
+                    );
                 }
                 self.event(t, Some(i), EventKind::Assessed, Some(&a), detail);
             }
@@ -573,8 +584,14 @@ impl Stepper<'_> {
             }
         } else if EventKind::of_command(&command) != EventKind::of_command(&self.last_command) {
             let detail = match command {
-                Command::Accelerate(a) => format!("a = {a:.3}"),
-                Command::Decelerate(d) => format!("a = -{d:.3}"),
+                Command::Accelerate(a) => {
+                    rate_detail(a, 1.0, "the paper's a = 2 (d_rmin + h_c - u ct_i) / ct_i²")
+                }
+                Command::Decelerate(d) => rate_detail(
+                    d,
+                    -1.0,
+                    "the deceleration that lets the obstacle pass first",
+                ),
                 Command::EmergencyBrake => format!("a = -{}", self.limits.max_decel),
                 Command::Hold => format!("keeps {:.2} until cruise speed is safe", self.last_speed),
                 _ => "back to cruise speed".into(),
@@ -736,4 +753,38 @@ impl Stepper<'_> {
             horizon,
         )
     }
+}
+
+/// The event line of a speed change: the rate applied, and what the formula gave where
+/// the floor at `P · max_accel` or a limit made them differ (the paper's value kept in
+/// view).
+fn rate_detail(rate: Rate, sign: f64, formula_name: &str) -> String {
+    let applied = sign * rate.applied;
+    match rate.formula {
+        Some(f) if (f - rate.applied).abs() > 1e-9 => format!(
+            "a = {applied:.3} ({formula_name} is {:.3}; applied at the floor P · max_accel or \
+             within the limits)",
+            sign * f
+        ),
+        _ => format!("a = {applied:.3}"),
+    }
+}
+
+/// How long the step from `profile`'s start lasts: `dt`, or the moment within it at which
+/// the robot reaches the route's end `length` (the goal), found by bisection on the
+/// profile's arc (which never decreases).
+fn goal_within(profile: &BrakingProfile, length: f64, dt: f64) -> f64 {
+    if profile.at(dt).0 < length - 1e-9 {
+        return dt;
+    }
+    let (mut lo, mut hi) = (0.0, dt);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if profile.at(mid).0 >= length - 1e-9 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    hi
 }

@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 import bumpsurf_rs as bs
 
-__all__ = ["escape_existed", "first_sensed", "last_news"]
+__all__ = ["escape_existed", "first_sensed", "flagged_before", "last_news"]
 
 OFFSETS = (0.0, 0.35, -0.35, 0.7, -0.7, 1.0, -1.0, 1.5, -1.5)
 WAITS = (1.0, 2.0, 3.0, 5.0)
@@ -65,7 +65,7 @@ def quadratic_bspline_poses(
     return np.vstack(pieces)
 
 
-def mover_polygons(m: dict[str, Any], robot: dict[str, float], t: NDArray[np.float64]) -> Any:
+def mover_polygons(m: dict[str, Any], robot: dict[str, Any], t: NDArray[np.float64]) -> Any:
     """The mover's rectangle at each time (``None`` before it appears), from the file."""
     t0 = m.get("t0", 0.0)
     d = m["speed"] * np.maximum(t - t0, 0.0)
@@ -88,7 +88,7 @@ def mover_polygons(m: dict[str, Any], robot: dict[str, float], t: NDArray[np.flo
     return polys
 
 
-def rectangles(poses: NDArray[np.float64], shape: dict[str, float]) -> Any:
+def rectangles(poses: NDArray[np.float64], shape: dict[str, Any]) -> Any:
     """Rectangles of ``shape`` (length, width, rear_overhang) at poses, as shapely."""
     import shapely
 
@@ -104,7 +104,7 @@ def rectangles(poses: NDArray[np.float64], shape: dict[str, float]) -> Any:
 def first_sensed(scenario: bs.Scenario, run: bs.SimResult, j: int) -> int | None:
     """The trajectory index at which the robot first had mover ``j`` in sensor range."""
     tr = run.trajectory
-    m = dict(scenario.moving_obstacles[j])
+    m: dict[str, Any] = dict(scenario.moving_obstacles[j])
     t = np.asarray(tr["t"])
     d = m["speed"] * (t - m.get("t0", 0.0))
     mx, my = m["x"] + d * math.cos(m["theta"]), m["y"] + d * math.sin(m["theta"])
@@ -146,7 +146,7 @@ def shifted_paths(
     return paths
 
 
-def speed_profiles(v0: float, robot: dict[str, float], n: int) -> list[NDArray[np.float64]]:
+def speed_profiles(v0: float, robot: dict[str, Any], n: int) -> list[NDArray[np.float64]]:
     """Distance travelled at each of ``n`` samples ``DT`` apart, for every profile."""
     acc, dec = robot["max_accel"], robot["max_decel"]
 
@@ -200,12 +200,12 @@ def escape_existed(
     if k is None:
         return False
     tr = run.trajectory
-    robot = dict(scenario.robot)
+    robot: dict[str, Any] = dict(scenario.robot)
     t_start = float(tr["t"][k])
     start = np.array([tr["x"][k], tr["y"][k], tr["theta"][k]])
     n = int(HORIZON / DT)
-    times = t_start + np.arange(n) * DT
-    movers = [dict(m) for m in scenario.moving_obstacles]
+    times: NDArray[np.float64] = t_start + np.arange(n, dtype=np.float64) * DT
+    movers: list[dict[str, Any]] = [dict(m) for m in scenario.moving_obstacles]
     mover_polys = [mover_polygons(m, robot, times) for m in movers]
     world = scenario.to_dict()["world"]
     inside = box(world["xmin"], world["ymin"], world["xmax"], world["ymax"])
@@ -231,3 +231,9 @@ def escape_existed(
                 continue
             return True
     return False
+
+
+def flagged_before(run: bs.SimResult, t_contact: float) -> bool:
+    """Whether the run's ``unavoidable`` flag stands and was raised before the contact."""
+    raised = [e["t"] for e in run.events if e["kind"] == "unavoidable"]
+    return run.unavoidable is not None and bool(raised) and max(raised) <= t_contact
