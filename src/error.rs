@@ -36,6 +36,17 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// A data file being imported (a map, a scenario list, recorded tracks) is malformed.
+    /// `at` says where in it: `line 7`, `<lanelet id="3">`.
+    #[error("{file}: {at}: {message}")]
+    Format {
+        /// The file, as the caller named it.
+        file: String,
+        /// Where in the file: a line number or an element.
+        at: String,
+        /// What is wrong, with the offending value.
+        message: String,
+    },
     /// The caller asked the computation to stop (Ctrl-C in Python, a progress callback).
     #[error("interrupted")]
     Interrupted,
@@ -46,6 +57,15 @@ impl Error {
     pub fn scenario(path: impl Into<String>, message: impl Display) -> Self {
         Error::Scenario {
             path: path.into(),
+            message: message.to_string(),
+        }
+    }
+
+    /// A data-file error: `file: at: message`.
+    pub fn format(file: impl Into<String>, at: impl Into<String>, message: impl Display) -> Self {
+        Error::Format {
+            file: file.into(),
+            at: at.into(),
             message: message.to_string(),
         }
     }

@@ -16,6 +16,7 @@
 //!    picks an action that the [`local`] planner carries out (speed change, GA detour,
 //!    emergency brake) inside the fixed-step [`sim`]ulation.
 //!
+//! [`import`] reads public maps and traffic (MovingAI, ROS grids, ETH/UCY) into scenarios.
 //! [`experiment`] builds scenarios for experiments: random worlds, movers placed to conflict
 //! with a planned path, and the paper's experiment. [`cli`] is the `bumpsurf` command line.
 //! The method, section by section, is `docs/method.md` in the repository.
@@ -54,6 +55,7 @@ pub mod error;
 pub mod experiment;
 pub mod ga;
 pub mod geometry;
+pub mod import;
 pub mod local;
 pub mod path;
 pub mod planner;

@@ -5,6 +5,7 @@ Python shell. The method is Xidias (2021), "A Decision Algorithm for Motion Plan
 Car-Like Robots in Dynamic Environments", Cybernetics and Systems.
 """
 
+from bumpsurf_rs import io
 from bumpsurf_rs._bumpsurf_rs import (
     DEMO_SEED,
     ArgumentError,
@@ -14,6 +15,7 @@ from bumpsurf_rs._bumpsurf_rs import (
     BumpSurface,
     BumpsurfError,
     FileError,
+    FormatError,
     InternalError,
     PathEvaluation,
     PlanResult,
@@ -43,6 +45,7 @@ __all__ = [
     "BumpSurface",
     "BumpsurfError",
     "FileError",
+    "FormatError",
     "InternalError",
     "PathEvaluation",
     "PlanResult",
@@ -60,5 +63,6 @@ __all__ = [
     "random_kinds",
     "random_scenario",
     "scenario_schema",
+    "io",
     "simulate",
 ]

@@ -34,6 +34,7 @@ class BumpsurfError(Exception): ...
 class ScenarioError(BumpsurfError, ValueError): ...
 class ArgumentError(BumpsurfError, ValueError): ...
 class FileError(BumpsurfError, OSError): ...
+class FormatError(BumpsurfError, ValueError): ...
 class InternalError(BumpsurfError): ...
 
 @final
@@ -290,3 +291,33 @@ def cli_main(
     extra_commands: list[tuple[str, str]] = ...,
     demo_pictures: Callable[[Scenario, PlanResult, SimResult, Path], list[str]] | None = None,
 ) -> int: ...
+def import_movingai(
+    map: str | os.PathLike[str],
+    scen: str | os.PathLike[str],
+    problem: int,
+    *,
+    cell_size: float = 1.0,
+    robot: Mapping[str, Any] | None = None,
+) -> Scenario: ...
+def import_movingai_batch(
+    map: str | os.PathLike[str],
+    scen: str | os.PathLike[str],
+    *,
+    cell_size: float = 1.0,
+    robot: Mapping[str, Any] | None = None,
+) -> list[tuple[int, float, Scenario | None, str | None]]: ...
+def import_grid(
+    yaml: str | os.PathLike[str],
+    start: tuple[float, float, float],
+    goal: tuple[float, float, float],
+    *,
+    robot: Mapping[str, Any] | None = None,
+) -> Scenario: ...
+def import_ethucy(
+    path: str | os.PathLike[str],
+    start: tuple[float, float, float],
+    goal: tuple[float, float, float],
+    *,
+    robot: Mapping[str, Any] | None = None,
+    time_offset: float = 0.0,
+) -> Scenario: ...

@@ -3,7 +3,7 @@
 These are ``TypedDict`` declarations only: no behaviour lives here.
 """
 
-from typing import Literal, TypeAlias, TypedDict
+from typing import Literal, NotRequired, TypeAlias, TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -25,6 +25,7 @@ __all__ = [
     "SimDict",
     "StaticObstacleDict",
     "TrackColumns",
+    "TrajectoryPointDict",
     "TrajectoryColumns",
     "WorldDict",
 ]
@@ -63,12 +64,24 @@ class StaticObstacleDict(TypedDict):
     polygon: list[list[float]]
 
 
-class MovingObstacleDict(TypedDict):
+class TrajectoryPointDict(TypedDict):
+    t: float
     x: float
     y: float
     theta: float
-    speed: float
-    t0: float
+    speed: NotRequired[float]
+
+
+class MovingObstacleDict(TypedDict):
+    """A constant-velocity mover has ``x, y, theta, speed, t0``; a recorded one has
+    ``trajectory`` instead."""
+
+    x: NotRequired[float]
+    y: NotRequired[float]
+    theta: NotRequired[float]
+    speed: NotRequired[float]
+    t0: NotRequired[float]
+    trajectory: NotRequired[list[TrajectoryPointDict]]
     length: float | None
     width: float | None
     rear_overhang: float | None

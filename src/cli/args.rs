@@ -38,6 +38,72 @@ pub enum Command {
     /// Generate scenarios.
     #[command(subcommand)]
     Scenario(ScenarioCommand),
+    /// Turn public map and traffic data into scenarios (MovingAI, ROS grids, ETH/UCY).
+    #[command(subcommand)]
+    Import(ImportCommand),
+}
+
+#[derive(Subcommand)]
+pub enum ImportCommand {
+    /// A MovingAI grid benchmark: the .map's blocked cells as rectangles, problem N of the
+    /// .scen as start and goal (heading along the first and last move of its grid route).
+    Movingai(MovingAiArgs),
+    /// A ROS map_server occupancy grid (the YAML and its PGM image), with a start and goal.
+    Grid(GridArgs),
+    /// ETH/UCY pedestrian tracks (frame, id, x, y) as recorded movers, with a start and goal.
+    Ethucy(EthUcyArgs),
+}
+
+#[derive(Args)]
+pub struct MovingAiArgs {
+    /// The .map file.
+    pub map: PathBuf,
+    /// The .scen file of problems on it.
+    #[arg(long)]
+    pub scen: PathBuf,
+    /// The problem (from 0, in file order); without it every problem is written, as
+    /// OUTPUT/NAME_N.json.
+    #[arg(long)]
+    pub problem: Option<usize>,
+    /// Side of a cell in world units.
+    #[arg(long, default_value_t = 1.0)]
+    pub cell_size: f64,
+    /// Write the scenario here (JSON); a folder when --problem is not given.
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(Args)]
+pub struct GridArgs {
+    /// The map's YAML file (image, resolution, origin, negate, thresholds).
+    pub map: PathBuf,
+    /// The start pose, x,y,theta (world units, radians).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: String,
+    /// The goal pose, x,y,theta.
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: String,
+    /// Write the scenario here (JSON).
+    #[arg(short, long)]
+    pub output: PathBuf,
+}
+
+#[derive(Args)]
+pub struct EthUcyArgs {
+    /// The track file.
+    pub file: PathBuf,
+    /// The start pose, x,y,theta (metres, radians).
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: String,
+    /// The goal pose, x,y,theta.
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: String,
+    /// Seconds into the recording at which the run starts.
+    #[arg(long, default_value_t = 0.0)]
+    pub time_offset: f64,
+    /// Write the scenario here (JSON).
+    #[arg(short, long)]
+    pub output: PathBuf,
 }
 
 #[derive(Subcommand)]

@@ -18,6 +18,7 @@
 mod args;
 mod commands;
 mod files;
+mod import;
 
 use std::ffi::OsString;
 use std::path::Path;
@@ -29,7 +30,7 @@ use crate::cancel::Cancel;
 use crate::scenario::Scenario;
 use crate::sim::SimResult;
 use crate::Error;
-use args::{Cli, Command, ScenarioCommand};
+use args::{Cli, Command, ImportCommand, ScenarioCommand};
 
 pub use commands::side_name;
 
@@ -170,6 +171,9 @@ fn dispatch(command: Command, face: &mut Face<'_>) -> Result<(), Failure> {
         Command::Simulate(args) => commands::simulate(args, face)?,
         Command::Demo(args) => commands::demo(args, face)?,
         Command::Scenario(ScenarioCommand::Random(args)) => commands::random(args)?,
+        Command::Import(ImportCommand::Movingai(args)) => import::movingai(args)?,
+        Command::Import(ImportCommand::Grid(args)) => import::grid(args)?,
+        Command::Import(ImportCommand::Ethucy(args)) => import::ethucy(args)?,
     }
     Ok(())
 }

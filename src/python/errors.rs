@@ -5,6 +5,7 @@
 //! ├── ScenarioError(BumpsurfError, ValueError)   a scenario field is wrong
 //! ├── ArgumentError(BumpsurfError, ValueError)   a function argument is wrong
 //! ├── FileError(BumpsurfError, OSError)          a file could not be read or written
+//! ├── FormatError(BumpsurfError, ValueError)     an imported data file is malformed
 //! └── InternalError(BumpsurfError)               a bug: a Rust panic, caught at the border
 //! ```
 //! `Error::Interrupted` becomes `KeyboardInterrupt`. Classes with two bases cannot be
@@ -35,6 +36,7 @@ static SCENARIO_ERROR: ClassCell = PyOnceLock::new();
 static ARGUMENT_ERROR: ClassCell = PyOnceLock::new();
 static FILE_ERROR: ClassCell = PyOnceLock::new();
 static INTERNAL_ERROR: ClassCell = PyOnceLock::new();
+static FORMAT_ERROR: ClassCell = PyOnceLock::new();
 
 fn make_class<'py>(
     py: Python<'py>,
@@ -65,7 +67,7 @@ pub fn register<'py>(m: &Bound<'py, PyModule>) -> PyResult<()> {
     let base = py.get_type::<BumpsurfError>();
     m.add("BumpsurfError", &base)?;
     let with = |other: Bound<'py, PyType>| PyTuple::new(py, [base.clone(), other]);
-    let classes: [(&ClassCell, &str, Bound<'py, PyTuple>, &str); 4] = [
+    let classes: [(&ClassCell, &str, Bound<'py, PyTuple>, &str); 5] = [
         (
             &SCENARIO_ERROR,
             "ScenarioError",
@@ -83,6 +85,12 @@ pub fn register<'py>(m: &Bound<'py, PyModule>) -> PyResult<()> {
             "FileError",
             with(py.get_type::<PyOSError>())?,
             "A file could not be read or written.",
+        ),
+        (
+            &FORMAT_ERROR,
+            "FormatError",
+            with(py.get_type::<PyValueError>())?,
+            "An imported data file (map, scenario list, tracks) is malformed; the message names the file and the line or element.",
         ),
         (
             &INTERNAL_ERROR,
@@ -107,6 +115,7 @@ impl From<Error> for PyErr {
                 Error::Scenario { .. } => PyErr::from_type(class(py, &SCENARIO_ERROR), message),
                 Error::Argument { .. } => PyErr::from_type(class(py, &ARGUMENT_ERROR), message),
                 Error::Io { .. } => PyErr::from_type(class(py, &FILE_ERROR), message),
+                Error::Format { .. } => PyErr::from_type(class(py, &FORMAT_ERROR), message),
                 Error::Interrupted => PyKeyboardInterrupt::new_err(message),
             }
         })

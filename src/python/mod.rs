@@ -7,6 +7,7 @@
 mod cli;
 mod convert;
 mod errors;
+mod import;
 mod interrupt;
 mod planner;
 mod scenario;
@@ -41,5 +42,9 @@ fn _bumpsurf_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sim::assess_many, m)?)?;
     m.add_function(wrap_pyfunction!(sim::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(sim::place_mover, m)?)?;
+    m.add_function(wrap_pyfunction!(import::import_movingai, m)?)?;
+    m.add_function(wrap_pyfunction!(import::import_movingai_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(import::import_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(import::import_ethucy, m)?)?;
     Ok(())
 }

@@ -20,7 +20,7 @@ mod validate;
 pub use schema::json_schema;
 pub use types::{
     DecisionConfig, DecisionMode, InitKind, MovingObstacle, PlannerConfig, PlannerMode, Pose,
-    Robot, Scenario, SimConfig, StaticObstacle, WorldBounds,
+    Robot, Scenario, SimConfig, StaticObstacle, TrajectoryPoint, WorldBounds,
 };
 pub use validate::{
     max_grid, validate, MAX_CONTROL_POINTS, MAX_GENERATIONS, MAX_GRID_BYTES, MAX_OBSTACLE_VERTICES,

@@ -34,8 +34,9 @@ pub struct Scenario {
     /// Fixed obstacles, known before planning. Default: none.
     #[serde(default)]
     pub static_obstacles: Vec<StaticObstacle>,
-    /// Obstacles that drive at constant heading and speed (the paper's "fair players"),
-    /// seen only once inside the robot's sensor range. Default: none.
+    /// Obstacles that drive at constant heading and speed (the paper's "fair players") or
+    /// replay a recorded trajectory, seen only once inside the robot's sensor range.
+    /// Default: none.
     #[serde(default)]
     pub moving_obstacles: Vec<MovingObstacle>,
     /// Settings of the global planner (Bump-Surface and genetic algorithm). Default: the
@@ -166,25 +167,83 @@ pub struct StaticObstacle {
 }
 
 /// A moving obstacle: a rectangle driving straight at constant speed from time `t0` on
-/// (Assumption 5). Its shape is the robot's unless given, as in the paper's Assumption 4.
+/// (Assumption 5), or one replaying a recorded `trajectory` (real traffic, pedestrians),
+/// which then replaces `x`, `y`, `theta`, `speed` and `t0`. Its shape is the robot's unless
+/// given, as in the paper's Assumption 4.
+///
+/// In the file, a constant-velocity mover gives `x`, `y`, `theta` and `speed` (and `t0`); a
+/// recorded one gives `trajectory` and none of those. Read in Rust, a recorded mover's
+/// `x`, `y`, `theta` and `t0` are its first point's and `speed` its fastest leg's, so a
+/// bound on how fast it moves is always at hand.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "MovingObstacleFields", into = "MovingObstacleFields")]
+pub struct MovingObstacle {
+    /// x of its reference point (middle of its rear axle) at time `t0` (world units).
+    pub x: f64,
+    /// y of its reference point at time `t0` (world units).
+    pub y: f64,
+    /// Heading at `t0` (radians).
+    pub theta: f64,
+    /// Its constant speed; for a recorded one, its fastest leg's (world units per second).
+    pub speed: f64,
+    /// Time at which it appears (seconds).
+    pub t0: f64,
+    /// Body length (world units), or the robot's.
+    pub length: Option<f64>,
+    /// Body width (world units), or the robot's.
+    pub width: Option<f64>,
+    /// Body overhang behind its reference point (world units), or the robot's.
+    pub rear_overhang: Option<f64>,
+    /// The recorded motion, or `None` for a constant-velocity mover.
+    pub trajectory: Option<Vec<TrajectoryPoint>>,
+}
+
+/// One recorded pose of a mover.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
-pub struct MovingObstacle {
-    /// x of its reference point (middle of its rear axle) at time `t0` (world units); it may
-    /// start outside the world. Required.
+pub struct TrajectoryPoint {
+    /// Time (seconds, >= 0, increasing along the trajectory). Required.
+    pub t: f64,
+    /// x of the reference point (world units). Required.
     pub x: f64,
-    /// y of its reference point at time `t0` (world units). Required.
+    /// y of the reference point (world units). Required.
     pub y: f64,
-    /// Heading, which it keeps (radians, counter-clockwise from +x). Required.
+    /// Heading (radians). Required.
     pub theta: f64,
-    /// Speed, which it keeps (world units per second, >= 0). Required.
+    /// The recorded speed (world units per second, >= 0), for reference: the motion
+    /// between points is linear in position. Optional.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0))]
-    pub speed: f64,
+    pub speed: Option<f64>,
+}
+
+/// A moving obstacle as the file writes it (see [`MovingObstacle`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+#[schemars(rename = "MovingObstacle")]
+pub struct MovingObstacleFields {
+    /// x of its reference point (middle of its rear axle) at time `t0` (world units); it may
+    /// start outside the world. Required unless `trajectory` is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x: Option<f64>,
+    /// y of its reference point at time `t0` (world units). Required unless `trajectory`
+    /// is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y: Option<f64>,
+    /// Heading, which it keeps (radians, counter-clockwise from +x). Required unless
+    /// `trajectory` is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta: Option<f64>,
+    /// Speed, which it keeps (world units per second, >= 0). Required unless `trajectory`
+    /// is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.0))]
+    pub speed: Option<f64>,
     /// Time at which it appears at (`x`, `y`) and starts moving (seconds, >= 0); before it
-    /// the obstacle does not exist. Default 0.
-    #[serde(default)]
+    /// the obstacle does not exist. Default 0; not with `trajectory`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0))]
-    pub t0: f64,
+    pub t0: Option<f64>,
     /// Body length (world units, > 0). Default: the robot's `length`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(extend("exclusiveMinimum" = 0.0))]
@@ -198,9 +257,121 @@ pub struct MovingObstacle {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0))]
     pub rear_overhang: Option<f64>,
+    /// A recorded motion instead of a constant velocity: at least 2 points, times
+    /// increasing. The mover exists from the first point's time to the last's, moving
+    /// linearly in position (heading along the shorter arc) between points, and is absent
+    /// before and after. Default: none (a constant-velocity mover).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(length(min = 2))]
+    pub trajectory: Option<Vec<TrajectoryPoint>>,
+}
+
+impl TryFrom<MovingObstacleFields> for MovingObstacle {
+    type Error = String;
+
+    fn try_from(f: MovingObstacleFields) -> Result<Self, String> {
+        let shape = (f.length, f.width, f.rear_overhang);
+        match f.trajectory {
+            None => {
+                let need = |v: Option<f64>, name: &str| {
+                    v.ok_or_else(|| format!("missing field `{name}` (or give a `trajectory`)"))
+                };
+                Ok(MovingObstacle {
+                    x: need(f.x, "x")?,
+                    y: need(f.y, "y")?,
+                    theta: need(f.theta, "theta")?,
+                    speed: need(f.speed, "speed")?,
+                    t0: f.t0.unwrap_or(0.0),
+                    length: shape.0,
+                    width: shape.1,
+                    rear_overhang: shape.2,
+                    trajectory: None,
+                })
+            }
+            Some(points) => {
+                let given = [
+                    ("x", f.x),
+                    ("y", f.y),
+                    ("theta", f.theta),
+                    ("speed", f.speed),
+                    ("t0", f.t0),
+                ];
+                if let Some((name, _)) = given.iter().find(|(_, v)| v.is_some()) {
+                    return Err(format!(
+                        "`{name}` is for a constant-velocity mover: give it or `trajectory`, not both"
+                    ));
+                }
+                Ok(MovingObstacle::recorded(points, shape))
+            }
+        }
+    }
+}
+
+impl From<MovingObstacle> for MovingObstacleFields {
+    fn from(m: MovingObstacle) -> Self {
+        let constant = m.trajectory.is_none();
+        let keep = |v: f64| constant.then_some(v);
+        MovingObstacleFields {
+            x: keep(m.x),
+            y: keep(m.y),
+            theta: keep(m.theta),
+            speed: keep(m.speed),
+            t0: keep(m.t0),
+            length: m.length,
+            width: m.width,
+            rear_overhang: m.rear_overhang,
+            trajectory: m.trajectory,
+        }
+    }
+}
+
+impl JsonSchema for MovingObstacle {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        MovingObstacleFields::schema_name()
+    }
+
+    fn json_schema(generator: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        MovingObstacleFields::json_schema(generator)
+    }
 }
 
 impl MovingObstacle {
+    /// A mover replaying `points` (`(length, width, rear_overhang)` its shape, `None` the
+    /// robot's): its `x`, `y`, `theta` and `t0` are the first point's, its `speed` the
+    /// fastest leg's (0 for a trajectory that does not move or has fewer than 2 points,
+    /// which validation refuses).
+    pub fn recorded(
+        points: Vec<TrajectoryPoint>,
+        (length, width, rear_overhang): (Option<f64>, Option<f64>, Option<f64>),
+    ) -> Self {
+        let first = points.first().cloned().unwrap_or(TrajectoryPoint {
+            t: 0.0,
+            x: 0.0,
+            y: 0.0,
+            theta: 0.0,
+            speed: None,
+        });
+        let speed = points
+            .windows(2)
+            .map(|p| {
+                let d = (p[1].x - p[0].x).hypot(p[1].y - p[0].y);
+                d / (p[1].t - p[0].t)
+            })
+            .filter(|v| v.is_finite())
+            .fold(0.0_f64, f64::max);
+        MovingObstacle {
+            x: first.x,
+            y: first.y,
+            theta: first.theta,
+            speed,
+            t0: first.t,
+            length,
+            width,
+            rear_overhang,
+            trajectory: Some(points),
+        }
+    }
+
     /// Its body length: its own if given, else the robot's (Assumption 4).
     pub fn length_or(&self, robot: &Robot) -> f64 {
         self.length.unwrap_or(robot.length)

@@ -10,7 +10,7 @@ use std::fmt::Display;
 
 use super::types::{
     DecisionConfig, MovingObstacle, PlannerConfig, Pose, Robot, Scenario, SimConfig,
-    StaticObstacle, WorldBounds,
+    StaticObstacle, TrajectoryPoint, WorldBounds,
 };
 use crate::error::{Error, Result};
 use crate::geometry::polygon::check_simple_polygon;
@@ -186,6 +186,9 @@ fn check_static_obstacle(at: &str, obstacle: &StaticObstacle) -> Result<()> {
 
 fn check_moving_obstacle(at: &str, obstacle: &MovingObstacle, robot: &Robot) -> Result<()> {
     let field = |name: &str| format!("{at}.{name}");
+    if let Some(points) = &obstacle.trajectory {
+        check_trajectory(&field("trajectory"), points)?;
+    }
     finite(&field("x"), obstacle.x)?;
     finite(&field("y"), obstacle.y)?;
     finite(&field("theta"), obstacle.theta)?;
@@ -219,6 +222,36 @@ fn check_moving_obstacle(at: &str, obstacle: &MovingObstacle, robot: &Robot) -> 
             length,
         ),
     }
+}
+
+/// A recorded trajectory: at least 2 points, finite poses, times from 0 on, increasing.
+fn check_trajectory(at: &str, points: &[TrajectoryPoint]) -> Result<()> {
+    require(
+        points.len() >= 2,
+        at,
+        "at least 2 points",
+        points.len() as f64,
+    )?;
+    for (i, p) in points.iter().enumerate() {
+        let field = |name: &str| format!("{at}[{i}].{name}");
+        non_negative(&field("t"), p.t)?;
+        finite(&field("x"), p.x)?;
+        finite(&field("y"), p.y)?;
+        finite(&field("theta"), p.theta)?;
+        if let Some(speed) = p.speed {
+            non_negative(&field("speed"), speed)?;
+        }
+        if i > 0 {
+            let before = points[i - 1].t;
+            require(
+                p.t > before,
+                &field("t"),
+                format!("> the time before it = {before}"),
+                p.t,
+            )?;
+        }
+    }
+    Ok(())
 }
 
 fn check_planner(planner: &PlannerConfig) -> Result<()> {

@@ -5,7 +5,9 @@
 //! Kinematics (paper eq. 1): the robot follows its route exactly, heading along the
 //! tangent, steering `φ = atan(l κ)` from the route's curvature; only its speed is a
 //! control, `0 ≤ u ≤ u_max`, changed at most by `max_accel` / `max_decel`. Moving
-//! obstacles appear at `(x, y)` at `t0` and keep their heading and speed (Assumption 5).
+//! obstacles appear at `(x, y)` at `t0` and keep their heading and speed (Assumption 5),
+//! or replay a recorded trajectory; the robot senses their present poses and estimates
+//! their velocities ([`sensing`]), it never reads their future.
 //! The robot senses an obstacle once their reference points are within `sensor_range`,
 //! and re-senses it every step. Every step the robot's rectangle is checked against every
 //! obstacle, moving (oriented boxes through parry) and static, and a collision is reported
@@ -14,6 +16,7 @@
 mod detour;
 mod result;
 pub mod safety;
+pub mod sensing;
 mod stepper;
 
 pub use crate::path::Route;
@@ -22,7 +25,7 @@ pub use result::{AssessmentTrack, Event, EventKind, LocalPath, Outcome, SimResul
 use crate::cancel::Cancel;
 use crate::geometry::Pose2;
 use crate::planner::PlanResult;
-use crate::scenario::{MovingObstacle, Scenario};
+use crate::scenario::{MovingObstacle, Scenario, TrajectoryPoint};
 use crate::world::World;
 use crate::{Error, Result};
 use stepper::Stepper;
@@ -71,12 +74,39 @@ pub fn simulate_cancellable(
     Ok(result)
 }
 
-/// The obstacle's pose at time `t`, `None` before it appears.
+/// The obstacle's pose at time `t`, `None` before it appears (and, for a recorded one,
+/// after its last point).
 pub fn mover_pose(m: &MovingObstacle, t: f64) -> Option<Pose2> {
+    if let Some(points) = &m.trajectory {
+        return trajectory_pose(points, t);
+    }
     (t >= m.t0).then(|| {
         let d = m.speed * (t - m.t0);
         Pose2::new(m.x + d * m.theta.cos(), m.y + d * m.theta.sin(), m.theta)
     })
+}
+
+/// A recorded trajectory's pose at `t`: linear in position between its points, the
+/// heading along the shorter arc; `None` outside its first and last times.
+fn trajectory_pose(points: &[TrajectoryPoint], t: f64) -> Option<Pose2> {
+    let (first, last) = (points.first()?, points.last()?);
+    if !(t >= first.t && t <= last.t) {
+        return None;
+    }
+    // the last point with p.t <= t
+    let i = points.partition_point(|p| p.t <= t).saturating_sub(1);
+    let a = &points[i];
+    let Some(b) = points.get(i + 1) else {
+        return Some(Pose2::new(a.x, a.y, a.theta));
+    };
+    let f = (t - a.t) / (b.t - a.t);
+    let turn = (b.theta - a.theta + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+        - std::f64::consts::PI;
+    Some(Pose2::new(
+        a.x + f * (b.x - a.x),
+        a.y + f * (b.y - a.y),
+        a.theta + f * turn,
+    ))
 }
 
 /// Simulates a scenario along an already planned global path.

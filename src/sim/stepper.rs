@@ -6,6 +6,7 @@
 use parry2d_f64::query;
 
 use super::safety::{first_contact_while_moving, BrakingProfile};
+use super::sensing::Sensor;
 use super::{mover_pose, Event, EventKind, Outcome, SimResult};
 use crate::cancel::Cancel;
 use crate::decision::{
@@ -66,6 +67,8 @@ pub(super) struct Stepper<'a> {
     /// For every mover, the time before which no new detour is searched for it (one
     /// failed search is not repeated every step).
     pub(super) detour_retry: Vec<f64>,
+    /// What the robot senses of the movers: the decisions read them through it.
+    pub(super) sensor: Sensor,
 }
 
 impl<'a> Stepper<'a> {
@@ -102,6 +105,7 @@ impl<'a> Stepper<'a> {
             fallback: None,
             safety_braking: None,
             detour_retry: vec![0.0; n],
+            sensor: Sensor::new(n, r.sensor_range),
         }
     }
 }
@@ -192,6 +196,8 @@ impl Stepper<'_> {
             }
             self.last_speed = v;
             self.fallback = None;
+            // contact is checked on the true movers, decided on the sensed ones
+            let movers = (self.sensor).sense(t, &pose, &self.scenario.moving_obstacles, &movers);
             let command = self.decide(t, (&route, s), &pose, v, &movers);
             let command = self.carry_out(command, t, s, &pose, &movers, &mut route, &global)?;
             if let Some((obstacle, end)) = self.detour_for {

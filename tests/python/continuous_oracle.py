@@ -5,12 +5,14 @@ B-spline the planner uses (knots ``[0, 0, 0, 1/m, 2/m, ..., (m-1)/m, 1, 1, 1]`` 
 spans, docs/method.md §3), and the robot's rectangle (read from the scenario) is placed
 along it, heading on the tangent, at most ``SPACING`` apart in arc length. shapely measures
 every footprint's distance to every obstacle (real and the world's virtual ones) and to
-the world's border: none may be closer than ``d_safe``.
+the world's border: none may be closer than ``d_safe``. ``mover_pose`` places a moving
+obstacle from the scenario file, recorded trajectories included.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import bumpsurf_rs as bs
 import numpy as np
@@ -89,3 +91,28 @@ def assert_feasible_everywhere(scenario: bs.Scenario, control_points: NDArray[np
     found = min_continuous_clearance(scenario, control_points)
     assert found >= d_safe * (1 - RELATIVE_TOLERANCE), (found, d_safe)
     return found
+
+
+def mover_pose(m: dict[str, Any], t: float) -> tuple[float, float, float] | None:
+    """A moving obstacle's pose at time ``t`` from the file's own numbers, independent of
+    the core: a constant-velocity mover (Assumption 5) from ``x, y, theta, speed, t0``; a
+    recorded one interpolated here with numpy over its trajectory's points (linear in
+    position, the heading unwrapped), absent before its first time and after its last."""
+    points = m.get("trajectory")
+    if points is None:
+        t0 = m.get("t0", 0.0)
+        if t < t0:
+            return None
+        d = m["speed"] * (t - t0)
+        return (m["x"] + d * math.cos(m["theta"]), m["y"] + d * math.sin(m["theta"]), m["theta"])
+    times = np.array([p["t"] for p in points])
+    if t < times[0] or t > times[-1]:
+        return None
+    xs = np.array([p["x"] for p in points])
+    ys = np.array([p["y"] for p in points])
+    headings = np.unwrap(np.array([p["theta"] for p in points]))
+    return (
+        float(np.interp(t, times, xs)),
+        float(np.interp(t, times, ys)),
+        float(np.interp(t, times, headings)),
+    )

@@ -10,17 +10,18 @@ import bumpsurf_rs as bs
 import numpy as np
 import pytest
 from conftest import SCENARIOS, footprint_polygon, other_robot_scenario, rectangle
-from continuous_oracle import assert_feasible_everywhere
+from continuous_oracle import assert_feasible_everywhere, mover_pose
 from shapely.geometry import LineString, Polygon
 
 
 def mover_polygon(m: dict[str, Any], robot: dict[str, float], t: float) -> Polygon | None:
-    """The obstacle's rectangle at time t from the file's numbers (Assumption 5): its own
-    size where the scenario gives one, else the robot's."""
-    if t < m.get("t0", 0.0):
+    """The obstacle's rectangle at time t from the file's numbers (Assumption 5, or its
+    recorded trajectory, interpolated by the oracle): its own size where the scenario gives
+    one, else the robot's."""
+    pose = mover_pose(m, t)
+    if pose is None:
         return None
-    d = m["speed"] * (t - m.get("t0", 0.0))
-    x, y, th = m["x"] + d * math.cos(m["theta"]), m["y"] + d * math.sin(m["theta"]), m["theta"]
+    x, y, th = pose
     length = m.get("length") or robot["length"]
     width = m.get("width") or robot["width"]
     overhang = m.get("rear_overhang")
