@@ -48,7 +48,7 @@ COMMONROAD_EGO: dict[str, float] = {
 
 #: Cruise speed (m/s) when the ego starts (nearly) standing: the simulated robot drives
 #: at its cruise speed from the start.
-COMMONROAD_LEAST_SPEED = 5.0
+COMMONROAD_LEAST_SPEED = 1.0
 
 #: How much the lanelets are grown (m) to close the seams between neighbours whose
 #: bounds do not meet exactly; outside them is obstacle.

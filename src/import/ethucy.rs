@@ -3,8 +3,8 @@
 //! separated, `x` and `y` in metres.
 //!
 //! Each pedestrian becomes a recorded mover: a `PEDESTRIAN_SIZE` square centred on its
-//! track (its reference point, the rear-axle point of a vehicle, set half its length
-//! behind the centre), heading along its motion, present from its first frame to its last.
+//! track (its reference point is the square's centre: `rear_overhang` half its side),
+//! heading along its motion, present from its first frame to its last.
 //! Frames are [`SECONDS_PER_FRAME`] apart (the datasets annotate every tenth frame of
 //! 25 fps video, 0.4 s, and number frames by video frame); time 0 is the file's first
 //! frame, less `time_offset`. A pedestrian seen in one frame only has no motion and is
@@ -101,8 +101,7 @@ pub fn pedestrians(rows: &[TrackRow], time_offset: f64) -> Vec<MovingObstacle> {
         if track.len() < 2 {
             continue;
         }
-        // heading along each leg, the last point keeping the last leg's; the reference
-        // point half a body behind the centre along it
+        // heading along each leg, the last point keeping the last leg's
         let headings: Vec<f64> = (0..track.len())
             .map(|i| {
                 let (a, b) = if i + 1 < track.len() {
@@ -118,8 +117,8 @@ pub fn pedestrians(rows: &[TrackRow], time_offset: f64) -> Vec<MovingObstacle> {
             .zip(&headings)
             .map(|(&(t, x, y), &theta)| TrajectoryPoint {
                 t,
-                x: x - half * theta.cos(),
-                y: y - half * theta.sin(),
+                x,
+                y,
                 theta,
                 speed: None,
             })
@@ -193,10 +192,9 @@ mod tests {
         let points = movers[0].trajectory.as_ref().unwrap();
         assert_eq!(points.len(), 3);
         assert!((points[1].t - 0.4).abs() < 1e-12 && (points[2].t - 0.8).abs() < 1e-12);
-        // the centre is the file's position
-        let centre = |p: &TrajectoryPoint| (p.x + 0.25 * p.theta.cos(), p.y + 0.25 * p.theta.sin());
-        let c = centre(&points[1]);
-        assert!((c.0 - 0.4).abs() < 1e-12 && c.1.abs() < 1e-12);
+        // the reference point is the centre, the file's position
+        assert_eq!((points[1].x, points[1].y), (0.4, 0.0));
+        assert_eq!(movers[0].rear_overhang, Some(0.25));
         assert!((movers[0].speed - 0.5f64.hypot(0.0).max(0.4f64.hypot(0.3) / 0.4)).abs() < 1e-12);
     }
 

@@ -105,9 +105,9 @@ def mover_pose(m: dict[str, Any], t: float) -> tuple[float, float, float] | None
             return None
         d = m["speed"] * (t - t0)
         return (m["x"] + d * math.cos(m["theta"]), m["y"] + d * math.sin(m["theta"]), m["theta"])
-    times = np.array([p["t"] for p in points])
-    if t < times[0] or t > times[-1]:
+    if t < points[0]["t"] or t > points[-1]["t"]:
         return None
+    times = np.array([p["t"] for p in points])
     xs = np.array([p["x"] for p in points])
     ys = np.array([p["y"] for p in points])
     headings = np.unwrap(np.array([p["theta"] for p in points]))

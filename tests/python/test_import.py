@@ -212,9 +212,9 @@ def test_pedestrians_pass_through_the_file_positions(name: str) -> None:
         for frame, _, x, y in mine:
             pose = mover_pose(m, (frame - frame0) * 0.04)
             assert pose is not None
-            cx = pose[0] + 0.25 * math.cos(pose[2])
-            cy = pose[1] + 0.25 * math.sin(pose[2])
-            assert (cx, cy) == pytest.approx((x, y), abs=1e-9)
+            # the square's centre (its reference point: rear_overhang is half its side)
+            assert m["rear_overhang"] == 0.25
+            assert pose[:2] == pytest.approx((x, y), abs=1e-9)
         # absent before the first frame and after the last
         assert mover_pose(m, (mine[0, 0] - frame0) * 0.04 - 0.01) is None
         assert mover_pose(m, (mine[-1, 0] - frame0) * 0.04 + 0.01) is None

@@ -1,0 +1,48 @@
+"""Runs among recorded traffic and pedestrians: every run simulates to its end, the
+simulation reports a contact exactly when the shapely oracle (movers placed from their
+recorded trajectories, interpolated by the test) finds one, and no contact happens while
+the robot moves, but for the one recorded case listed and explained below.
+``benches/real_data.py`` runs the full study."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from real_runs import COMMONROAD, ETHUCY, ethucy_scenario, simulate_checked
+
+ENDS = {"reached_goal", "collision", "timeout"}
+
+#: Contact while moving that the tests know of, and why: in the CommonRoad tutorial the
+#: car behind the ego (obstacle 0, 8.25 m back) drives 23 m/s against the ego's 22 m/s and
+#: keeps its recorded speed. Braking cannot keep it off, so from t = 0.05 s the run is
+#: flagged `unavoidable`; the passive-safety brake (docs/method.md §4.3) slows the ego
+#: down, which only brings the rear-end contact sooner (t = 2.24 s). Outrunning it (the
+#: ego may go 33 m/s) or changing lanes is beyond the passive-safety rule.
+KNOWN_MOVING_CONTACTS = {("ZAM_Tutorial-1_2_T-1", "paper"), ("ZAM_Tutorial-1_2_T-1", "path_aware")}
+
+
+@pytest.mark.parametrize("mode", ["paper", "path_aware"])
+@pytest.mark.parametrize("path", COMMONROAD, ids=[p.stem for p in COMMONROAD])
+def test_commonroad_runs_end_and_report_every_contact(path: Path, mode: str) -> None:
+    bs_io = pytest.importorskip("bumpsurf_rs.io")
+    pytest.importorskip("commonroad")
+    run = simulate_checked(bs_io.from_commonroad(path), path.stem, mode)
+    assert run.outcome in ENDS
+    assert run.reported_collision == bool(run.contacts_moving or run.contacts_stopped)
+    assert run.contacts_at_start == []
+    if (path.stem, mode) in KNOWN_MOVING_CONTACTS:
+        assert run.unavoidable is not None and [i for _, i in run.contacts_moving] == [0]
+    else:
+        assert run.contacts_moving == []
+
+
+@pytest.mark.parametrize("route", ["along", "across"])
+@pytest.mark.parametrize("name", ETHUCY)
+def test_pedestrian_runs_end_without_contact_while_moving(name: str, route: str) -> None:
+    for offset in (0.0, 100.0, 200.0):
+        run = simulate_checked(ethucy_scenario(name, route, offset), name, "paper")
+        assert run.outcome in ENDS, (offset, run)
+        contacts = run.contacts_moving + run.contacts_stopped + run.contacts_at_start
+        assert run.reported_collision == bool(contacts)
+        assert run.contacts_moving == [], (offset, run)
