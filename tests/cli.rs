@@ -178,3 +178,53 @@ fn a_usage_error_is_one_line_and_exit_2_and_help_is_exit_0() {
     assert!(help.status.success());
     assert!(String::from_utf8_lossy(&help.stdout).contains("Usage: bumpsurf <COMMAND>"));
 }
+
+#[test]
+fn import_writes_a_valid_scenario_and_names_a_bad_line() {
+    let dir = std::env::temp_dir().join(format!("bumpsurf-import-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("den.json");
+    let ok = bumpsurf(&[
+        "import",
+        "movingai",
+        "data/movingai/den312d.map",
+        "--scen",
+        "data/movingai/den312d.map.scen",
+        "--problem",
+        "3",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    let valid = bumpsurf(&["validate", out.to_str().unwrap()]);
+    assert!(valid.status.success());
+
+    let bad = dir.join("bad.txt");
+    std::fs::write(&bad, "10 1 0 0\n20 1 0.4 oops\n").unwrap();
+    let failed = bumpsurf(&[
+        "import",
+        "ethucy",
+        bad.to_str().unwrap(),
+        "--start",
+        "0,0,0",
+        "--goal",
+        "1,0,0",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(failed.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&failed.stderr);
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.contains("bad.txt: line 2: y must be a number, got \"oops\""),
+        "{stderr}"
+    );
+
+    let commonroad = bumpsurf(&["import", "commonroad", "x.xml", "-o", "x.json"]);
+    assert_eq!(commonroad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&commonroad.stderr).contains("python -m bumpsurf_rs"));
+}

@@ -7,6 +7,10 @@ text (``bumpsurf --help`` lists them); ``demo`` also draws the experiment's pict
     python -m bumpsurf_rs demo [--out demo] [--seed N]
     python -m bumpsurf_rs plot scenarios/head_on.json [--out DIR]
     python -m bumpsurf_rs info scenarios/paper_like.json
+    python -m bumpsurf_rs import commonroad data/commonroad/USA_US101-4_1_T-1.xml -o us101.json
+
+``import commonroad`` is read here, through commonroad-io (the ``commonroad`` extra); the
+other importers run in the core.
 """
 
 from __future__ import annotations
@@ -103,6 +107,37 @@ def plot_command(argv: list[str]) -> int:
     return 0 if sim.reached_goal and not sim.collided else 1
 
 
+def import_commonroad(argv: list[str]) -> int:
+    """``import commonroad FILE -o OUT [--planning-problem ID]``: a CommonRoad scenario as
+    a scenario file (``bumpsurf_rs.io.from_commonroad``)."""
+    parser = argparse.ArgumentParser(
+        prog=f"{PROG} import commonroad",
+        description="A CommonRoad scenario (XML) as a scenario file: the road, the "
+        "obstacles with their recorded trajectories, the planning problem (commonroad-io).",
+    )
+    parser.add_argument("file", type=Path, help="The CommonRoad file (XML).")
+    parser.add_argument("-o", "--output", type=Path, required=True, help="Write it here (JSON).")
+    parser.add_argument(
+        "--planning-problem", type=int, default=None, help="The problem's id (default: the first)."
+    )
+    args = parser.parse_args(argv)
+    try:
+        scenario = bs.io.from_commonroad(args.file, planning_problem=args.planning_problem)
+    except (ImportError, bs.BumpsurfError) as e:
+        print(f"bumpsurf: {' '.join(str(e).split())}", file=sys.stderr)
+        return 2
+    try:
+        args.output.write_text(scenario.to_json() + "\n")
+    except OSError as e:
+        print(f"bumpsurf: {args.output}: {e.strerror}", file=sys.stderr)
+        return 2
+    print(
+        f"{args.output}: {len(scenario.static_obstacles)} static and "
+        f"{len(scenario.moving_obstacles)} moving obstacles"
+    )
+    return 0
+
+
 def demo(out: Path, seed: int = bs.DEMO_SEED) -> int:
     """``demo --out OUT --seed SEED``: the paper's experiment, its report, files and
     pictures; returns the exit code."""
@@ -115,6 +150,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if argv and argv[0] in PYTHON_COMMANDS:
             return plot_command(argv[1:])
+        if argv[:2] == ["import", "commonroad"]:
+            return import_commonroad(argv[2:])
         sys.stdout.flush()  # the core writes to the same stdout, unbuffered by Python
         return cli_main(
             argv,

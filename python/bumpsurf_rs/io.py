@@ -297,7 +297,8 @@ def from_commonroad(
     except FormatError:
         raise
     except Exception as e:  # the reader raises many kinds; all mean a bad file here
-        raise FormatError(f"{path}: <commonRoad>: commonroad-io cannot read it: {e}") from e
+        why = " ".join(str(e).split()) or type(e).__name__
+        raise FormatError(f"{path}: <commonRoad>: commonroad-io cannot read it: {why}") from e
     dt = float(scenario.dt)
     network = scenario.lanelet_network
     if not network.lanelets:

@@ -52,6 +52,15 @@ pub enum ImportCommand {
     Grid(GridArgs),
     /// ETH/UCY pedestrian tracks (frame, id, x, y) as recorded movers, with a start and goal.
     Ethucy(EthUcyArgs),
+    /// A CommonRoad scenario (XML): read by `python -m bumpsurf_rs import commonroad FILE -o
+    /// OUT`, through commonroad-io (pip install "bumpsurf_rs[commonroad]").
+    Commonroad {
+        /// The CommonRoad file (XML).
+        file: PathBuf,
+        /// Write the scenario here (JSON).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
 }
 
 #[derive(Args)]

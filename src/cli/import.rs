@@ -99,3 +99,12 @@ pub fn ethucy(args: EthUcyArgs) -> Result<(), Failure> {
     written(&args.output, &s);
     Ok(())
 }
+
+/// `import commonroad`: CommonRoad files are read in Python, by the field's own reader.
+pub fn commonroad() -> Failure {
+    Failure::Input(Error::argument(
+        "import commonroad",
+        "CommonRoad files are read by the Python face: python -m bumpsurf_rs import \
+         commonroad FILE -o OUT (pip install \"bumpsurf_rs[commonroad]\")",
+    ))
+}

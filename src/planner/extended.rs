@@ -9,6 +9,12 @@
 //! ([`super::polish`]). Every run has its own seed derived from the query's, so the result
 //! is the same for the same seed whatever the thread count; what is returned is always
 //! what the full evaluation says it is.
+//!
+//! A long route (a street map crossed from side to side) bends dozens of times, more than
+//! 24 control points can follow: the cap then grows with the route, to one control point
+//! per [`RADII_PER_CONTROL_POINT`] turning radii of the shortest A* route, two more for
+//! the ends ([`route_control_points`]). The result is still one B-spline, certified as
+//! any other.
 
 use std::ops::ControlFlow;
 use std::time::Instant;
@@ -21,12 +27,35 @@ use super::{seeding, PlanRequest, PlanResult, PlanStatus};
 use crate::cancel::Cancel;
 use crate::ga::GenerationStats;
 use crate::path::EvaluatedPath;
-use crate::scenario::{InitKind, PlannerMode};
+use crate::scenario::{InitKind, PlannerMode, MAX_CONTROL_POINTS};
 use crate::world::World;
 use crate::Result;
 
 /// Distinct A* routes seeded into each run after the first.
 const ROUTES: usize = 3;
+
+/// Turning radii of route length a control point covers when the cap grows with the
+/// route: a quadratic B-spline turns through a corner of the street grid with about two
+/// control points, and city blocks are some tens of turning radii long.
+const RADII_PER_CONTROL_POINT: f64 = 8.0;
+
+/// The control points a long route calls for: the shortest A* route's length over
+/// [`RADII_PER_CONTROL_POINT`] turning radii, plus the two ends, at most
+/// [`MAX_CONTROL_POINTS`]; 0 when the grid has no route.
+fn route_control_points(world: &World, request: &PlanRequest) -> usize {
+    let (start, goal) = (request.start.position(), request.goal.position());
+    let Some(route) = seeding::coarse_route(world, start, goal, request.limits.d_safe) else {
+        return 0;
+    };
+    let length: f64 = route.windows(2).map(|w| (w[1] - w[0]).norm()).sum();
+    let radius = 1.0 / request.limits.max_curvature.max(f64::MIN_POSITIVE);
+    let wanted = (length / (RADII_PER_CONTROL_POINT * radius)).ceil();
+    if wanted.is_finite() {
+        (wanted as usize).saturating_add(2).min(MAX_CONTROL_POINTS)
+    } else {
+        MAX_CONTROL_POINTS
+    }
+}
 
 /// The control points of the run after one with `k`: half as many again, at least 4 more.
 fn more_control_points(k: usize) -> usize {
@@ -44,7 +73,8 @@ fn run_seed(seed: u64, run: usize) -> u64 {
     z ^ (z >> 31)
 }
 
-/// Plans with the extended planner; `max_control_points` caps the runs' `K`.
+/// Plans with the extended planner; `max_control_points` caps the runs' `K`, or the
+/// route's own count when that is more ([`route_control_points`]).
 pub(super) fn plan_extended(
     world: &World,
     request: &PlanRequest,
@@ -56,6 +86,11 @@ pub(super) fn plan_extended(
     let mut result = plan_in(world, request, observer, cancel)?;
     result.mode = PlannerMode::Extended;
     let mut k = request.control_points;
+    let max_control_points = if result.feasible() {
+        max_control_points
+    } else {
+        max_control_points.max(route_control_points(world, request))
+    };
     while result.path.is_some()
         && !result.feasible()
         && result.status != PlanStatus::Timeout

@@ -54,6 +54,10 @@ pub fn import_movingai(
     Ok(PyScenario { inner })
 }
 
+/// One problem of a batch: its bucket, its optimal grid length, its scenario or the reason
+/// it was refused.
+type BatchEntry = (u32, f64, Option<PyScenario>, Option<String>);
+
 /// Every problem of a MovingAI `.scen`: `(bucket, optimal_length, scenario)` each, the
 /// scenario `None` and the reason given instead where the problem was refused.
 #[pyfunction]
@@ -64,7 +68,7 @@ pub fn import_movingai_batch(
     scen: PathBuf,
     cell_size: f64,
     robot: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Vec<(u32, f64, Option<PyScenario>, Option<String>)>> {
+) -> PyResult<Vec<BatchEntry>> {
     let robot = guarded(|| robot_of(robot))?;
     let all = detached(py, move || {
         import::from_movingai_batch(&map, &scen, cell_size, &robot)

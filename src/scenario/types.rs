@@ -451,7 +451,9 @@ pub struct PlannerConfig {
     /// with `control_points` fixed, as the paper does (docs/method.md §3, §6).
     pub mode: PlannerMode,
     /// The most control points the extended planner goes to (>= `control_points`, at
-    /// most 256). Ignored by the paper's mode. Default 24.
+    /// most 256), or, for a route too long for them, one per 8 turning radii of the
+    /// shortest A* route plus 2 (docs/method.md §6). Ignored by the paper's mode.
+    /// Default 24.
     #[schemars(range(min = 3, max = 256))]
     pub max_control_points: usize,
     /// Best chromosomes copied unchanged into the next generation (< `population`).

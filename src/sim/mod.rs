@@ -134,3 +134,35 @@ fn drive(scenario: &Scenario, global: PlanResult, cancel: &Cancel) -> Result<Sim
     sim.result.elapsed_s = started.elapsed().as_secs_f64();
     Ok(sim.result)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_recorded_mover_is_interpolated_and_absent_outside_its_times() {
+        let point = |t: f64, x: f64, theta: f64| TrajectoryPoint {
+            t,
+            x,
+            y: 0.0,
+            theta,
+            speed: None,
+        };
+        // the heading crosses ±π: the shorter way round, not through 0
+        let m = MovingObstacle::recorded(
+            vec![point(1.0, 0.0, 3.0), point(3.0, 4.0, -3.0)],
+            (None, None, None),
+        );
+        assert_eq!(m.speed, 2.0);
+        assert!(mover_pose(&m, 0.99).is_none() && mover_pose(&m, 3.01).is_none());
+        let mid = mover_pose(&m, 2.0).unwrap();
+        assert!((mid.x - 2.0).abs() < 1e-12);
+        let turned = mid.theta.rem_euclid(std::f64::consts::TAU);
+        assert!(
+            (turned - std::f64::consts::PI).abs() < 1e-12,
+            "{}",
+            mid.theta
+        );
+        assert_eq!(mover_pose(&m, 3.0).unwrap().x, 4.0);
+    }
+}

@@ -197,7 +197,9 @@ impl Stepper<'_> {
             self.last_speed = v;
             self.fallback = None;
             // contact is checked on the true movers, decided on the sensed ones
-            let movers = (self.sensor).sense(t, &pose, &self.scenario.moving_obstacles, &movers);
+            let movers = self
+                .sensor
+                .sense(t, &pose, &self.scenario.moving_obstacles, &movers);
             let command = self.decide(t, (&route, s), &pose, v, &movers);
             let command = self.carry_out(command, t, s, &pose, &movers, &mut route, &global)?;
             if let Some((obstacle, end)) = self.detour_for {

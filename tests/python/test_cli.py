@@ -16,6 +16,7 @@ from conftest import SCENARIOS, scenario_dict
 
 BUMPSURF = shutil.which("bumpsurf") or str(Path(sys.executable).with_name("bumpsurf"))
 PYTHON_M = [sys.executable, "-m", "bumpsurf_rs"]
+DATA = Path(__file__).resolve().parents[2] / "data" / "movingai"
 
 
 def run(command: list[str], args: list[str], cwd: Path) -> subprocess.CompletedProcess[str]:
@@ -71,6 +72,30 @@ def invocations(files: dict[str, str]) -> dict[str, list[list[str]]]:
         "scenario": [
             ["scenario", "random", "--seed", "3", "--kind", "slalom", "-o", "r.json"],
             ["scenario", "random", "--seed", "3", "--kind", "maze", "-o", "r.json"],
+        ],
+        "import": [
+            [
+                "import",
+                "movingai",
+                f"{DATA}/den312d.map",
+                "--scen",
+                f"{DATA}/den312d.map.scen",
+                "--problem",
+                "3",
+                "-o",
+                "den.json",
+            ],
+            [
+                "import",
+                "movingai",
+                f"{DATA}/den312d.map",
+                "--scen",
+                f"{DATA}/den312d.map.scen",
+                "--problem",
+                "999",
+                "-o",
+                "den.json",
+            ],
         ],
     }
 

@@ -18,7 +18,7 @@ from typing import Any
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
-from continuous_oracle import mover_pose
+from continuous_oracle import min_continuous_clearance, mover_pose
 from shapely.geometry import Point, Polygon, box
 from shapely.ops import unary_union
 
@@ -269,6 +269,20 @@ def lanelet_polygons(path: Path) -> list[Polygon]:
     ]
 
 
+def test_commonroad_on_the_command_line(tmp_path: Path) -> None:
+    pytest.importorskip("commonroad")
+    out = tmp_path / "us101.json"
+    xml = DATA / "commonroad" / "USA_US101-4_1_T-1.xml"
+    r = run_cli("import", "commonroad", str(xml), "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    assert bs.Scenario.load(out) == bs.io.from_commonroad(xml)
+    bad = tmp_path / "bad.xml"
+    bad.write_text("<commonRoad><lanelet id='1'>")
+    r = run_cli("import", "commonroad", str(bad), "-o", str(out))
+    assert r.returncode == 2
+    assert len(r.stderr.strip().splitlines()) == 1 and "bad.xml" in r.stderr
+
+
 @pytest.mark.parametrize("path", COMMONROAD, ids=[p.stem for p in COMMONROAD])
 def test_commonroad_obstacles_match_the_xml(path: Path) -> None:
     pytest.importorskip("commonroad")
@@ -350,3 +364,17 @@ def test_a_recorded_mover_round_trips_and_bad_trajectories_name_the_point() -> N
         bs.ScenarioError, match=r"moving_obstacles\[0\]\.speed: missing required field"
     ):
         bs.Scenario.from_dict(missing)
+
+
+def test_a_long_street_route_is_one_certified_curve_beyond_24_control_points() -> None:
+    # Paris, bucket 73: 293.5 cells of grid route through dozens of bends; 24 control
+    # points cannot follow it, the route-scaled cap can (docs/method.md §6)
+    m, scen = DATA / "movingai" / "Paris_1_256.map", DATA / "movingai" / "Paris_1_256.map.scen"
+    s = bs.io.from_movingai(m, scen, 733)
+    r = bs.plan(s)
+    assert r.status == "exact" and len(r.control_points) > 24
+    assert [a["control_points"] for a in r.attempts][:4] == [8, 12, 18, 27]
+    # checked by the tests' shapely oracle along the scipy curve (every 2 cm: 300 m of path)
+    found = min_continuous_clearance(s, np.asarray(r.control_points), spacing=0.02)
+    assert found >= s.planner["d_safe"] * (1 - 1e-9)
+    assert r.max_curvature <= math.tan(s.robot["max_steer"]) / s.robot["wheelbase"]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import bumpsurf_rs as bs
 import pytest
 from real_runs import COMMONROAD, ETHUCY, ethucy_scenario, simulate_checked
 
@@ -25,9 +26,8 @@ KNOWN_MOVING_CONTACTS = {("ZAM_Tutorial-1_2_T-1", "paper"), ("ZAM_Tutorial-1_2_T
 @pytest.mark.parametrize("mode", ["paper", "path_aware"])
 @pytest.mark.parametrize("path", COMMONROAD, ids=[p.stem for p in COMMONROAD])
 def test_commonroad_runs_end_and_report_every_contact(path: Path, mode: str) -> None:
-    bs_io = pytest.importorskip("bumpsurf_rs.io")
     pytest.importorskip("commonroad")
-    run = simulate_checked(bs_io.from_commonroad(path), path.stem, mode)
+    run = simulate_checked(bs.io.from_commonroad(path), path.stem, mode)
     assert run.outcome in ENDS
     assert run.reported_collision == bool(run.contacts_moving or run.contacts_stopped)
     assert run.contacts_at_start == []
