@@ -61,14 +61,16 @@ ETHUCY_OFFSETS = tuple(float(t) for t in range(0, 326, 25))
 
 
 def sample(batch: list[Any], count: int, rng: random.Random) -> list[int]:
-    """``count`` problem indices spread evenly over the buckets: a shuffled round-robin
-    over the buckets, each bucket's problems shuffled."""
+    """``count`` problem indices spread over the buckets: a round-robin over the buckets
+    in a shuffled order (so a sample smaller than the number of buckets still reaches
+    long problems), each bucket's problems shuffled."""
     by_bucket: dict[int, list[int]] = {}
     for i, (bucket, *_rest) in enumerate(batch):
         by_bucket.setdefault(bucket, []).append(i)
     for v in by_bucket.values():
         rng.shuffle(v)
     buckets = sorted(by_bucket)
+    rng.shuffle(buckets)
     picked: list[int] = []
     while len(picked) < min(count, len(batch)):
         for b in buckets:
@@ -147,7 +149,8 @@ def run_study() -> list[Run]:
 
 def summary(r: Run) -> str:
     return (
-        f"{r.label:32s} {r.mode:10s} {r.outcome:13s} moving {len(r.contacts_moving)} "
+        f"{r.label:32s} {r.mode:10s} {r.outcome:13s} moving {r.contacts_moving} "
+        f"(appeared too late {len(r.appeared_too_late)}) "
         f"stopped {len(r.contacts_stopped)} at-start {len(r.contacts_at_start)} "
         f"unavoidable {'yes' if r.unavoidable else 'no'}"
     )
@@ -188,8 +191,9 @@ def grid_table(rows: list[dict[str, Any]]) -> str:
 def run_table(runs: list[Run]) -> str:
     out = [
         "| runs | mode | simulated to the end | goal reached | contact while moving "
-        "| while stopped | at t = 0 | flagged unavoidable | events (most frequent) |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| of which the mover appeared too late to stop | while stopped | at t = 0 "
+        "| flagged unavoidable | events (most frequent) |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     groups: dict[tuple[str, str], list[Run]] = {}
     for r in runs:
@@ -205,6 +209,7 @@ def run_table(runs: list[Run]) -> str:
             ended,
             sum(r.reached_goal for r in rs),
             sum(bool(r.contacts_moving) for r in rs),
+            sum(bool(r.appeared_too_late) for r in rs),
             sum(bool(r.contacts_stopped) for r in rs),
             sum(bool(r.contacts_at_start) for r in rs),
             sum(r.unavoidable is not None for r in rs),

@@ -547,6 +547,16 @@ mod tests {
     }
 
     #[test]
+    fn a_straight_curve_that_turns_back_has_infinite_curvature() {
+        // the polygon overshoots along the line and comes back: the curve reverses
+        let c = curve(&[(0.0, 0.0), (1.0, 1.0), (3.0, 3.0), (2.0, 2.0)], 2);
+        assert_eq!(c.max_curvature().0, f64::INFINITY);
+        // a pause at an end (P0 = P1) is no reversal
+        let paused = curve(&[(0.0, 0.0), (0.0, 0.0), (1.0, 1.0), (2.0, 2.0)], 2);
+        assert_eq!(paused.max_curvature().0, 0.0);
+    }
+
+    #[test]
     fn quadratic_max_curvature_near_a_cusp() {
         // a = P1 - P0, d = P2 - 2 P1 + P0: the maximum is |d|³ / (2 (a × d)²).
         let epsilon = 1e-6;

@@ -52,7 +52,9 @@ impl QuadraticPiece {
     }
 
     /// The largest curvature on the piece and the local parameter where it is reached
-    /// (infinite where the speed vanishes while the curve turns: a cusp).
+    /// (infinite where the speed vanishes while the curve turns: a cusp, and where it
+    /// vanishes inside the piece on a straight line: the curve turns back on itself, a
+    /// reversal no forward-driving robot can follow).
     ///
     /// `C' × C'' = 2 c1 × c2` is constant, so the curvature `|C' × C''| / |C'|³` is
     /// largest where the speed `|c1 + 2 c2 x|` is smallest, at `x = -c1·c2 / (2 |c2|²)`
@@ -64,7 +66,12 @@ impl QuadraticPiece {
         let (x, speed_squared) = if vertex > 0.0 && vertex < 1.0 {
             // Lagrange's identity: min |c1 + 2 c2 x|² = (c1 × c2)² / |c2|², free of the
             // cancellation that computing c1 + 2 c2 x suffers near a cusp.
-            (vertex, cross * cross / c2_squared)
+            let speed_squared = cross * cross / c2_squared;
+            if speed_squared == 0.0 {
+                // c1 and c2 anti-parallel: the tangent passes through zero and flips
+                return (f64::INFINITY, vertex);
+            }
+            (vertex, speed_squared)
         } else {
             let x = if vertex >= 1.0 { 1.0 } else { 0.0 };
             (x, (c1 + c2 * (2.0 * x)).norm_squared())

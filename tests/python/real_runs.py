@@ -49,6 +49,10 @@ class Run:
     #: contacts at t = 0: a pedestrian on the start pose as the run begins (the caller's
     #: start and offset put it there), which no decision can avoid
     contacts_at_start: list[tuple[float, int]] = field(default_factory=list)
+    #: contacts while moving with a mover that appeared (its first recorded point) less
+    #: than the robot's stopping time (speed / max_decel, plus a step) before: it entered
+    #: the recording inside the robot's stopping distance, where no sensing helps
+    appeared_too_late: list[tuple[float, int]] = field(default_factory=list)
     unavoidable: str | None = None
     events: dict[str, int] = field(default_factory=dict)
     movers: int = 0
@@ -81,6 +85,10 @@ def simulate_checked(scenario: bs.Scenario, label: str, mode: str) -> Run:
             run.contacts_at_start.append((t, i))
         elif tr["v"][k] > 1e-9:
             run.contacts_moving.append((t, i))
+            points = s.moving_obstacles[i].get("trajectory")
+            stopping = tr["v"][k] / s.robot["max_decel"] + s.sim["dt"]
+            if points is not None and t - points[0]["t"] < stopping:
+                run.appeared_too_late.append((t, i))
         else:
             run.contacts_stopped.append((t, i))
     for e in r.events:
