@@ -479,8 +479,9 @@ impl Stepper<'_> {
             ) else {
                 continue;
             };
-            let end = lane.s0 + lane.shift.length();
-            if !self.statically_clear(&candidate, s, end, spacing) {
+            // to where it is back on its route, in the new route's own arc length (a shift
+            // is longer than the stretch of route it replaces)
+            if !self.statically_clear(&candidate, s, back, spacing) {
                 continue;
             }
             for p in &on_shift {

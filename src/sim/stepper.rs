@@ -6,6 +6,7 @@
 use parry2d_f64::query;
 
 use super::safety::{first_contact_while_moving, BrakingProfile};
+use super::sensing::Sensor;
 use super::{mover_pose, Event, EventKind, Outcome, SimResult};
 use crate::cancel::Cancel;
 use crate::decision::{
@@ -80,6 +81,8 @@ pub(super) struct Stepper<'a> {
     pub(super) lane: Option<super::escape::Lane>,
     /// For every mover, when the robot last sensed it and as what.
     pub(super) tracks: Vec<Option<(f64, Mover)>>,
+    /// What the robot senses of the movers: the decisions read them through it.
+    pub(super) sensor: Sensor,
 }
 
 impl<'a> Stepper<'a> {
@@ -122,6 +125,7 @@ impl<'a> Stepper<'a> {
             standing_since: None,
             lane: None,
             tracks: vec![None; n],
+            sensor: Sensor::new(n, r.sensor_range),
         }
     }
 }
@@ -212,6 +216,10 @@ impl Stepper<'_> {
             }
             self.last_speed = v;
             self.fallback = None;
+            // contact is checked on the true movers, decided on the sensed ones
+            let movers = self
+                .sensor
+                .sense(t, &pose, &self.scenario.moving_obstacles, &movers);
             let command = self.decide(t, (&route, s), &pose, v, &movers);
             let command = self.carry_out(command, t, s, &pose, &movers, &mut route, &global)?;
             if let Some((obstacle, end)) = self.detour_for {
