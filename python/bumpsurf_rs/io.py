@@ -140,7 +140,7 @@ def _heading_along(center: Any, x: float, y: float) -> float:
 def _split_holes(polygon: Any) -> list[Any]:
     """A shapely polygon with holes cut into pieces without: a vertical cut through a
     point of a hole opens it in both halves, and every piece has fewer holes."""
-    from shapely.geometry import box  # type: ignore[import-untyped]
+    from shapely.geometry import box  # type: ignore[import-untyped, unused-ignore]
 
     if not polygon.interiors:
         return [polygon]
@@ -165,7 +165,7 @@ def _polygons(geometry: Any) -> list[Any]:
 def _ring(polygon: Any) -> list[list[float]]:
     """The exterior of a shapely polygon, counter-clockwise, without the closing vertex
     and without repeated or collinear vertices."""
-    from shapely.geometry.polygon import orient  # type: ignore[import-untyped]
+    from shapely.geometry.polygon import orient  # type: ignore[import-untyped, unused-ignore]
 
     clean = orient(polygon.simplify(0.0), 1.0)
     coords = list(clean.exterior.coords)[:-1]
@@ -202,7 +202,7 @@ def _goal_pose(
     centre-line middle (heading along it); for a goal given by time only, the point the
     ego reaches driving its lane at its speed until the interval's middle (heading along
     the lane)."""
-    from commonroad.scenario.lanelet import Lanelet  # type: ignore[import-untyped]
+    from commonroad.scenario.lanelet import Lanelet  # type: ignore[import-untyped, unused-ignore]
 
     goal = problem.goal
     state = goal.state_list[0]
@@ -283,13 +283,13 @@ def from_commonroad(
     and goal. ``robot`` overrides :data:`COMMONROAD_EGO` and the derived speeds;
     ``planning_problem`` picks a problem by id (default: the first)."""
     try:
-        from commonroad.common.file_reader import CommonRoadFileReader  # type: ignore[import-untyped]
+        from commonroad.common.file_reader import CommonRoadFileReader  # type: ignore[import-untyped, unused-ignore]
     except ImportError as e:  # pragma: no cover - exercised without the extra
         raise ImportError(
             'CommonRoad needs commonroad-io: pip install "bumpsurf_rs[commonroad]"'
         ) from e
     from shapely.geometry import box
-    from shapely.ops import unary_union  # type: ignore[import-untyped]
+    from shapely.ops import unary_union  # type: ignore[import-untyped, unused-ignore]
 
     path = Path(xml_file)
     try:

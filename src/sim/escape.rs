@@ -9,7 +9,7 @@
 //! encounter `unavoidable`, logged before the contact.
 
 use super::manoeuvre::{shifted, Policy, Shift, SpeedPlan};
-use super::safety::{first_contact, Hit, SpeedProfile};
+use super::safety::{first_contact, first_contact_while_moving, Hit, SpeedProfile};
 use super::stepper::Stepper;
 use super::EventKind;
 use crate::decision::Mover;
@@ -119,7 +119,7 @@ impl Stepper<'_> {
             // kept while a threat lasts, or until the robot that it got going is past
             // what blocked it; and only while it keeps clear
             let needed = threat.is_some() || (e.unblocks && s < e.back);
-            if needed && self.clear(route, &plan, &sensed) {
+            if needed && self.takes(route, s, v, &plan, &sensed) {
                 self.escape = Some(e);
                 return Ok(plan.first_step(dt));
             }
@@ -378,6 +378,36 @@ impl Stepper<'_> {
         first_contact(route, &on, fp, sensed, horizon, true, gap).map(|_| stop)
     }
 
+    /// Whether the robot may take `plan` from arc `s` at speed `v`: it keeps clear (see
+    /// [`Stepper::clear`]); and where a sensed mover is a recorded one, whose velocity is
+    /// an estimate (not the paper's Assumption 5), passive safety also holds after its
+    /// first step (braking to rest from there touches no mover while moving) unless
+    /// braking now already cannot keep it. A prediction that may be wrong does not
+    /// outrank the brake; one that holds by assumption does (it touches nothing at all).
+    fn takes(
+        &self,
+        route: &Route,
+        s: f64,
+        v: f64,
+        plan: &SpeedPlan,
+        sensed: &[(usize, Mover)],
+    ) -> bool {
+        let fp = &self.footprint;
+        let movers = &self.scenario.moving_obstacles;
+        let predicted_exactly = sensed.iter().all(|(i, _)| movers[*i].trajectory.is_none());
+        let first = self.profile(s, v, plan.first_step(self.scenario.sim.dt));
+        let passive = predicted_exactly
+            || first_contact_while_moving(route, &first, fp, sensed).is_none()
+            || first_contact_while_moving(
+                route,
+                &self.profile(s, v, -self.limits.max_decel),
+                fp,
+                sensed,
+            )
+            .is_some();
+        passive && self.clear(route, plan, sensed)
+    }
+
     /// Whether `plan` along `route` keeps clear of every sensed mover within the horizon,
     /// standing included. Such a plan supersedes the passive-safety brake: it touches
     /// nothing at all, where braking might be hit.
@@ -452,7 +482,7 @@ impl Stepper<'_> {
         };
         let try_policy = |route: &Route, policy: Policy| {
             let plan = policy.plan(s, v, t, &l);
-            self.clear(route, &plan, sensed).then_some(plan)
+            self.takes(route, s, v, &plan, sensed).then_some(plan)
         };
         for policy in on_route {
             if let Some(plan) = try_policy(route, policy) {

@@ -207,7 +207,8 @@ def test_without_shapely_the_contacts_are_the_simulations_and_the_summary_says_s
 ) -> None:
     spec = study.load_spec(SMALL)
     rows = local_run.table.to_pylist()
-    hit = next(r["trial_id"] for r in rows if r["collided"])
+    # a group with a contact where there is one (active avoidance may leave none)
+    hit = next((r["trial_id"] for r in rows if r["collided"]), 0)
     group = range(hit - hit % 10, hit - hit % 10 + 10)
     monkeypatch.setattr(study_trials, "have_shapely", lambda: False)
     fallback = study.run_trials(spec, list(group))
