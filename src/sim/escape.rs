@@ -275,15 +275,27 @@ impl Stepper<'_> {
         Ok(plan.first_step(self.scenario.sim.dt))
     }
 
-    /// Where to stop when driving on would run into something standing in the way: far
-    /// enough short of it to shift around it from there (two transitions of the
-    /// smallest shift); `None` when nothing stands in the way, or when that is behind.
-    fn short_of(&self, route: &Route, s: f64, v: f64, sensed: &[(usize, Mover)]) -> Option<f64> {
+    /// The first contact driving on from arc `s` at speed `v` towards cruise speed along
+    /// `route` would have with a sensed mover while moving, within the horizon.
+    fn driving_on_hits(
+        &self,
+        route: &Route,
+        s: f64,
+        v: f64,
+        sensed: &[(usize, Mover)],
+    ) -> Option<(Hit, SpeedPlan)> {
         let mut on = SpeedPlan::new(s, v, self.limits.max_speed);
         on.reach(self.limits.cruise, &self.limits);
         let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
         let horizon = self.escape_horizon();
-        let hit = first_contact(route, &on, &self.footprint, sensed, horizon, false, gap)?;
+        first_contact(route, &on, &self.footprint, sensed, horizon, false, gap).map(|h| (h, on))
+    }
+
+    /// Where to stop when driving on would run into something standing in the way: far
+    /// enough short of it to shift around it from there (two transitions of the
+    /// smallest shift); `None` when nothing stands in the way, or when that is behind.
+    fn short_of(&self, route: &Route, s: f64, v: f64, sensed: &[(usize, Mover)]) -> Option<f64> {
+        let (hit, on) = self.driving_on_hits(route, s, v, sensed)?;
         let (_, m) = sensed.iter().find(|(i, _)| *i == hit.obstacle)?;
         let smallest = Shift::new(
             OFFSETS_IN_WIDTHS[0] * self.footprint.width,
@@ -306,18 +318,7 @@ impl Stepper<'_> {
         sensed: &[(usize, Mover)],
     ) -> Option<usize> {
         let robot = Mover::new(route.pose_at(s), v, self.footprint);
-        let mut on = SpeedPlan::new(s, v, self.limits.max_speed);
-        on.reach(self.limits.cruise, &self.limits);
-        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
-        let hit = first_contact(
-            route,
-            &on,
-            &self.footprint,
-            sensed,
-            self.escape_horizon(),
-            false,
-            gap,
-        )?;
+        let (hit, _) = self.driving_on_hits(route, s, v, sensed)?;
         let (_, m) = sensed.iter().find(|(i, _)| *i == hit.obstacle)?;
         is_passable(&robot, m, &self.limits).then_some(hit.obstacle)
     }
