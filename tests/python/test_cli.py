@@ -171,8 +171,11 @@ def test_ctrl_c_stops_a_plan_run_in_process_within_a_generation(tmp_path: Path) 
     import signal
     import time
 
+    # a child started from a background job inherits SIGINT ignored: Ctrl-C handling is
+    # what is tested here, so the child takes Python's own handler back
     driver = (
-        "import sys\n"
+        "import signal, sys\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "from bumpsurf_rs.__main__ import main\n"
         "print('started', flush=True)\n"
         f"code = main(['plan', {str(SCENARIOS / 'paper_like.json')!r}, '--generations', '20000',"
