@@ -12,11 +12,11 @@ obstacle from the scenario file, recorded trajectories included.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import bumpsurf_rs as bs
 import numpy as np
 import shapely
+from bumpsurf_rs.study.contacts import mover_pose  # noqa: F401  (the tests take it from here)
 from numpy.typing import NDArray
 from scipy.interpolate import BSpline
 from shapely.geometry import Polygon, box
@@ -91,28 +91,3 @@ def assert_feasible_everywhere(scenario: bs.Scenario, control_points: NDArray[np
     found = min_continuous_clearance(scenario, control_points)
     assert found >= d_safe * (1 - RELATIVE_TOLERANCE), (found, d_safe)
     return found
-
-
-def mover_pose(m: dict[str, Any], t: float) -> tuple[float, float, float] | None:
-    """A moving obstacle's pose at time ``t`` from the file's own numbers, independent of
-    the core: a constant-velocity mover (Assumption 5) from ``x, y, theta, speed, t0``; a
-    recorded one interpolated here with numpy over its trajectory's points (linear in
-    position, the heading unwrapped), absent before its first time and after its last."""
-    points = m.get("trajectory")
-    if points is None:
-        t0 = m.get("t0", 0.0)
-        if t < t0:
-            return None
-        d = m["speed"] * (t - t0)
-        return (m["x"] + d * math.cos(m["theta"]), m["y"] + d * math.sin(m["theta"]), m["theta"])
-    if t < points[0]["t"] or t > points[-1]["t"]:
-        return None
-    times = np.array([p["t"] for p in points])
-    xs = np.array([p["x"] for p in points])
-    ys = np.array([p["y"] for p in points])
-    headings = np.unwrap(np.array([p["theta"] for p in points]))
-    return (
-        float(np.interp(t, times, xs)),
-        float(np.interp(t, times, ys)),
-        float(np.interp(t, times, headings)),
-    )

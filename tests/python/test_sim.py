@@ -9,44 +9,10 @@ from typing import Any
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
-from bumpsurf_rs.study.contacts import footprint_polygon, rectangle
+from bumpsurf_rs.study.contacts import footprint_polygon, mover_polygon, shapely_collisions
 from conftest import SCENARIOS, other_robot_scenario
-from continuous_oracle import assert_feasible_everywhere, mover_pose
-from shapely.geometry import LineString, Polygon
-
-
-def mover_polygon(m: dict[str, Any], robot: dict[str, float], t: float) -> Polygon | None:
-    """The obstacle's rectangle at time t from the file's numbers (Assumption 5, or its
-    recorded trajectory, interpolated by the oracle): its own size where the scenario gives
-    one, else the robot's."""
-    pose = mover_pose(m, t)
-    if pose is None:
-        return None
-    x, y, th = pose
-    length = m.get("length") or robot["length"]
-    width = m.get("width") or robot["width"]
-    overhang = m.get("rear_overhang")
-    overhang = robot["rear_overhang"] if overhang is None else overhang
-    return rectangle(x, y, th, length, width, overhang)
-
-
-def shapely_collisions(scenario: bs.Scenario, result: bs.SimResult) -> list[tuple[float, int]]:
-    """(t, obstacle) of every step where the robot's rectangle (the scenario's robot) meets
-    a moving obstacle's or a static obstacle's (index -1)."""
-    tr = result.trajectory
-    robot = dict(scenario.robot)
-    statics = [Polygon(o["polygon"]) for o in scenario.static_obstacles]
-    movers = [dict(m) for m in scenario.moving_obstacles]
-    hits = []
-    for t, x, y, th in zip(tr["t"], tr["x"], tr["y"], tr["theta"], strict=True):
-        fp = footprint_polygon(np.array([x, y, th]), robot)
-        if any(fp.intersects(s) for s in statics):
-            hits.append((float(t), -1))
-        for i, m in enumerate(movers):
-            poly = mover_polygon(m, robot, float(t))
-            if poly is not None and fp.intersects(poly):
-                hits.append((float(t), i))
-    return hits
+from continuous_oracle import assert_feasible_everywhere
+from shapely.geometry import LineString
 
 
 def kinds(result: bs.SimResult) -> list[str]:

@@ -24,6 +24,7 @@ __all__ = [
     "footprint_polygon",
     "have_shapely",
     "mover_polygon",
+    "mover_pose",
     "rectangle",
     "shapely_collisions",
     "simulation_contacts",
@@ -64,13 +65,39 @@ def footprint_polygon(pose: Any, robot: Mapping[str, Any]) -> Any:
     return rectangle(x, y, th, robot["length"], robot["width"], robot["rear_overhang"])
 
 
-def mover_polygon(m: Mapping[str, Any], robot: Mapping[str, Any], t: float) -> Any | None:
-    """The mover's rectangle at time ``t`` from the file's numbers, or None before it
-    appears: its own size where the scenario gives one, else the robot's."""
-    if t < m.get("t0", 0.0):
+def mover_pose(m: Mapping[str, Any], t: float) -> tuple[float, float, float] | None:
+    """A moving obstacle's pose at time ``t`` from the file's own numbers, independent of
+    the core: a constant-velocity mover (Assumption 5) from ``x, y, theta, speed, t0``; a
+    recorded one interpolated here with numpy over its trajectory's points (linear in
+    position, the heading unwrapped), absent before its first time and after its last."""
+    points = m.get("trajectory")
+    if points is None:
+        t0 = m.get("t0", 0.0)
+        if t < t0:
+            return None
+        d = m["speed"] * (t - t0)
+        return (m["x"] + d * math.cos(m["theta"]), m["y"] + d * math.sin(m["theta"]), m["theta"])
+    if t < points[0]["t"] or t > points[-1]["t"]:
         return None
-    d = m["speed"] * (t - m.get("t0", 0.0))
-    x, y, th = m["x"] + d * math.cos(m["theta"]), m["y"] + d * math.sin(m["theta"]), m["theta"]
+    times = np.array([p["t"] for p in points])
+    xs = np.array([p["x"] for p in points])
+    ys = np.array([p["y"] for p in points])
+    headings = np.unwrap(np.array([p["theta"] for p in points]))
+    return (
+        float(np.interp(t, times, xs)),
+        float(np.interp(t, times, ys)),
+        float(np.interp(t, times, headings)),
+    )
+
+
+def mover_polygon(m: Mapping[str, Any], robot: Mapping[str, Any], t: float) -> Any | None:
+    """The mover's rectangle at time ``t`` from the file's numbers (its recorded trajectory
+    where it has one), or None where it is absent: its own size where the scenario gives
+    one, else the robot's."""
+    pose = mover_pose(m, t)
+    if pose is None:
+        return None
+    x, y, th = pose
     length = m.get("length") or robot["length"]
     width = m.get("width") or robot["width"]
     overhang = m.get("rear_overhang")
