@@ -33,10 +33,9 @@ def _standing(r: Row) -> bool:
 RATES: tuple[tuple[str, Callable[[Row], bool]], ...] = (
     ("contact while moving", _moving),
     ("contact while standing", _standing),
-    (
-        "of which flagged unavoidable before",
-        lambda r: _standing(r) and r["unavoidable"] is not None,
-    ),
+    ("flagged unavoidable before the contact", lambda r: bool(r.get("flagged_before"))),
+    ("escape existed (known movers)", lambda r: bool(r.get("escape_known"))),
+    ("escape existed (hindsight)", lambda r: bool(r.get("escape_hindsight"))),
     ("goal reached", lambda r: bool(r["reached_goal"])),
     ("timeout", lambda r: r["outcome"] == "timeout"),
 )

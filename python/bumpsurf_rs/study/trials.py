@@ -18,6 +18,7 @@ from typing import Any, Literal
 import bumpsurf_rs as bs
 from bumpsurf_rs.study.contacts import have_shapely
 from bumpsurf_rs.study.encounters import add_movers, judge, random_world
+from bumpsurf_rs.study.escapes import escape_existed, flagged_before
 from bumpsurf_rs.study.spec import StudySpec, Trial
 
 __all__ = ["chunks", "run_trials"]
@@ -60,6 +61,31 @@ def _identity(trial: Trial) -> dict[str, Any]:
 
 def _finite(x: float | None) -> float | None:
     return x if x is not None and math.isfinite(x) else None
+
+
+def _escapes(
+    scenario: bs.Scenario,
+    plan: bs.PlanResult,
+    run: bs.SimResult,
+    contacts: Sequence[tuple[tuple[float, int], bool]],
+    judged_by: Literal["shapely", "simulation"],
+) -> dict[str, bool | None]:
+    """For a run with a contact: whether the ``unavoidable`` flag was raised before it,
+    and whether the replay judge (:mod:`bumpsurf_rs.study.escapes`, shapely) finds an
+    escape knowing the movers the robot had sensed by then, or in hindsight. Null
+    without a contact; the escapes null without shapely, and for a contact with a static
+    obstacle (the replay judges encounters with movers)."""
+    if not contacts:
+        return {"flagged_before": None, "escape_known": None, "escape_hindsight": None}
+    (t, obstacle), _ = contacts[0]
+    replay = judged_by == "shapely" and obstacle >= 0
+    return {
+        "flagged_before": flagged_before(run, t),
+        "escape_known": (
+            escape_existed(scenario, plan, run, obstacle, since="last_news") if replay else None
+        ),
+        "escape_hindsight": escape_existed(scenario, plan, run, obstacle) if replay else None,
+    }
 
 
 def _run_world(
@@ -112,6 +138,7 @@ def _run_world(
             + [(c, False) for c in judged.contacts_standing]
         )
         (first_t, first_obstacle), first_moving = contacts[0] if contacts else ((None, None), None)
+        escapes = _escapes(scenario, plan, run, contacts, judged_by)
         lost = (
             run.time_to_goal - free.time_to_goal
             if run.time_to_goal is not None and free.time_to_goal is not None
@@ -132,6 +159,7 @@ def _run_world(
                 "first_contact_obstacle": first_obstacle,
                 "first_contact_moving": first_moving,
                 "unavoidable": run.unavoidable,
+                **escapes,
                 "time_to_goal": run.time_to_goal,
                 "free_time_to_goal": free.time_to_goal,
                 "time_lost": lost,
