@@ -26,6 +26,13 @@ const OFFSETS_IN_WIDTHS: [f64; 4] = [1.4, 2.8, 4.0, 6.0];
 const HOLDS_IN_LENGTHS: [f64; 3] = [4.0, 12.0, f64::INFINITY];
 /// Waits of the stop-and-go motions (s).
 const WAITS: [f64; 3] = [1.0, 2.0, 4.0];
+/// The paces of the keep-pace escapes, as factors of a mover's speed along the robot's
+/// heading: a little faster opens the gap to a mover behind, a little slower to one
+/// ahead.
+const PACE_FACTORS: [f64; 2] = [1.1, 0.9];
+/// Movers slower than this fraction of cruise speed along the robot's heading are not
+/// paced (standing behind them is among the escapes already).
+const PACE_MIN_IN_CRUISE: f64 = 0.05;
 /// How long after a failed search the next may start (s).
 const ESCAPE_RETRY: f64 = 0.25;
 /// Speeds below this fraction of cruise speed count as standing.
@@ -142,7 +149,7 @@ impl Stepper<'_> {
             return Ok(a);
         }
         self.cancel.check()?;
-        let policies = self.threat_policies(t, v);
+        let policies = self.threat_policies(t, v, route.pose_at(s).theta, &sensed);
         match self.find_escape(t, route, s, v, &sensed, threat.obstacle, policies) {
             Some((escape, plan, candidate, what)) => {
                 if let Some(r) = candidate {
@@ -335,6 +342,20 @@ impl Stepper<'_> {
     ) -> bool {
         let l = &self.limits;
         let a = ((l.cruise - v) / self.scenario.sim.dt).clamp(-l.max_decel, l.max_accel);
+        self.way_out_after(a, route, s, v, sensed)
+    }
+
+    /// Whether, after one step at `a` from arc `s` at speed `v`, the robot keeps a way
+    /// out on `route` (braking to rest and standing, or driving on towards cruise speed,
+    /// clear of every sensed mover within the horizon).
+    pub(super) fn way_out_after(
+        &self,
+        a: f64,
+        route: &Route,
+        s: f64,
+        v: f64,
+        sensed: &[(usize, Mover)],
+    ) -> bool {
         let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
         self.no_way_out(a, route, s, v, sensed, gap).is_none()
     }
@@ -349,7 +370,7 @@ impl Stepper<'_> {
         sensed: &[(usize, Mover)],
         threat: usize,
     ) -> bool {
-        let policies = self.threat_policies(t, v);
+        let policies = self.threat_policies(t, v, route.pose_at(s).theta, sensed);
         self.find_escape(t, route, s, v, sensed, threat, policies)
             .is_some()
     }
@@ -419,9 +440,18 @@ impl Stepper<'_> {
     }
 
     /// The escapes from a threat, in order: on the route, driving on and standing
-    /// first (one of the two was a way out a step ago), then faster, slower, and
-    /// standing a while; on a shift, driving on, pulling over beside the lane, slower.
-    fn threat_policies(&self, t: f64, v: f64) -> (Vec<Policy>, Vec<ShiftPolicy>) {
+    /// first (one of the two was a way out a step ago), then faster, slower, standing a
+    /// while, and keeping pace with each sensed mover going the robot's way (a little
+    /// faster and a little slower than its speed along the robot's heading: what keeps
+    /// a gap to one behind and one ahead in a lane); on a shift, driving on, pulling
+    /// over beside the lane, slower.
+    fn threat_policies(
+        &self,
+        t: f64,
+        v: f64,
+        heading: f64,
+        sensed: &[(usize, Mover)],
+    ) -> (Vec<Policy>, Vec<ShiftPolicy>) {
         let l = self.limits;
         let go = |speed: f64| Policy::Go { speed };
         let mut on_route = vec![
@@ -438,6 +468,16 @@ impl Stepper<'_> {
             resume_at: t + w,
             speed: l.cruise,
         }));
+        for (_, m) in sensed {
+            let along = m.speed * (m.pose.theta - heading).cos();
+            if along > PACE_MIN_IN_CRUISE * l.cruise {
+                on_route.extend(
+                    PACE_FACTORS
+                        .iter()
+                        .map(|f| go((f * along).min(l.max_speed))),
+                );
+            }
+        }
         let on_shift = vec![
             ShiftPolicy::Go(l.cruise),
             ShiftPolicy::Go(l.max_speed),

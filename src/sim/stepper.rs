@@ -652,6 +652,8 @@ impl Stepper<'_> {
     /// The passive-safety check (see [`super::safety`]): `a` when, after one step at it,
     /// the robot can still brake to rest touching no sensed mover; the hardest braking
     /// otherwise, logged, and flagged `unavoidable` when even that cannot stop in time.
+    /// Where even braking at once cannot, and `a` keeps a way out, `a` stands: passive
+    /// safety is out of reach there, and the way out is the safer motion.
     fn passively_safe(
         &mut self,
         a: f64,
@@ -663,15 +665,20 @@ impl Stepper<'_> {
     ) -> f64 {
         let sensed = self.sensed(t, pose, movers);
         let brake = -self.limits.max_decel;
-        let (footprint, profile_of) = (self.footprint, |a: f64| self.profile(s, v, a));
+        let (footprint, profile_of, seen) =
+            (self.footprint, |a: f64| self.profile(s, v, a), &sensed);
         let contact =
-            move |a: f64| first_contact_while_moving(route, &profile_of(a), &footprint, &sensed);
+            move |a: f64| first_contact_while_moving(route, &profile_of(a), &footprint, seen);
         let threat = if a > brake { contact(a) } else { None };
         // even braking at once: asked only when the command brakes or must be overridden
         let when_braking = (a <= brake || threat.is_some())
             .then(|| contact(brake))
             .flatten();
-        if let Some((j, when)) = when_braking {
+        // Braking cannot keep the robot from being touched while it moves (a mover
+        // from behind, faster than it): the brake is no safer than the command, so the
+        // command stands where it keeps a way out, and the active check takes over.
+        let active = when_braking.is_some() && self.way_out_after(a, route, s, v, &sensed);
+        if let Some((j, when)) = when_braking.filter(|_| !active) {
             if self.result.unavoidable.is_none() {
                 let why = format!(
                     "obstacle {j} can touch the robot in {when:.2} s while it still moves, \
@@ -681,6 +688,7 @@ impl Stepper<'_> {
                 self.result.unavoidable = Some(why);
             }
         }
+        let threat = threat.filter(|_| !active);
         let Some((i, when)) = threat else {
             if let Some(i) = self.safety_braking.take() {
                 self.event(

@@ -1,7 +1,10 @@
 """Runs among recorded traffic and pedestrians: every run simulates to its end, the
 simulation reports a contact exactly when the shapely oracle (movers placed from their
 recorded trajectories, interpolated by the test) finds one, and no contact happens while
-the robot moves, but for the one recorded case listed and explained below.
+the robot moves. The CommonRoad tutorial is the hard case: the car behind the ego (8.25 m
+back) drives 23 m/s against the ego's 22 m/s, so braking cannot keep it off and the
+passive-safety brake would only bring the rear-end contact sooner; the ego drives on
+where that keeps a way out (docs/method.md §4.3).
 ``benches/real_data.py`` runs the full study."""
 
 from __future__ import annotations
@@ -14,13 +17,6 @@ from real_runs import COMMONROAD, ETHUCY, ethucy_scenario, simulate_checked
 
 ENDS = {"reached_goal", "collision", "timeout"}
 
-#: Contact while moving that the tests know of, and why: in the CommonRoad tutorial the
-#: car behind the ego (obstacle 0, 8.25 m back) drives 23 m/s against the ego's 22 m/s and
-#: keeps its recorded speed. Braking cannot keep it off, so from t = 0.05 s the run is
-#: flagged `unavoidable`; the passive-safety brake (docs/method.md §4.3) slows the ego
-#: down, which only brings the rear-end contact sooner (t = 2.24 s). Outrunning it (the
-#: ego may go 33 m/s) or changing lanes is beyond the passive-safety rule.
-KNOWN_MOVING_CONTACTS = {("ZAM_Tutorial-1_2_T-1", "paper"), ("ZAM_Tutorial-1_2_T-1", "path_aware")}
 
 
 @pytest.mark.parametrize("mode", ["paper", "path_aware"])
@@ -31,10 +27,7 @@ def test_commonroad_runs_end_and_report_every_contact(path: Path, mode: str) -> 
     assert run.outcome in ENDS
     assert run.reported_collision == bool(run.contacts_moving or run.contacts_stopped)
     assert run.contacts_at_start == []
-    if (path.stem, mode) in KNOWN_MOVING_CONTACTS:
-        assert run.unavoidable is not None and [i for _, i in run.contacts_moving] == [0]
-    else:
-        assert run.contacts_moving == []
+    assert run.contacts_moving == []
 
 
 @pytest.mark.parametrize("route", ["along", "across"])
