@@ -652,8 +652,9 @@ impl Stepper<'_> {
     /// The passive-safety check (see [`super::safety`]): `a` when, after one step at it,
     /// the robot can still brake to rest touching no sensed mover; the hardest braking
     /// otherwise, logged, and flagged `unavoidable` when even that cannot stop in time.
-    /// Where even braking at once cannot, and `a` keeps a way out, `a` stands: passive
-    /// safety is out of reach there, and the way out is the safer motion.
+    /// Where even braking at once cannot keep a mover coming from behind off, and `a`
+    /// keeps a way out, `a` stands: passive safety is out of reach there, and the way out
+    /// is the safer motion.
     fn passively_safe(
         &mut self,
         a: f64,
@@ -674,10 +675,16 @@ impl Stepper<'_> {
         let when_braking = (a <= brake || threat.is_some())
             .then(|| contact(brake))
             .flatten();
-        // Braking cannot keep the robot from being touched while it moves (a mover
-        // from behind, faster than it): the brake is no safer than the command, so the
-        // command stands where it keeps a way out, and the active check takes over.
-        let active = when_braking.is_some() && self.way_out_after(a, route, s, v, &sensed);
+        // Braking cannot keep a mover coming from behind off while the robot moves: the
+        // brake only brings it sooner, so the command stands where it keeps a way out,
+        // and the active check takes over. (Ahead, braking at least slows the contact.)
+        let from_behind = |j: usize| {
+            sensed.iter().any(|(i, m)| {
+                *i == j && (m.pose.position() - pose.position()).dot(&pose.heading()) < 0.0
+            })
+        };
+        let active = when_braking.is_some_and(|(j, _)| from_behind(j))
+            && self.way_out_after(a, route, s, v, &sensed);
         if let Some((j, when)) = when_braking.filter(|_| !active) {
             if self.result.unavoidable.is_none() {
                 let why = format!(
