@@ -32,10 +32,10 @@ def main() -> None:
     runs: Counter[str] = Counter()
     refused: Counter[str] = Counter()
     for world_seed in range(args.worlds):
-        # the paper's planner, as in the test (tests/python/test_sim.py)
+        # the default (extended) planner, as in the test (tests/python/test_sim.py)
         base = bs.random_scenario("sparse", world_seed, static_count=2).replace(
             {
-                "planner": {"population": 80, "generations": 60, "mode": "paper"},
+                "planner": {"population": 80, "generations": 60},
                 "robot": {"sensor_range": 7.0},
             }
         )

@@ -128,14 +128,10 @@ def test_monte_carlo_batch_has_no_collision() -> None:
     runs = refused = 0
     outcomes: dict[str, int] = {}
     for world_seed in range(16):
-        # The paper's planner (one GA run, K fixed): the dynamic phase is what is under test
-        # here. On the extended planner's path of world 15, encounters 5 and 8 (overtaking)
-        # end in a contact the simulation reports (collided): the robot stops for a
-        # crossing assessment with the faster mover behind it (passive safety holds: it
-        # stands when hit; moving out of a pursuer's way is not done yet).
+        # the default (extended) planner's paths, with the study's smaller GA
         base = bs.random_scenario("sparse", world_seed, static_count=2).replace(
             {
-                "planner": {"population": 80, "generations": 60, "mode": "paper"},
+                "planner": {"population": 80, "generations": 60},
                 "robot": {"sensor_range": 7.0},
             }
         )
