@@ -82,6 +82,7 @@ class MovingObstacleDict(TypedDict):
     speed: NotRequired[float]
     t0: NotRequired[float]
     trajectory: NotRequired[list[TrajectoryPointDict]]
+    max_accel: NotRequired[float]
     length: float | None
     width: float | None
     rear_overhang: float | None

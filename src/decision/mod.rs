@@ -129,15 +129,28 @@ pub struct Mover {
     pub speed: f64,
     /// The vehicle's rectangle (Assumption 4: obstacles are rectangles too).
     pub footprint: Footprint,
+    /// How fast its true velocity may depart from `speed` along `pose.theta` (world
+    /// units per second²): 0 for a fair player (Assumption 5); for a mover whose
+    /// velocity is an estimate, what the robot's passive-safety check allows for.
+    pub accel_bound: f64,
 }
 
 impl Mover {
-    /// A mover from its pose, speed and footprint.
+    /// A mover from its pose, speed and footprint, keeping its velocity (Assumption 5).
     pub const fn new(pose: Pose2, speed: f64, footprint: Footprint) -> Self {
         Mover {
             pose,
             speed,
             footprint,
+            accel_bound: 0.0,
+        }
+    }
+
+    /// The same mover, its velocity known only up to `accel_bound` (see the field).
+    pub const fn with_accel_bound(self, accel_bound: f64) -> Self {
+        Mover {
+            accel_bound,
+            ..self
         }
     }
 }

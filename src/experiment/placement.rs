@@ -214,6 +214,7 @@ fn mover(x: f64, y: f64, theta: f64, speed: f64) -> MovingObstacle {
         length: None,
         width: None,
         rear_overhang: None,
+        max_accel: None,
         trajectory: None,
     }
 }

@@ -4,7 +4,9 @@
 //!
 //! Each pedestrian becomes a recorded mover: a `PEDESTRIAN_SIZE` square centred on its
 //! track (its reference point is the square's centre: `rear_overhang` half its side),
-//! heading along its motion, present from its first frame to its last.
+//! heading along its motion, present from its first frame to its last, its `max_accel`
+//! [`PEDESTRIAN_ACCEL`] (a walker turns or stops within a second or so: what the robot's
+//! passive-safety check allows for beyond the velocity it estimates).
 //! Frames are [`SECONDS_PER_FRAME`] apart (the datasets annotate every tenth frame of
 //! 25 fps video, 0.4 s, and number frames by video frame); time 0 is the file's first
 //! frame, less `time_offset`. A pedestrian seen in one frame only has no motion and is
@@ -26,6 +28,10 @@ pub const SECONDS_PER_FRAME: f64 = 0.04;
 
 /// Side of a pedestrian's square footprint (metres): shoulder width with a little room.
 pub const PEDESTRIAN_SIZE: f64 = 0.5;
+
+/// How fast a pedestrian's velocity may change (m/s²): a walker at 1.5 m/s stops or turns
+/// aside within about a second.
+pub const PEDESTRIAN_ACCEL: f64 = 1.5;
 
 /// How far the world reaches beyond the tracks, the start and the goal (metres).
 pub const MARGIN: f64 = 2.0;
@@ -123,10 +129,13 @@ pub fn pedestrians(rows: &[TrackRow], time_offset: f64) -> Vec<MovingObstacle> {
                 speed: None,
             })
             .collect();
-        out.push(MovingObstacle::recorded(
-            points,
-            (Some(PEDESTRIAN_SIZE), Some(PEDESTRIAN_SIZE), Some(half)),
-        ));
+        out.push(MovingObstacle {
+            max_accel: Some(PEDESTRIAN_ACCEL),
+            ..MovingObstacle::recorded(
+                points,
+                (Some(PEDESTRIAN_SIZE), Some(PEDESTRIAN_SIZE), Some(half)),
+            )
+        });
     }
     out
 }

@@ -194,6 +194,9 @@ pub struct MovingObstacle {
     pub width: Option<f64>,
     /// Body overhang behind its reference point (world units), or the robot's.
     pub rear_overhang: Option<f64>,
+    /// How fast its velocity may depart from what the robot senses (world units per
+    /// second²), for the robot's passive-safety check; `None`: 0.
+    pub max_accel: Option<f64>,
     /// The recorded motion, or `None` for a constant-velocity mover.
     pub trajectory: Option<Vec<TrajectoryPoint>>,
 }
@@ -257,6 +260,14 @@ pub struct MovingObstacleFields {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 0.0))]
     pub rear_overhang: Option<f64>,
+    /// How fast its true velocity may depart from the one the robot senses (world units
+    /// per second², >= 0): the robot's passive-safety check widens its prediction of the
+    /// mover by `½ max_accel τ²` at `τ` seconds ahead (docs/method.md §4.4). Default 0: the
+    /// mover keeps its velocity (the paper's Assumption 5); the ETH/UCY importer gives
+    /// its pedestrians 1.5.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = 0.0))]
+    pub max_accel: Option<f64>,
     /// A recorded motion instead of a constant velocity: at least 2 points, times
     /// increasing. The mover exists from the first point's time to the last's, moving
     /// linearly in position (heading along the shorter arc) between points, and is absent
@@ -285,6 +296,7 @@ impl TryFrom<MovingObstacleFields> for MovingObstacle {
                     length: shape.0,
                     width: shape.1,
                     rear_overhang: shape.2,
+                    max_accel: f.max_accel,
                     trajectory: None,
                 })
             }
@@ -301,7 +313,10 @@ impl TryFrom<MovingObstacleFields> for MovingObstacle {
                         "`{name}` is for a constant-velocity mover: give it or `trajectory`, not both"
                     ));
                 }
-                Ok(MovingObstacle::recorded(points, shape))
+                Ok(MovingObstacle {
+                    max_accel: f.max_accel,
+                    ..MovingObstacle::recorded(points, shape)
+                })
             }
         }
     }
@@ -320,6 +335,7 @@ impl From<MovingObstacle> for MovingObstacleFields {
             length: m.length,
             width: m.width,
             rear_overhang: m.rear_overhang,
+            max_accel: m.max_accel,
             trajectory: m.trajectory,
         }
     }
@@ -368,6 +384,7 @@ impl MovingObstacle {
             length,
             width,
             rear_overhang,
+            max_accel: None,
             trajectory: Some(points),
         }
     }
@@ -385,6 +402,11 @@ impl MovingObstacle {
     /// Its rear overhang: its own if given, else the robot's (Assumption 4).
     pub fn rear_overhang_or(&self, robot: &Robot) -> f64 {
         self.rear_overhang.unwrap_or(robot.rear_overhang)
+    }
+
+    /// How fast its velocity may depart from the sensed one (0 unless given).
+    pub fn accel_bound(&self) -> f64 {
+        self.max_accel.unwrap_or(0.0)
     }
 
     /// Its rectangle: its own dimensions where given, the robot's elsewhere.

@@ -194,6 +194,9 @@ fn check_moving_obstacle(at: &str, obstacle: &MovingObstacle, robot: &Robot) -> 
     finite(&field("theta"), obstacle.theta)?;
     non_negative(&field("speed"), obstacle.speed)?;
     non_negative(&field("t0"), obstacle.t0)?;
+    if let Some(a) = obstacle.max_accel {
+        non_negative(&field("max_accel"), a)?;
+    }
     if let Some(length) = obstacle.length {
         positive(&field("length"), length)?;
     }
@@ -930,6 +933,11 @@ mod tests {
             &format!("{mover}/width"),
             json!(-1),
             "moving_obstacles[1].width: must be > 0, got -1",
+        );
+        assert_rejected(
+            &format!("{mover}/max_accel"),
+            json!(-1.5),
+            "moving_obstacles[1].max_accel: must be >= 0, got -1.5",
         );
         assert_rejected(
             &format!("{mover}/rear_overhang"),

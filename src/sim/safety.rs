@@ -138,16 +138,25 @@ pub fn first_contact_while_moving(
     sensed: &[(usize, Mover)],
 ) -> Option<(usize, f64)> {
     let sliver = footprint.width.min(footprint.length) * CONTACT_SLIVER;
-    first_contact(
-        route,
-        profile,
-        footprint,
-        sensed,
-        profile.duration(),
-        false,
-        sliver,
-    )
-    .map(|h| (h.obstacle, h.t))
+    let reach = Reach {
+        horizon: profile.duration(),
+        standing: false,
+        gap: sliver,
+        uncertain: true,
+    };
+    contact_within(route, profile, footprint, sensed, reach).map(|h| (h.obstacle, h.t))
+}
+
+/// What a contact search covers: how far ahead, whether a robot at rest counts, the
+/// separation that counts as contact, and whether a mover's prediction widens with its
+/// `accel_bound` (by `½ a τ²` at `τ` from now: the farthest a velocity that departs
+/// from the sensed one at `a` can take it).
+#[derive(Debug, Clone, Copy)]
+struct Reach {
+    horizon: f64,
+    standing: bool,
+    gap: f64,
+    uncertain: bool,
 }
 
 /// The first contact the robot could have with a sensed mover within `horizon` seconds,
@@ -172,6 +181,29 @@ pub fn first_contact<P: SpeedProfile>(
     standing: bool,
     gap: f64,
 ) -> Option<Hit> {
+    let reach = Reach {
+        horizon,
+        standing,
+        gap,
+        uncertain: false,
+    };
+    contact_within(route, profile, footprint, sensed, reach)
+}
+
+/// [`first_contact`] over `reach`.
+fn contact_within<P: SpeedProfile>(
+    route: &Route,
+    profile: &P,
+    footprint: &Footprint,
+    sensed: &[(usize, Mover)],
+    reach: Reach,
+) -> Option<Hit> {
+    let Reach {
+        horizon,
+        standing,
+        gap,
+        uncertain,
+    } = reach;
     let top = profile.top_speed();
     if sensed.is_empty() || (top <= 0.0 && !standing) {
         return None;
@@ -220,14 +252,18 @@ pub fn first_contact<P: SpeedProfile>(
                 &m.footprint.cuboid(),
             )
             .unwrap_or(f64::INFINITY);
-            if gap <= sliver && (standing || v > 0.0) {
+            // the prediction's widening, and the fastest it widens before `moving_until`
+            let a = if uncertain { m.accel_bound } else { 0.0 };
+            let (widening, widening_rate) = (0.5 * a * tau * tau, a * moving_until);
+            if gap <= sliver + widening && (standing || v > 0.0) {
                 return Some(Hit {
                     obstacle: *i,
                     t: tau,
                     moving: v > 0.0,
                 });
             }
-            step = step.min((gap - sliver).max(0.0) / (robot_rate + m.speed));
+            step = step
+                .min((gap - sliver - widening).max(0.0) / (robot_rate + m.speed + widening_rate));
         }
         tau += step.max(floor);
     }
@@ -322,6 +358,30 @@ mod tests {
         let rest = BrakingProfile::new(1.0, 0.0, 0.0, 0.05, 2.0, 2.0);
         assert_eq!(
             first_contact_while_moving(&route, &rest, &FP, &[oncoming(1.6)]),
+            None
+        );
+    }
+
+    #[test]
+    fn a_mover_ahead_that_may_brake_is_kept_further_off_than_one_that_keeps_its_speed() {
+        let route = straight();
+        // the robot at 1 m/s brakes at 2 m/s² after a step of 0.05 s; a mover of its size
+        // drives ahead at the same speed. Kept at constant velocity it pulls away; if it
+        // may brake as hard (½ a τ² off its prediction), a gap of d closes where d < 0.1 τ
+        // - 0.0025 for some τ of the 0.55 s: d < 0.0525
+        let profile = BrakingProfile::new(1.0, 1.0, 0.0, 0.05, 2.0, 2.0);
+        let ahead = |gap: f64, a: f64| {
+            let pose = Pose2::new(1.5 + gap, 0.0, 0.0);
+            (0, Mover::new(pose, 1.0, FP).with_accel_bound(a))
+        };
+        assert_eq!(
+            first_contact_while_moving(&route, &profile, &FP, &[ahead(0.04, 0.0)]),
+            None
+        );
+        let braking = first_contact_while_moving(&route, &profile, &FP, &[ahead(0.04, 2.0)]);
+        assert!(braking.is_some_and(|(i, t)| i == 0 && t > 0.05 && t <= 0.55), "{braking:?}");
+        assert_eq!(
+            first_contact_while_moving(&route, &profile, &FP, &[ahead(0.08, 2.0)]),
             None
         );
     }

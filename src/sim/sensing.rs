@@ -60,12 +60,14 @@ impl Sensor {
             .map(|((m, spec), history)| {
                 let m = (*m)?;
                 if spec.trajectory.is_none() {
-                    return Some(m);
+                    return Some(m.with_accel_bound(spec.accel_bound()));
                 }
                 let here = m.pose.position();
                 if (here - robot.position()).norm() > self.range {
                     history.clear();
-                    return Some(Mover::new(m.pose, 0.0, m.footprint));
+                    return Some(
+                        Mover::new(m.pose, 0.0, m.footprint).with_accel_bound(spec.accel_bound()),
+                    );
                 }
                 history.push_back((t, here));
                 while history.len() > WINDOW + 1 {
@@ -78,11 +80,10 @@ impl Sensor {
                 } else {
                     m.pose.theta
                 };
-                Some(Mover::new(
-                    Pose2::new(here.x, here.y, heading),
-                    speed,
-                    m.footprint,
-                ))
+                Some(
+                    Mover::new(Pose2::new(here.x, here.y, heading), speed, m.footprint)
+                        .with_accel_bound(spec.accel_bound()),
+                )
             })
             .collect()
     }

@@ -1,7 +1,8 @@
 """Runs among recorded traffic and pedestrians: every run simulates to its end, the
 simulation reports a contact exactly when the shapely oracle (movers placed from their
 recorded trajectories, interpolated by the test) finds one, and no contact happens while
-the robot moves. The CommonRoad tutorial is the hard case: the car behind the ego (8.25 m
+the robot moves (but with a pedestrian who enters the recording within the robot's
+stopping time). The CommonRoad tutorial is the hard case: the car behind the ego (8.25 m
 back) drives 23 m/s against the ego's 22 m/s, so braking cannot keep it off and the
 passive-safety brake would only bring the rear-end contact sooner; the ego drives on
 where that keeps a way out (docs/method.md §4.3).
@@ -32,10 +33,15 @@ def test_commonroad_runs_end_and_report_every_contact(path: Path, mode: str) -> 
 
 @pytest.mark.parametrize("route", ["along", "across"])
 @pytest.mark.parametrize("name", ETHUCY)
-def test_pedestrian_runs_end_without_contact_while_moving(name: str, route: str) -> None:
-    for offset in (0.0, 100.0, 200.0):
-        run = simulate_checked(ethucy_scenario(name, route, offset), name, "paper")
+def test_pedestrian_runs_touch_no_walker_while_moving_but_one_that_appears_too_late(
+    name: str, route: str
+) -> None:
+    """From every 25 s of the recording: the only contacts while the robot moves are
+    with pedestrians who enter the data within the robot's stopping time of the contact
+    (a rule on the recording: no sensor sees them earlier)."""
+    for offset in range(0, 326, 25):
+        run = simulate_checked(ethucy_scenario(name, route, float(offset)), name, "paper")
         assert run.outcome in ENDS, (offset, run)
         contacts = run.contacts_moving + run.contacts_stopped + run.contacts_at_start
         assert run.reported_collision == bool(contacts)
-        assert run.contacts_moving == [], (offset, run)
+        assert set(run.contacts_moving) <= set(run.appeared_too_late), (offset, run)
