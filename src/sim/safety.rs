@@ -379,7 +379,10 @@ mod tests {
             None
         );
         let braking = first_contact_while_moving(&route, &profile, &FP, &[ahead(0.04, 2.0)]);
-        assert!(braking.is_some_and(|(i, t)| i == 0 && t > 0.05 && t <= 0.55), "{braking:?}");
+        assert!(
+            braking.is_some_and(|(i, t)| i == 0 && t > 0.05 && t <= 0.55),
+            "{braking:?}"
+        );
         assert_eq!(
             first_contact_while_moving(&route, &profile, &FP, &[ahead(0.08, 2.0)]),
             None

@@ -19,7 +19,6 @@ from real_runs import COMMONROAD, ETHUCY, ethucy_scenario, simulate_checked
 ENDS = {"reached_goal", "collision", "timeout"}
 
 
-
 @pytest.mark.parametrize("mode", ["paper", "path_aware"])
 @pytest.mark.parametrize("path", COMMONROAD, ids=[p.stem for p in COMMONROAD])
 def test_commonroad_runs_end_and_report_every_contact(path: Path, mode: str) -> None:
