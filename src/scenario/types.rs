@@ -262,7 +262,7 @@ pub struct MovingObstacleFields {
     pub rear_overhang: Option<f64>,
     /// How fast its true velocity may depart from the one the robot senses (world units
     /// per second², >= 0): the robot's passive-safety check widens its prediction of the
-    /// mover by `½ max_accel τ²` at `τ` seconds ahead (docs/method.md §4.4). Default 0: the
+    /// mover by `½ max_accel τ²` at `τ` seconds ahead (docs/method.md §4.5). Default 0: the
     /// mover keeps its velocity (the paper's Assumption 5); the ETH/UCY importer gives
     /// its pedestrians 1.5.
     #[serde(default, skip_serializing_if = "Option::is_none")]
