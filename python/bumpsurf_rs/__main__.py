@@ -112,11 +112,12 @@ def plot_command(argv: list[str]) -> int:
     return 0 if sim.reached_goal and not sim.collided else 1
 
 
-def import_commonroad(argv: list[str]) -> int:
+def import_commonroad(argv: list[str], prog: str = PROG) -> int:
     """``import commonroad FILE -o OUT [--planning-problem ID]``: a CommonRoad scenario as
-    a scenario file (``bumpsurf_rs.io.from_commonroad``)."""
+    a scenario file (``bumpsurf_rs.io.from_commonroad``); ``prog`` names the command in
+    its usage text."""
     parser = argparse.ArgumentParser(
-        prog=f"{PROG} import commonroad",
+        prog=f"{prog} import commonroad",
         description="A CommonRoad scenario (XML) as a scenario file: the road, the "
         "obstacles with their recorded trajectories, the planning problem (commonroad-io).",
     )

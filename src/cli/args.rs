@@ -52,8 +52,8 @@ pub enum ImportCommand {
     Grid(GridArgs),
     /// ETH/UCY pedestrian tracks (frame, id, x, y) as recorded movers, with a start and goal.
     Ethucy(EthUcyArgs),
-    /// A CommonRoad scenario (XML): read by `python -m bumpsurf_rs import commonroad FILE -o
-    /// OUT`, through commonroad-io (pip install "bumpsurf_rs[commonroad]").
+    /// A CommonRoad scenario (XML): read in Python, through commonroad-io, by the `bumpsurf`
+    /// that pip installs and by `python -m bumpsurf_rs` (pip install "bumpsurf_rs[commonroad]").
     Commonroad {
         /// The CommonRoad file (XML).
         file: PathBuf,

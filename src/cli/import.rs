@@ -104,7 +104,7 @@ pub fn ethucy(args: EthUcyArgs) -> Result<(), Failure> {
 pub fn commonroad() -> Failure {
     Failure::Input(Error::argument(
         "import commonroad",
-        "CommonRoad files are read by the Python face: python -m bumpsurf_rs import \
-         commonroad FILE -o OUT (pip install \"bumpsurf_rs[commonroad]\")",
+        "CommonRoad files are read in Python: the bumpsurf that pip installs, or python -m \
+         bumpsurf_rs, runs import commonroad FILE -o OUT (pip install \"bumpsurf_rs[commonroad]\")",
     ))
 }

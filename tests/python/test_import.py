@@ -159,10 +159,20 @@ def test_bad_files_name_the_line(tmp_path: Path) -> None:
         bs.io.from_movingai(tmp_path / "none.map", scen, 0)
 
 
-def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run(
-        [sys.executable, "-m", "bumpsurf_rs", *args], capture_output=True, text=True, check=False
+def run_cli(*args: str, face: str = "python -m") -> subprocess.CompletedProcess[str]:
+    """The command line with ``args``: ``python -m bumpsurf_rs``, or the ``bumpsurf``
+    console script (``face="bumpsurf"``) run by the interpreter at hand."""
+    command = (
+        [sys.executable, "-m", "bumpsurf_rs"]
+        if face == "python -m"
+        else [
+            sys.executable,
+            "-c",
+            "import sys; from bumpsurf_rs.cli import main; "
+            "sys.argv[0] = 'bumpsurf'; sys.exit(main())",
+        ]
     )
+    return subprocess.run([*command, *args], capture_output=True, text=True, check=False)
 
 
 def test_the_command_line_writes_what_python_builds(tmp_path: Path) -> None:
@@ -269,16 +279,17 @@ def lanelet_polygons(path: Path) -> list[Polygon]:
     ]
 
 
-def test_commonroad_on_the_command_line(tmp_path: Path) -> None:
+@pytest.mark.parametrize("face", ["python -m", "bumpsurf"])
+def test_commonroad_on_the_command_line(tmp_path: Path, face: str) -> None:
     pytest.importorskip("commonroad")
     out = tmp_path / "us101.json"
     xml = DATA / "commonroad" / "USA_US101-4_1_T-1.xml"
-    r = run_cli("import", "commonroad", str(xml), "-o", str(out))
+    r = run_cli("import", "commonroad", str(xml), "-o", str(out), face=face)
     assert r.returncode == 0, r.stderr
     assert bs.Scenario.load(out) == bs.io.from_commonroad(xml)
     bad = tmp_path / "bad.xml"
     bad.write_text("<commonRoad><lanelet id='1'>")
-    r = run_cli("import", "commonroad", str(bad), "-o", str(out))
+    r = run_cli("import", "commonroad", str(bad), "-o", str(out), face=face)
     assert r.returncode == 2
     assert len(r.stderr.strip().splitlines()) == 1 and "bad.xml" in r.stderr
 
