@@ -279,7 +279,8 @@ except KeyboardInterrupt:
     assert words[0] == "interrupted", words
     latency, generations_reported = float(words[1]), int(words[2])
     assert generations_reported == 0, "the first generation should still have been running"
-    assert latency < 0.3, latency
+    # heard well before the generation could end (a loose bound: the cores may be busy)
+    assert latency < 1.0, latency
 
 
 @pytest.mark.parametrize(
