@@ -4,11 +4,13 @@
 //! towards cruise speed touches nothing. Where neither holds, the robot takes the first
 //! escape among simple motions, each checked against every sensed mover (predicted at
 //! constant velocity) over a horizon, standing included, and against the static world:
-//! its route or a copy shifted to either side and back, driven on at a speed, stopped
-//! and driven on later, or pulled over beside the lane. Only when none exists is the
-//! encounter `unavoidable`, logged before the contact.
+//! its route or a copy shifted to either side and back (on a gentle ramp or on arcs at
+//! the steering limit), driven on at a speed, stopped and driven on later, raced on and
+//! stood short of what is ahead, pulled over beside the lane, or turned out of the
+//! route's line on an arc. Only when none exists is the encounter `unavoidable`, logged
+//! before the contact.
 
-use super::manoeuvre::{shifted, Policy, Shift, SpeedPlan};
+use super::manoeuvre::{shifted, turned_out, Policy, Ramp, Shift, SpeedPlan};
 use super::safety::{first_contact, first_contact_while_moving, Hit, SpeedProfile};
 use super::stepper::Stepper;
 use super::EventKind;
@@ -24,6 +26,21 @@ const OFFSETS_IN_WIDTHS: [f64; 4] = [1.4, 2.8, 4.0, 6.0];
 /// How long a shifted route holds its offset, in robot lengths; the last stands for "as
 /// long as the route allows" (back just before the goal).
 const HOLDS_IN_LENGTHS: [f64; 3] = [4.0, 12.0, f64::INFINITY];
+/// How far a turn-out drives on its arc before it stands, in robot lengths (turned by
+/// about 20° to 120° at the default steering limit).
+const TURN_OUT_ARCS_IN_LENGTHS: [f64; 4] = [0.8, 1.4, 2.0, 2.8];
+/// Over how much of its route a turn-out's way back eases onto it, in robot lengths.
+const TURN_OUT_BACK_IN_LENGTHS: [f64; 3] = [4.0, 7.0, 10.0];
+/// A turn-out's arc curvature as a fraction of the bound (the way back has the rest).
+const TURN_OUT_CURVATURE: f64 = 0.95;
+/// Lateral offsets of the sharp shifts (turning out on arcs and back parallel), in robot
+/// widths.
+const SHARP_OFFSETS_IN_WIDTHS: [f64; 3] = [1.4, 2.8, 4.0];
+/// How long a sharp shift holds its offset, in robot lengths.
+const SHARP_HOLDS_IN_LENGTHS: [f64; 2] = [0.0, 4.0];
+/// The curvatures of a sharp shift's arcs, as fractions of the bound: the sharpest
+/// first, then one that leaves room for the route's own bending.
+const SHARP_CURVATURES: [f64; 2] = [0.95, 0.75];
 /// Waits of the stop-and-go motions (s).
 const WAITS: [f64; 3] = [1.0, 2.0, 4.0];
 /// The paces of the keep-pace escapes, as factors of a mover's speed along the robot's
@@ -33,6 +50,9 @@ const PACE_FACTORS: [f64; 2] = [1.1, 0.9];
 /// Movers slower than this fraction of cruise speed along the robot's heading are not
 /// paced (standing behind them is among the escapes already).
 const PACE_MIN_IN_CRUISE: f64 = 0.05;
+/// How many robot lengths further back, one at a time, a race-and-stand escape may set
+/// its standing point short of what the race would run into.
+const RACE_BACK_OFFS: usize = 3;
 /// How long after a failed search the next may start (s).
 const ESCAPE_RETRY: f64 = 0.25;
 /// Speeds below this fraction of cruise speed count as standing.
@@ -76,6 +96,17 @@ enum ShiftPolicy {
     Go(f64),
     /// Drive at this speed and stand beside the lane, just past the way out.
     PullOver(f64),
+}
+
+/// The motions an escape search tries (see [`Stepper::find_escape`]): speed policies on
+/// the route and on its shifts, and the speeds at which to turn out and stand.
+struct Motions {
+    on_route: Vec<Policy>,
+    /// Speeds to drive on at along the route, then to stand short of what that drive
+    /// would run into.
+    race: Vec<f64>,
+    on_shift: Vec<ShiftPolicy>,
+    turn_out: Vec<f64>,
 }
 
 impl Stepper<'_> {
@@ -168,7 +199,8 @@ impl Stepper<'_> {
                     let why = format!(
                         "obstacle {} would touch the robot in {:.2} s, and no escape (its route \
                          or one shifted by up to {:.2} to either side, at any speed from \
-                         standing to {}) keeps clear of every sensed mover",
+                         standing to {}, or turning out and standing) keeps clear of every \
+                         sensed mover",
                         threat.obstacle,
                         threat.t,
                         OFFSETS_IN_WIDTHS[OFFSETS_IN_WIDTHS.len() - 1] * self.footprint.width,
@@ -245,8 +277,14 @@ impl Stepper<'_> {
                     stop_at,
                     speed: self.limits.cruise,
                 };
+                let motions = Motions {
+                    on_route: vec![policy],
+                    race: Vec::new(),
+                    on_shift: Vec::new(),
+                    turn_out: Vec::new(),
+                };
                 found = self
-                    .find_escape(t, route, s, v, sensed, blocker, (vec![policy], Vec::new()))
+                    .find_escape(t, route, s, v, sensed, blocker, motions)
                     .map(|(mut e, plan, r, what)| {
                         e.back = stop_at;
                         (e, plan, r, what)
@@ -445,13 +483,7 @@ impl Stepper<'_> {
     /// faster and a little slower than its speed along the robot's heading: what keeps
     /// a gap to one behind and one ahead in a lane); on a shift, driving on, pulling
     /// over beside the lane, slower.
-    fn threat_policies(
-        &self,
-        t: f64,
-        v: f64,
-        heading: f64,
-        sensed: &[(usize, Mover)],
-    ) -> (Vec<Policy>, Vec<ShiftPolicy>) {
+    fn threat_policies(&self, t: f64, v: f64, heading: f64, sensed: &[(usize, Mover)]) -> Motions {
         let l = self.limits;
         let go = |speed: f64| Policy::Go { speed };
         let mut on_route = vec![
@@ -485,23 +517,31 @@ impl Stepper<'_> {
             ShiftPolicy::Go(0.5 * l.cruise),
             ShiftPolicy::Go(0.25 * l.cruise),
         ];
-        (on_route, on_shift)
+        Motions {
+            on_route,
+            race: vec![l.max_speed, v.max(l.cruise)],
+            on_shift,
+            turn_out: vec![v.max(0.5 * l.cruise), l.cruise.max(v)],
+        }
     }
 
     /// The motions that get a robot standing in its way going again: driving on at
     /// cruise speed or at half of it, on its route or around what blocks it.
-    fn unblock_policies(&self) -> (Vec<Policy>, Vec<ShiftPolicy>) {
+    fn unblock_policies(&self) -> Motions {
         let c = self.limits.cruise;
-        (
-            vec![Policy::Go { speed: c }, Policy::Go { speed: 0.5 * c }],
-            vec![ShiftPolicy::Go(c), ShiftPolicy::Go(0.5 * c)],
-        )
+        Motions {
+            on_route: vec![Policy::Go { speed: c }, Policy::Go { speed: 0.5 * c }],
+            race: Vec::new(),
+            on_shift: vec![ShiftPolicy::Go(c), ShiftPolicy::Go(0.5 * c)],
+            turn_out: Vec::new(),
+        }
     }
 
     /// The first escape that keeps clear, in order: the route itself at every policy of
     /// `on_route`, then shifts nearest first, away from `threat` first, at every policy
-    /// of `on_shift`. With it, its plan now, the new route if it is shifted, and a line
-    /// for the event log.
+    /// of `on_shift`, then turn-outs, shortest first, away from `threat` first, standing
+    /// where the arc ends after driving at each speed of `turn_out`. With it, its plan
+    /// now, the new route if it left its own, and a line for the event log.
     #[allow(clippy::too_many_arguments, clippy::type_complexity)]
     fn find_escape(
         &self,
@@ -511,7 +551,7 @@ impl Stepper<'_> {
         v: f64,
         sensed: &[(usize, Mover)],
         threat: usize,
-        (on_route, on_shift): (Vec<Policy>, Vec<ShiftPolicy>),
+        motions: Motions,
     ) -> Option<(Escape, SpeedPlan, Option<Route>, String)> {
         let l = self.limits;
         let escape = |policy, back| Escape {
@@ -525,12 +565,37 @@ impl Stepper<'_> {
             let plan = policy.plan(s, v, t, &l);
             self.takes(route, s, v, &plan, sensed).then_some(plan)
         };
-        for policy in on_route {
+        for &policy in &motions.on_route {
             if let Some(plan) = try_policy(route, policy) {
                 return Some((escape(policy, s), plan, None, describe(&policy, None)));
             }
         }
-        if on_shift.is_empty() {
+        // on past the threat, then standing short of what the drive would run into (a
+        // stopped car come into view ahead of a robot racing past a mover)
+        let fp = &self.footprint;
+        let gap = WAY_OUT_GAP_IN_WIDTHS * fp.width;
+        for &speed in &motions.race {
+            let go = Policy::Go { speed }.plan(s, v, t, &l);
+            let Some(hit) = first_contact(route, &go, fp, sensed, self.escape_horizon(), true, gap)
+            else {
+                continue;
+            };
+            let reached = go.at(hit.t).0;
+            for k in 1..=RACE_BACK_OFFS {
+                let stop_at = reached - k as f64 * fp.length;
+                if stop_at <= s {
+                    break;
+                }
+                let policy = Policy::PullOver { stop_at, speed };
+                if let Some(plan) = try_policy(route, policy) {
+                    let what = format!(
+                        "escape on its route: drives on at {speed:.2} and stands at arc {stop_at:.2}"
+                    );
+                    return Some((escape(policy, s), plan, None, what));
+                }
+            }
+        }
+        if motions.on_shift.is_empty() && motions.turn_out.is_empty() {
             return None;
         }
         let pose = route.pose_at(s);
@@ -540,7 +605,12 @@ impl Stepper<'_> {
             .map(|(_, m)| pose.heading().perp(&(m.pose.position() - pose.position())))
             .unwrap_or(0.0);
         let spacing = self.route_spacing();
-        for lane in self.lanes(route, s, side) {
+        let lanes = if motions.on_shift.is_empty() {
+            Vec::new()
+        } else {
+            self.lanes(route, s, side)
+        };
+        for lane in lanes {
             let Some((candidate, back)) = shifted(
                 &lane.base,
                 lane.s0,
@@ -555,7 +625,7 @@ impl Stepper<'_> {
             if !self.statically_clear(&candidate, s, back, spacing) {
                 continue;
             }
-            for p in &on_shift {
+            for p in &motions.on_shift {
                 let policy = match *p {
                     ShiftPolicy::Go(speed) => Policy::Go { speed },
                     ShiftPolicy::PullOver(speed) => Policy::PullOver {
@@ -568,6 +638,78 @@ impl Stepper<'_> {
                     let mut e = escape(policy, back);
                     e.lane = Some(lane);
                     return Some((e, plan, Some(candidate), what));
+                }
+            }
+        }
+        if motions.turn_out.is_empty() {
+            return None;
+        }
+        // sharp shifts: standing where turned furthest out, or at the full offset
+        for lane in self.sharp_lanes(route, s, side) {
+            let Some((candidate, back)) = shifted(
+                &lane.base,
+                lane.s0,
+                &lane.shift,
+                spacing,
+                self.max_curvature,
+            ) else {
+                continue;
+            };
+            if !self.statically_clear(&candidate, s, back, spacing) {
+                continue;
+            }
+            let stops = [
+                lane.s0 + lane.shift.turned_out(),
+                lane.s0 + lane.shift.transition + self.footprint.length,
+            ];
+            let standing = stops.into_iter().flat_map(|stop_at| {
+                motions
+                    .turn_out
+                    .iter()
+                    .map(move |&speed| Policy::PullOver { stop_at, speed })
+            });
+            // or swerving on without slowing down (past what stands in the way while a
+            // mover follows close behind)
+            let going = [v.max(l.cruise), l.max_speed].map(|speed| Policy::Go { speed });
+            for policy in standing.chain(going) {
+                if let Some(plan) = try_policy(&candidate, policy) {
+                    let what = describe(&policy, Some(&lane.shift));
+                    let mut e = escape(policy, back);
+                    e.lane = Some(lane);
+                    return Some((e, plan, Some(candidate), what));
+                }
+            }
+        }
+        let away = if side > 0.0 { -1.0 } else { 1.0 };
+        let curvature = TURN_OUT_CURVATURE * self.max_curvature;
+        for out in TURN_OUT_ARCS_IN_LENGTHS.map(|k| k * fp.length) {
+            for sign in [away, -away] {
+                let Some((candidate, stop_at, back)) =
+                    TURN_OUT_BACK_IN_LENGTHS.iter().find_map(|k| {
+                        let (r, stop_at, back) = turned_out(
+                            route,
+                            s,
+                            sign * curvature,
+                            out,
+                            k * fp.length,
+                            spacing,
+                            self.max_curvature,
+                        )?;
+                        self.statically_clear(&r, s, back, spacing)
+                            .then_some((r, stop_at, back))
+                    })
+                else {
+                    continue;
+                };
+                for &speed in &motions.turn_out {
+                    let policy = Policy::PullOver { stop_at, speed };
+                    if let Some(plan) = try_policy(&candidate, policy) {
+                        let what = format!(
+                            "escape turning out to the {} over {out:.2} and standing, then back",
+                            if sign > 0.0 { "left" } else { "right" }
+                        );
+                        return Some((escape(policy, back), plan, Some(candidate), what));
+                    }
                 }
             }
         }
@@ -622,6 +764,32 @@ impl Stepper<'_> {
         out
     }
 
+    /// The sharp shifts to try from arc `s` of `route`: nearest first, away from the
+    /// side `side` first, each held briefly, the sharpest arcs first.
+    fn sharp_lanes(&self, route: &Route, s: f64, side: f64) -> Vec<Lane> {
+        let fp = &self.footprint;
+        let away = if side > 0.0 { -1.0 } else { 1.0 };
+        let mut out = Vec::new();
+        for k in SHARP_OFFSETS_IN_WIDTHS {
+            for sign in [away, -away] {
+                for lengths in SHARP_HOLDS_IN_LENGTHS {
+                    for f in SHARP_CURVATURES {
+                        let offset = sign * k * fp.width;
+                        let hold = lengths * fp.length;
+                        if let Some(shift) = Shift::sharp(offset, hold, f * self.max_curvature) {
+                            out.push(Lane {
+                                base: route.clone(),
+                                s0: s,
+                                shift,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// Whether the robot's rectangle keeps off every static obstacle along `route` from
     /// arc `from` to `to`: at every sample by more than the most any of its points can
     /// move between two samples, so nothing touches in between either.
@@ -648,9 +816,13 @@ fn describe(policy: &Policy, shift: Option<&Shift>) -> String {
     match shift {
         None => format!("escape on its route: {speed}"),
         Some(sh) => format!(
-            "escape {:.2} to the {} for {:.2} and back: {speed}",
+            "escape {:.2} to the {}{} for {:.2} and back: {speed}",
             sh.offset.abs(),
             if sh.offset > 0.0 { "left" } else { "right" },
+            match sh.ramp {
+                Ramp::Cosine => "",
+                Ramp::Arcs { .. } => ", turning out sharply,",
+            },
             sh.hold
         ),
     }
