@@ -53,6 +53,9 @@ const PACE_MIN_IN_CRUISE: f64 = 0.05;
 /// How many robot lengths further back, one at a time, a race-and-stand escape may set
 /// its standing point short of what the race would run into.
 const RACE_BACK_OFFS: usize = 3;
+/// How much later than braking's a contact must come for the robot to drive on towards
+/// it rather than brake, where braking is hit while moving and no escape exists (s).
+const DELAY_MARGIN: f64 = 1.0;
 /// How long after a failed search the next may start (s).
 const ESCAPE_RETRY: f64 = 0.25;
 /// Speeds below this fraction of cruise speed count as standing.
@@ -77,6 +80,9 @@ pub(super) struct Escape {
     back: f64,
     /// Whether it gets a robot that stood in its way going again (kept until `back`).
     unblocks: bool,
+    /// Whether it only puts a contact off (no escape kept clear): kept until the next
+    /// search, not re-checked.
+    delays: bool,
     /// The shifted lane it drives, if it left its route.
     lane: Option<Lane>,
 }
@@ -157,7 +163,12 @@ impl Stepper<'_> {
             // kept while a threat lasts, or until the robot that it got going is past
             // what blocked it; and only while it keeps clear
             let needed = threat.is_some() || (e.unblocks && s < e.back);
-            if needed && self.takes(route, s, v, &plan, &sensed) {
+            let kept = if e.delays {
+                t < self.escape_retry
+            } else {
+                self.takes(route, s, v, &plan, &sensed)
+            };
+            if needed && kept {
                 self.escape = Some(e);
                 return Ok(plan.first_step(dt));
             }
@@ -215,9 +226,65 @@ impl Stepper<'_> {
                     );
                     self.result.unavoidable = Some(why);
                 }
+                if threat.moving {
+                    if let Some((escape, plan, what)) =
+                        self.delaying(t, route, s, v, &sensed, &threat)
+                    {
+                        self.event(t, Some(escape.obstacle), EventKind::Escape, None, what);
+                        self.escape = Some(escape);
+                        return Ok(plan.first_step(dt));
+                    }
+                }
                 Ok(a)
             }
         }
+    }
+
+    /// With no escape, where braking would be hit while the robot still moves: the speed
+    /// on its route that puts the first contact off longest, if by [`DELAY_MARGIN`] more
+    /// than braking does. It buys time in which an escape may open again (a mover ahead
+    /// that closed the escape from a pursuer is met only after the pursuer has turned
+    /// away); the encounter stays flagged `unavoidable`.
+    fn delaying(
+        &self,
+        t: f64,
+        route: &Route,
+        s: f64,
+        v: f64,
+        sensed: &[(usize, Mover)],
+        threat: &Hit,
+    ) -> Option<(Escape, SpeedPlan, String)> {
+        let l = self.limits;
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
+        let horizon = self.escape_horizon();
+        let latest = [v, l.cruise, l.max_speed]
+            .into_iter()
+            .map(|speed| {
+                let policy = Policy::Go { speed };
+                let plan = policy.plan(s, v, t, &l);
+                let hit = first_contact(route, &plan, &self.footprint, sensed, horizon, true, gap);
+                (hit.map_or(f64::INFINITY, |h| h.t), policy, plan)
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0))?;
+        let (first, policy, plan) = latest;
+        (first > threat.t + DELAY_MARGIN).then(|| {
+            let escape = Escape {
+                policy,
+                obstacle: threat.obstacle,
+                back: s,
+                unblocks: false,
+                delays: true,
+                lane: None,
+            };
+            let what = format!(
+                "no escape, and braking is hit while moving in {:.2} s: {}, a contact put off \
+                 to {:.2} s",
+                threat.t,
+                describe(&policy, None),
+                first
+            );
+            (escape, plan, what)
+        })
     }
 
     /// Takes back an `unavoidable` flag once the robot has a way out or an escape again:
@@ -559,6 +626,7 @@ impl Stepper<'_> {
             obstacle: threat,
             back,
             unblocks: false,
+            delays: false,
             lane: None,
         };
         let try_policy = |route: &Route, policy: Policy| {
