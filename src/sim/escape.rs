@@ -226,7 +226,12 @@ impl Stepper<'_> {
                     );
                     self.result.unavoidable = Some(why);
                 }
-                if threat.moving {
+                // only on predictions that hold by assumption: a recorded mover's is an
+                // estimate, and does not outrank the brake
+                let predicted_exactly = sensed
+                    .iter()
+                    .all(|(i, _)| self.scenario.moving_obstacles[*i].trajectory.is_none());
+                if threat.moving && predicted_exactly {
                     if let Some((escape, plan, what)) =
                         self.delaying(t, route, s, v, &sensed, &threat)
                     {
@@ -240,9 +245,9 @@ impl Stepper<'_> {
         }
     }
 
-    /// With no escape, where braking would be hit while the robot still moves: the speed
-    /// on its route that puts the first contact off longest, if by [`DELAY_MARGIN`] more
-    /// than braking does. It buys time in which an escape may open again (a mover ahead
+    /// With no escape, where braking would be hit while the robot still moves (every
+    /// sensed mover predicted exactly, at constant velocity): the speed on its route that
+    /// puts the first contact off longest, if by [`DELAY_MARGIN`] more than braking does. It buys time in which an escape may open again (a mover ahead
     /// that closed the escape from a pursuer is met only after the pursuer has turned
     /// away); the encounter stays flagged `unavoidable`.
     fn delaying(

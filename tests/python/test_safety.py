@@ -9,7 +9,8 @@ knowing every mover the robot had sensed by then, does not happen; the goal is r
 in at least 95% of the runs.
 
 The strict replay, from the first sensing of the mover that hit, also knows movers the
-robot had not sensed yet: its count is bounded here (1%) and reported in docs/testing.md.
+robot had not sensed yet: on these seeds it finds no escapable contact either (the
+10,000-trial study, docs/testing.md, still finds 2).
 """
 
 from __future__ import annotations
@@ -23,11 +24,9 @@ from encounters import WORLD_KINDS, add_movers, base_world, judge
 #: worlds per kind and trials per world: 4 × 11 × 9 = 396 trials, less those of the worlds
 #: with no feasible global path (a few of the cluttered and non-convex ones)
 WORLDS_PER_KIND, TRIALS_PER_WORLD = 11, 9
-#: the share of runs a collision may end, by kind: 2% in the open sparse worlds; the
-#: 15 × 5 worlds hold more traps (a pursuer behind and a mover ahead in a narrow lane) and
-#: stand at 4.4% here (4 of 90, none escapable with what the robot knew): bounded at 5%
-#: until they meet 2% (docs/testing.md)
-COLLISION_SHARE = {"sparse": 0.02, "nonsquare": 0.05}
+#: the share of runs a collision may end, by kind: 2% in every open kind, the narrow
+#: 15 × 5 worlds included (none of the 387 runs here ends in one)
+COLLISION_SHARE = {kind: 0.02 for kind in WORLD_KINDS}
 
 
 def test_the_robot_never_moves_into_a_mover_and_escapes_where_it_can() -> None:
@@ -69,7 +68,7 @@ def test_the_robot_never_moves_into_a_mover_and_escapes_where_it_can() -> None:
     assert moving == [], moving
     assert unflagged == [], unflagged
     assert escapable == [], escapable
-    assert tally["escapable in hindsight"] <= 0.01 * tally["runs"], tally
+    assert tally["escapable in hindsight"] == 0, tally
     for kind, share in COLLISION_SHARE.items():
         assert tally[f"collisions {kind}"] <= share * tally[f"runs {kind}"], (kind, tally)
     assert tally["goal"] >= 0.95 * tally["runs"], tally
