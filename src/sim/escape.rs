@@ -678,12 +678,50 @@ impl Stepper<'_> {
             .map(|(_, m)| pose.heading().perp(&(m.pose.position() - pose.position())))
             .unwrap_or(0.0);
         let spacing = self.route_spacing();
-        let lanes = if motions.on_shift.is_empty() {
+        // shifts: the gentle lanes at the policies of `on_shift`, then the sharp ones
+        // standing where turned furthest out or at the full offset, or swerving on
+        // without slowing down (past what stands in the way while a mover follows close
+        // behind)
+        let gentle = if motions.on_shift.is_empty() {
             Vec::new()
         } else {
             self.lanes(route, s, side)
         };
-        for lane in lanes {
+        let gentle = gentle.into_iter().map(|lane| {
+            let policies: Vec<Policy> = motions
+                .on_shift
+                .iter()
+                .map(|p| match *p {
+                    ShiftPolicy::Go(speed) => Policy::Go { speed },
+                    ShiftPolicy::PullOver(speed) => Policy::PullOver {
+                        stop_at: s.max(lane.s0 + lane.shift.transition) + self.footprint.length,
+                        speed,
+                    },
+                })
+                .collect();
+            (lane, policies)
+        });
+        let sharp = if motions.turn_out.is_empty() {
+            Vec::new()
+        } else {
+            self.sharp_lanes(route, s, side)
+        };
+        let sharp = sharp.into_iter().map(|lane| {
+            let stops = [
+                lane.s0 + lane.shift.furthest_out(),
+                lane.s0 + lane.shift.transition + self.footprint.length,
+            ];
+            let standing = stops.into_iter().flat_map(|stop_at| {
+                motions
+                    .turn_out
+                    .iter()
+                    .map(move |&speed| Policy::PullOver { stop_at, speed })
+            });
+            let going = [v.max(l.cruise), l.max_speed].map(|speed| Policy::Go { speed });
+            let policies: Vec<Policy> = standing.chain(going).collect();
+            (lane, policies)
+        });
+        for (lane, policies) in gentle.chain(sharp) {
             let Some((candidate, back)) = shifted(
                 &lane.base,
                 lane.s0,
@@ -698,14 +736,7 @@ impl Stepper<'_> {
             if !self.statically_clear(&candidate, s, back, spacing) {
                 continue;
             }
-            for p in &motions.on_shift {
-                let policy = match *p {
-                    ShiftPolicy::Go(speed) => Policy::Go { speed },
-                    ShiftPolicy::PullOver(speed) => Policy::PullOver {
-                        stop_at: s.max(lane.s0 + lane.shift.transition) + self.footprint.length,
-                        speed,
-                    },
-                };
+            for policy in policies {
                 if let Some(plan) = try_policy(&candidate, policy) {
                     let what = describe(&policy, Some(&lane.shift));
                     let mut e = escape(policy, back);
@@ -716,42 +747,6 @@ impl Stepper<'_> {
         }
         if motions.turn_out.is_empty() {
             return None;
-        }
-        // sharp shifts: standing where turned furthest out, or at the full offset
-        for lane in self.sharp_lanes(route, s, side) {
-            let Some((candidate, back)) = shifted(
-                &lane.base,
-                lane.s0,
-                &lane.shift,
-                spacing,
-                self.max_curvature,
-            ) else {
-                continue;
-            };
-            if !self.statically_clear(&candidate, s, back, spacing) {
-                continue;
-            }
-            let stops = [
-                lane.s0 + lane.shift.turned_out(),
-                lane.s0 + lane.shift.transition + self.footprint.length,
-            ];
-            let standing = stops.into_iter().flat_map(|stop_at| {
-                motions
-                    .turn_out
-                    .iter()
-                    .map(move |&speed| Policy::PullOver { stop_at, speed })
-            });
-            // or swerving on without slowing down (past what stands in the way while a
-            // mover follows close behind)
-            let going = [v.max(l.cruise), l.max_speed].map(|speed| Policy::Go { speed });
-            for policy in standing.chain(going) {
-                if let Some(plan) = try_policy(&candidate, policy) {
-                    let what = describe(&policy, Some(&lane.shift));
-                    let mut e = escape(policy, back);
-                    e.lane = Some(lane);
-                    return Some((e, plan, Some(candidate), what));
-                }
-            }
         }
         let away = if side > 0.0 { -1.0 } else { 1.0 };
         let curvature = TURN_OUT_CURVATURE * self.max_curvature;

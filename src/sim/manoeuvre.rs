@@ -77,7 +77,7 @@ impl Shift {
 
     /// The arc along the shifted route from where it leaves its route to where its first
     /// transition turns back: there the robot is turned furthest out (for arcs, `R φ`).
-    pub fn turned_out(&self) -> f64 {
+    pub fn furthest_out(&self) -> f64 {
         match self.ramp {
             Ramp::Cosine => 0.5 * self.transition,
             Ramp::Arcs { radius } => {
@@ -479,8 +479,8 @@ mod tests {
         // at the turning point: half the offset, turned by φ
         let radius = 1.0 / (0.95 * kappa);
         let turn = (1.0 - 0.7 / (2.0 * radius)).acos();
-        assert!((sharp.turned_out() - radius * turn).abs() < 1e-12);
-        let mid = r.pose_at(3.0 + sharp.turned_out());
+        assert!((sharp.furthest_out() - radius * turn).abs() < 1e-12);
+        let mid = r.pose_at(3.0 + sharp.furthest_out());
         assert!((mid.y - 0.35).abs() < 0.02, "{mid:?}");
         assert!((mid.theta - turn).abs() < 0.05, "{mid:?} {turn}");
         let held = r.pose_at(3.0 + 2.0 * radius * turn + 0.5);
