@@ -228,10 +228,7 @@ impl Stepper<'_> {
                 }
                 // only on predictions that hold by assumption: a recorded mover's is an
                 // estimate, and does not outrank the brake
-                let predicted_exactly = sensed
-                    .iter()
-                    .all(|(i, _)| self.scenario.moving_obstacles[*i].trajectory.is_none());
-                if threat.moving && predicted_exactly {
+                if threat.moving && self.predicted_exactly(&sensed) {
                     if let Some((escape, plan, what)) =
                         self.delaying(t, route, s, v, &sensed, &threat)
                     {
@@ -245,11 +242,19 @@ impl Stepper<'_> {
         }
     }
 
+    /// Whether every sensed mover is predicted exactly: one at constant velocity (the
+    /// paper's Assumption 5), not a recorded one whose velocity is an estimate.
+    fn predicted_exactly(&self, sensed: &[(usize, Mover)]) -> bool {
+        let movers = &self.scenario.moving_obstacles;
+        sensed.iter().all(|(i, _)| movers[*i].trajectory.is_none())
+    }
+
     /// With no escape, where braking would be hit while the robot still moves (every
-    /// sensed mover predicted exactly, at constant velocity): the speed on its route that
-    /// puts the first contact off longest, if by [`DELAY_MARGIN`] more than braking does. It buys time in which an escape may open again (a mover ahead
-    /// that closed the escape from a pursuer is met only after the pursuer has turned
-    /// away); the encounter stays flagged `unavoidable`.
+    /// sensed mover predicted exactly): the speed on its route that puts the first
+    /// contact off longest, if by [`DELAY_MARGIN`] more than braking does. It buys time
+    /// in which an escape may open again (a mover ahead that closed the escape from a
+    /// pursuer is met only after the pursuer has turned away); the encounter stays
+    /// flagged `unavoidable`.
     fn delaying(
         &self,
         t: f64,
@@ -525,10 +530,8 @@ impl Stepper<'_> {
         sensed: &[(usize, Mover)],
     ) -> bool {
         let fp = &self.footprint;
-        let movers = &self.scenario.moving_obstacles;
-        let predicted_exactly = sensed.iter().all(|(i, _)| movers[*i].trajectory.is_none());
         let first = self.profile(s, v, plan.first_step(self.scenario.sim.dt));
-        let passive = predicted_exactly
+        let passive = self.predicted_exactly(sensed)
             || first_contact_while_moving(route, &first, fp, sensed).is_none()
             || first_contact_while_moving(
                 route,
