@@ -8,8 +8,9 @@ state at the moment it first sensed ``j`` (their reference points within the sen
 range, positions recomputed from the scenario) and tries:
 
 - paths: the rest of the global path, and copies of it shifted sideways by 0.35 to 1.5
-  world units to either side, the shift a cosine ramp from the robot's lateral offset at
-  that moment, as short as the curvature bound allows;
+  world units to either side, each leaving from the robot's pose at that moment (its
+  lateral offset from the path and its heading: a robot turned out of the path's line
+  is not turned back in place) on a cubic ramp as short as the curvature bound allows;
 - speed profiles on each: stop, wait 1-5 s then go at cruise speed, constant speeds of a
   quarter to all of ``max_speed`` (every change at ``max_accel`` / ``max_decel``).
 
@@ -39,6 +40,9 @@ FRACTIONS_OF_MAX_SPEED = (0.25, 0.5, 0.75, 1.0)
 DT = 0.01
 GAP = 0.025
 HORIZON = 30.0
+# Beyond this heading relative to the path (rad), the only motion replayed is braking
+# straight on: no offset from the path describes the robot's pose.
+TURNED_TOO_FAR = 1.3
 
 
 def quadratic_bspline_poses(
@@ -118,29 +122,42 @@ def first_sensed(scenario: bs.Scenario, run: bs.SimResult, j: int) -> int | None
 def shifted_paths(
     plan: bs.PlanResult, start: NDArray[np.float64], k_max: float
 ) -> list[NDArray[np.float64]]:
-    """Dense poses of the rest of the global path from the point nearest ``start`` (x, y)
-    and of its shifted copies, each beginning at the robot's lateral offset there."""
+    """Dense poses of the rest of the global path from the point nearest ``start`` (x, y,
+    heading) and of its shifted copies, each leaving from ``start``: the lateral offset
+    ``e`` ramps from the robot's (with the slope of its heading relative to the path's)
+    to the copy's by a cubic Hermite curve, the shortest of a few spans that keeps the
+    curvature bound."""
     base = quadratic_bspline_poses(np.asarray(plan.control_points), spacing=0.01)
     xy = base[:, :2]
     i0 = int(np.argmin(np.hypot(*(xy - start[:2]).T)))
     rest = base[i0:]
     normal = np.column_stack([-np.sin(rest[:, 2]), np.cos(rest[:, 2])])
     e0 = float(np.dot(start[:2] - rest[0, :2], normal[0]))
+    turned = math.remainder(float(start[2]) - float(rest[0, 2]), math.tau)
+    if abs(turned) >= TURNED_TOO_FAR:
+        # turned too far from the path's line for an offset from it to describe
+        return []
+    slope0 = math.tan(turned)
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(rest[:, :2], axis=0).T))])
     paths = []
     for d in OFFSETS:
-        for slack in (1.0, 1.3, 1.7, 2.2):
-            span = slack * math.pi * math.sqrt(abs(d - e0) / (2 * k_max)) if d != e0 else 0.0
-            u = np.clip(arc / span, 0.0, 1.0) if span > 0 else np.ones_like(arc)
-            e = e0 + (d - e0) * 0.5 * (1 - np.cos(math.pi * u))
+        shortest = max(
+            math.pi * math.sqrt(abs(d - e0) / (2 * k_max)), 2.0 * abs(turned) / k_max, 1e-3
+        )
+        for slack in (1.0, 1.3, 1.7, 2.2, 3.0, 4.0):
+            span = slack * shortest
+            u = np.clip(arc / span, 0.0, 1.0)
+            ramp = u * u * (3.0 - 2.0 * u)
+            e = e0 + (d - e0) * ramp + span * slope0 * u * (1.0 - u) ** 2
             pts = rest[:, :2] + normal * e[:, None]
             step = np.diff(pts, axis=0)
             heading = np.arctan2(step[:, 1], step[:, 0])
-            turn = np.angle(np.exp(1j * np.diff(heading)))
+            turn = np.angle(np.exp(1j * np.diff(np.concatenate([[start[2]], heading]))))
             ds = np.hypot(*step.T)
-            curvature = np.abs(turn) / np.maximum(0.5 * (ds[1:] + ds[:-1]), 1e-12)
+            curvature = np.abs(turn) / np.maximum(ds, 1e-12)
             if curvature.max(initial=0.0) <= k_max * 1.02:
-                theta = np.concatenate([heading, heading[-1:]])
+                pts[0] = start[:2]
+                theta = np.concatenate([[start[2]], heading])
                 paths.append(np.column_stack([pts, theta]))
                 break
     return paths
@@ -212,9 +229,13 @@ def escape_existed(
     statics = shapely.union_all([Polygon(o["polygon"]) for o in scenario.static_obstacles])
     shapely.prepare(inside)
     shapely.prepare(statics)
-    for path in shifted_paths(plan, start, plan.curvature_limit):
+    profiles = speed_profiles(float(tr["v"][k]), robot, n)
+    motions = [(path, profiles) for path in shifted_paths(plan, start, plan.curvature_limit)]
+    if not motions:
+        motions = [(braking_line(start, float(tr["v"][k]), robot), profiles[:1])]
+    for path, travels in motions:
         arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path[:, :2], axis=0).T))])
-        for travelled in speed_profiles(float(tr["v"][k]), robot, n):
+        for travelled in travels:
             # the run ends at the goal: what comes after cannot touch
             m = int(np.searchsorted(travelled, arc[-1]))
             s = travelled[:m]
@@ -231,6 +252,17 @@ def escape_existed(
                 continue
             return True
     return False
+
+
+def braking_line(
+    start: NDArray[np.float64], v0: float, robot: dict[str, Any]
+) -> NDArray[np.float64]:
+    """Poses straight on from ``start``, further than braking from ``v0`` takes the robot
+    (the stop profile never reaches its end)."""
+    length = v0 * v0 / (2.0 * robot["max_decel"]) + 1.0
+    d = np.linspace(0.0, length, max(2, math.ceil(length / 0.01) + 1))
+    c, s = math.cos(start[2]), math.sin(start[2])
+    return np.column_stack([start[0] + d * c, start[1] + d * s, np.full_like(d, start[2])])
 
 
 def flagged_before(run: bs.SimResult, t_contact: float) -> bool:
