@@ -58,8 +58,9 @@ const RACE_BACK_OFFS: usize = 3;
 const DELAY_MARGIN: f64 = 1.0;
 /// How long after a failed search the next may start (s).
 const ESCAPE_RETRY: f64 = 0.25;
-/// Speeds below this fraction of cruise speed count as standing.
-const STANDING: f64 = 0.02;
+/// Speeds below this fraction of cruise speed count as standing (a robot creeping on
+/// behind what blocks it is as stuck as one that stands).
+const STANDING: f64 = 0.05;
 /// How long the robot stands with nothing threatening it before it looks for a way on
 /// (s), and how long it waits to look again when there is none.
 const STUCK_TIME: f64 = 1.0;
@@ -348,6 +349,12 @@ impl Stepper<'_> {
         let policies = self.unblock_policies();
         let mut found = self.find_escape(t, route, s, v, sensed, blocker, policies);
         if found.is_none() {
+            // no way past nearby: another way round, if the world has one
+            if let Some(a) = self.drive_replanned(a, t, (route, s), v, blocker, stuck, sensed)? {
+                return Ok(a);
+            }
+        }
+        if found.is_none() {
             if let Some(stop_at) = self.short_of(route, s, v, sensed) {
                 // no way past yet: closer, with room left to steer around it from there
                 let policy = Policy::PullOver {
@@ -395,6 +402,48 @@ impl Stepper<'_> {
         );
         self.escape = Some(escape);
         Ok(plan.first_step(self.scenario.sim.dt))
+    }
+
+    /// Where a new global path around the standing `blocker` is found (see
+    /// [`Stepper::replanned`]): `route` becomes it, the path detours rejoin from then on,
+    /// and the acceleration to drive it at cruise speed where that keeps clear (else `a`:
+    /// the robot stands on the new route until it does). `None` without a new path.
+    #[allow(clippy::too_many_arguments)]
+    fn drive_replanned(
+        &mut self,
+        a: f64,
+        t: f64,
+        (route, s): (&mut Route, f64),
+        v: f64,
+        blocker: usize,
+        stuck: bool,
+        sensed: &[(usize, Mover)],
+    ) -> Result<Option<f64>> {
+        let pose = route.pose_at(s);
+        let Some(replanned) = self.replanned(t, (route, s), &pose, blocker, stuck, sensed)? else {
+            return Ok(None);
+        };
+        *route = replanned;
+        self.lane = None;
+        self.detour_for = None;
+        self.new_global = Some(route.clone());
+        let policy = Policy::Go {
+            speed: self.limits.cruise,
+        };
+        let plan = policy.plan(s, v, t, &self.limits);
+        if !self.takes(route, s, v, &plan, sensed) {
+            self.escape_retry = t + ESCAPE_RETRY;
+            return Ok(Some(a));
+        }
+        self.escape = Some(Escape {
+            policy,
+            obstacle: blocker,
+            back: s + self.scenario.robot.sensor_range,
+            unblocks: true,
+            delays: false,
+            lane: None,
+        });
+        Ok(Some(plan.first_step(self.scenario.sim.dt)))
     }
 
     /// The first contact driving on from arc `s` at speed `v` towards cruise speed along

@@ -16,6 +16,7 @@
 mod detour;
 mod escape;
 mod manoeuvre;
+mod replan;
 mod result;
 pub mod safety;
 pub mod sensing;

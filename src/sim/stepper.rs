@@ -83,6 +83,11 @@ pub(super) struct Stepper<'a> {
     pub(super) tracks: Vec<Option<(f64, Mover)>>,
     /// What the robot senses of the movers: the decisions read them through it.
     pub(super) sensor: Sensor,
+    /// The new global paths tried so far (see [`super::replan`]).
+    pub(super) replans: Vec<super::replan::Replan>,
+    /// A new global path from the last step's replan, for the loop to take up: the route
+    /// that detours rejoin from then on.
+    pub(super) new_global: Option<Route>,
 }
 
 impl<'a> Stepper<'a> {
@@ -126,6 +131,8 @@ impl<'a> Stepper<'a> {
             lane: None,
             tracks: vec![None; n],
             sensor: Sensor::new(n, r.sensor_range),
+            replans: Vec::new(),
+            new_global: None,
         }
     }
 }
@@ -175,6 +182,8 @@ impl Stepper<'_> {
             ));
         }
         let mut route = global.clone();
+        // the path detours rejoin: the global path, or one planned again on the way
+        let mut planned = global.clone();
         let (mut s, mut v, mut t) = (0.0_f64, self.limits.cruise, 0.0_f64);
         let wheelbase = self.scenario.robot.wheelbase;
         loop {
@@ -221,7 +230,7 @@ impl Stepper<'_> {
                 .sensor
                 .sense(t, &pose, &self.scenario.moving_obstacles, &movers);
             let command = self.decide(t, (&route, s), &pose, v, &movers);
-            let command = self.carry_out(command, t, s, &pose, &movers, &mut route, &global)?;
+            let command = self.carry_out(command, t, s, &pose, &movers, &mut route, &planned)?;
             if let Some((obstacle, end)) = self.detour_for {
                 if s >= end {
                     self.detour_for = None;
@@ -244,6 +253,9 @@ impl Stepper<'_> {
             };
             let a = self.passively_safe(a, t, (&route, s), &pose, v, &movers);
             let a = self.actively_safe(a, t, &mut route, s, &pose, v, &movers)?;
+            if let Some(new) = self.new_global.take() {
+                planned = new;
+            }
             // the same kinematics as the safety check's: the speed stops at its bounds
             let profile = self.profile(s, v, a);
             // a step that reaches the goal ends there: the run is over at that moment

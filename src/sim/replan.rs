@@ -1,0 +1,149 @@
+//! A new global path around what stands in the way (docs/method.md §4.4): a robot
+//! slowing down or standing behind a stationary obstacle with no way past it nearby (no
+//! shift of its route, no turn-out) plans again, from its pose to the goal, with the
+//! global planner and its settings, the stationary obstacles it senses made static ones.
+//! A passage they close is then left for another way round, where the world has one;
+//! where it has none the robot waits, and plans again when what stands in the way
+//! changes or it has moved on.
+
+use std::ops::ControlFlow;
+
+use super::stepper::Stepper;
+use super::{EventKind, LocalPath};
+use crate::decision::Mover;
+use crate::geometry::Pose2;
+use crate::path::Route;
+use crate::planner::plan_with_observer;
+use crate::scenario::{Pose, StaticObstacle};
+use crate::Result;
+
+/// Movers slower than this fraction of cruise speed count as standing for the replan.
+const STATIONARY: f64 = 0.02;
+/// How much longer than the rest of its route a new path may be while the robot is
+/// still slowing down behind what blocks it (once it has stood a while, any length).
+const LONGER_BEFORE_STUCK: f64 = 1.25;
+/// How much the seed of a replan's GA differs from the global plan's, per replan (each
+/// replan its own stream of random numbers, the same in every run of the scenario).
+const SEED_STRIDE: u64 = 7_919;
+
+/// A replan once tried: around which standing movers, from which arc of the route.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Replan {
+    around: Vec<usize>,
+    from: f64,
+}
+
+impl Stepper<'_> {
+    /// A route from arc `s` of `route` (the robot at `pose`, `blocker` standing in its
+    /// way) to the goal around every standing mover in `sensed`: the global planner,
+    /// with its settings, on the scenario with those movers made static obstacles (the
+    /// planner keeps `d_safe` from them, as from every obstacle) and the robot's pose as
+    /// the start. Tried once for every set of standing movers, and again after the robot
+    /// has moved a length. `None` where the blocker moves, it was tried already, or no
+    /// path is found; and, before the robot is `stuck` (has stood a while), where the new
+    /// path is much longer than the rest of its route. The robot keeps a way out on the
+    /// new route (checked as every route is), or it is not taken.
+    pub(super) fn replanned(
+        &mut self,
+        t: f64,
+        (route, s): (&Route, f64),
+        pose: &Pose2,
+        blocker: usize,
+        stuck: bool,
+        sensed: &[(usize, Mover)],
+    ) -> Result<Option<Route>> {
+        let still: Vec<&(usize, Mover)> = sensed
+            .iter()
+            .filter(|(_, m)| m.speed.abs() < STATIONARY * self.limits.cruise.max(1e-3))
+            .collect();
+        let around: Vec<usize> = still.iter().map(|(i, _)| *i).collect();
+        let length = self.footprint.length;
+        let tried = self
+            .replans
+            .iter()
+            .any(|r| r.around == around && (r.from - s).abs() < length);
+        if !around.contains(&blocker) || tried {
+            return Ok(None);
+        }
+        self.replans.push(Replan {
+            around: around.clone(),
+            from: s,
+        });
+        self.cancel.check()?;
+        let mut scenario = self.scenario.clone();
+        scenario.moving_obstacles.clear();
+        scenario.start = Pose {
+            x: pose.x,
+            y: pose.y,
+            theta: pose.theta,
+        };
+        scenario.static_obstacles.extend(still.iter().map(|(_, m)| {
+            StaticObstacle {
+                polygon: m
+                    .footprint
+                    .corners(&m.pose)
+                    .iter()
+                    .map(|c| [c.x, c.y])
+                    .collect(),
+            }
+        }));
+        scenario.planner.seed = scenario
+            .planner
+            .seed
+            .wrapping_add(SEED_STRIDE * self.replans.len() as u64);
+        let planned =
+            plan_with_observer(&scenario, &mut |_| ControlFlow::Continue(()), self.cancel)?;
+        let names = around
+            .iter()
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let Some(path) = planned.path.as_ref().filter(|p| p.evaluation.feasible) else {
+            let why = planned.reason.clone().unwrap_or_default();
+            self.event(
+                t,
+                Some(around[0]),
+                EventKind::Replan,
+                None,
+                format!("no new global path around the standing obstacle(s) {names}: {why}"),
+            );
+            return Ok(None);
+        };
+        let new = Route::from_control_points(&path.control_points, self.route_spacing())?;
+        if !stuck && new.length() > LONGER_BEFORE_STUCK * (route.length() - s) {
+            // a long way round only once the robot stands: what blocks it may clear
+            return Ok(None);
+        }
+        let candidate = route.spliced(s, &new, &new, new.length());
+        if !self.keeps_way_out(&candidate, s, 0.0, sensed) {
+            // planned, but not drivable now: planned again when the movers allow
+            self.replans.pop();
+            return Ok(None);
+        }
+        self.event(
+            t,
+            Some(around[0]),
+            EventKind::Replan,
+            None,
+            format!(
+                "a new global path around the standing obstacle(s) {names}: {} control points, \
+                 length {:.2}, planned in {:.1} ms",
+                path.control_points.len(),
+                path.evaluation.length,
+                planned.elapsed_s * 1e3
+            ),
+        );
+        let lane = scenario.static_obstacles[self.scenario.static_obstacles.len()]
+            .polygon
+            .iter()
+            .map(|&[x, y]| parry2d_f64::na::Point2::new(x, y))
+            .collect();
+        self.result.local_paths.push(LocalPath {
+            t,
+            obstacle: around[0],
+            lane,
+            plan: planned,
+        });
+        Ok(Some(candidate))
+    }
+}

@@ -1,0 +1,95 @@
+"""A new global path around what stands in the way (docs/method.md §4.4, "No deadlock").
+
+A world with two passages round an island, one closed by a parked car: the robot that
+planned through it plans again, through the other, and arrives; with the other passage
+walled up too it waits behind the car and says why, no path invented. Contacts are
+judged by shapely on the trajectory, the car's rectangle recomputed from the scenario.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import bumpsurf_rs as bs
+from bumpsurf_rs.study.contacts import shapely_collisions
+from conftest import scenario_dict
+
+#: the island between the two passages (1 wide, below y = 1 and above y = 4)
+ISLAND = [[4.0, 1.0], [8.0, 1.0], [8.0, 4.0], [4.0, 4.0]]
+
+
+def _world(*walls: list[list[float]], seed: int = 1) -> dict[str, Any]:
+    return scenario_dict(
+        [ISLAND, *walls],
+        world=(0.0, 0.0, 12.0, 5.0),
+        start=(1.0, 2.5, 0.0),
+        goal=(11.0, 2.5, 0.0),
+        planner={"seed": seed},
+    )
+
+
+def _car_across(y_low: float) -> dict[str, Any]:
+    """A parked car (1.15 × 0.4) across a passage at x = 6, from ``y_low`` up: it leaves
+    no gap the robot fits through."""
+    return {
+        "x": 6.0,
+        "y": y_low,
+        "theta": math.pi / 2,
+        "speed": 0.0,
+        "length": 1.15,
+        "width": 0.4,
+        "rear_overhang": 0.0,
+    }
+
+
+def _through_upper(poses: Any) -> bool:
+    ys = [p[1] for p in poses if 5.5 < p[0] < 6.5]
+    return sum(ys) / len(ys) > 2.5
+
+
+def _details(run: bs.SimResult, kind: str) -> list[str]:
+    return [e["detail"] for e in run.events if e["kind"] == kind]
+
+
+def test_a_car_parked_across_the_planned_passage_is_passed_by_the_other() -> None:
+    for seed in (1, 2, 3):
+        d = _world(seed=seed)
+        plan = bs.plan(bs.Scenario.from_dict(d))
+        assert plan.feasible
+        upper = _through_upper(plan.to_dict()["poses"])
+        d["moving_obstacles"] = [_car_across(3.95 if upper else -0.1)]
+        scenario = bs.Scenario.from_dict(d)
+        run = bs.simulate(scenario, plan=plan)
+        replans = [x for x in _details(run, "replan") if "new global path" in x]
+        assert replans and replans[0].startswith("a new global path around"), run.events
+        assert run.reached_goal, (seed, run.outcome, replans)
+        tr = run.trajectory
+        driven = list(zip(tr["x"], tr["y"], strict=True))
+        assert _through_upper(driven) != upper, seed
+        assert shapely_collisions(scenario, run) == []
+
+
+def test_with_no_other_way_the_robot_waits_behind_the_car_and_says_why() -> None:
+    d = _world()
+    plan = bs.plan(bs.Scenario.from_dict(d))
+    upper = _through_upper(plan.to_dict()["poses"])
+    # wall up the passage the path does not take: the car then closes the only way
+    wall = [[5.5, 4.0], [6.5, 4.0], [6.5, 5.0], [5.5, 5.0]]
+    if not upper:
+        wall = [[5.5, 0.0], [6.5, 0.0], [6.5, 1.0], [5.5, 1.0]]
+    d = _world(wall)
+    plan = bs.plan(bs.Scenario.from_dict(d))
+    assert plan.feasible and _through_upper(plan.to_dict()["poses"]) == (not upper)
+    d["moving_obstacles"] = [_car_across(-0.1 if upper else 3.95)]
+    d["sim"] = {"t_max": 20.0}
+    scenario = bs.Scenario.from_dict(d)
+    run = bs.simulate(scenario, plan=plan)
+    assert run.outcome == "timeout" and not run.reached_goal
+    assert any(
+        x.startswith("no new global path around the standing obstacle(s) 0")
+        for x in _details(run, "replan")
+    ), run.events
+    assert shapely_collisions(scenario, run) == []
+    # it stands short of the car, in the passage's mouth
+    assert max(run.trajectory["x"]) < 6.0
