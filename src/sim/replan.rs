@@ -18,19 +18,25 @@ use crate::scenario::{Pose, StaticObstacle};
 use crate::Result;
 
 /// Movers slower than this fraction of cruise speed count as standing for the replan.
-const STATIONARY: f64 = 0.02;
+pub(super) const STATIONARY: f64 = 0.02;
 /// How much longer than the rest of its route a new path may be while the robot is
 /// still slowing down behind what blocks it (once it has stood a while, any length).
 const LONGER_BEFORE_STUCK: f64 = 1.25;
+/// The search of a replan, in multiples of the planner's generations and population:
+/// the scenario's first, then a larger one (a standing robot's start is a hard one: its
+/// heading is fixed, often towards what blocks it).
+const REPLAN_EFFORT: [(usize, usize); 2] = [(1, 1), (3, 2)];
 /// How much the seed of a replan's GA differs from the global plan's, per replan (each
 /// replan its own stream of random numbers, the same in every run of the scenario).
 const SEED_STRIDE: u64 = 7_919;
 
-/// A replan once tried: around which standing movers, from which arc of the route.
+/// A replan once tried: around which standing movers, from which arc of the route,
+/// and whether the robot stood by then.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Replan {
     around: Vec<usize>,
     from: f64,
+    stuck: bool,
 }
 
 impl Stepper<'_> {
@@ -38,8 +44,9 @@ impl Stepper<'_> {
     /// way) to the goal around every standing mover in `sensed`: the global planner,
     /// with its settings, on the scenario with those movers made static obstacles (the
     /// planner keeps `d_safe` from them, as from every obstacle) and the robot's pose as
-    /// the start. Tried once for every set of standing movers, and again after the robot
-    /// has moved a length. `None` where the blocker moves, it was tried already, or no
+    /// the start, with a larger search where the first fails. Tried once for every set of
+    /// standing movers, again after the robot has moved a length, and again once it has
+    /// stood a while. `None` where the blocker moves, it was tried already, or no
     /// path is found; and, before the robot is `stuck` (has stood a while), where the new
     /// path is much longer than the rest of its route. The robot keeps a way out on the
     /// new route (checked as every route is), or it is not taken.
@@ -61,13 +68,14 @@ impl Stepper<'_> {
         let tried = self
             .replans
             .iter()
-            .any(|r| r.around == around && (r.from - s).abs() < length);
+            .any(|r| r.around == around && (r.from - s).abs() < length && r.stuck == stuck);
         if !around.contains(&blocker) || tried {
             return Ok(None);
         }
         self.replans.push(Replan {
             around: around.clone(),
             from: s,
+            stuck,
         });
         self.cancel.check()?;
         let mut scenario = self.scenario.clone();
@@ -87,12 +95,23 @@ impl Stepper<'_> {
                     .collect(),
             }
         }));
-        scenario.planner.seed = scenario
-            .planner
-            .seed
-            .wrapping_add(SEED_STRIDE * self.replans.len() as u64);
-        let planned =
-            plan_with_observer(&scenario, &mut |_| ControlFlow::Continue(()), self.cancel)?;
+        let planner = scenario.planner.clone();
+        let mut planned = None;
+        for (k, &(generations, population)) in REPLAN_EFFORT.iter().enumerate() {
+            scenario.planner.generations = planner.generations * generations;
+            scenario.planner.population = planner.population * population;
+            scenario.planner.seed = planner
+                .seed
+                .wrapping_add(SEED_STRIDE * (REPLAN_EFFORT.len() * self.replans.len() + k) as u64);
+            let result =
+                plan_with_observer(&scenario, &mut |_| ControlFlow::Continue(()), self.cancel)?;
+            let feasible = result.path.as_ref().is_some_and(|p| p.evaluation.feasible);
+            planned = Some(result);
+            if feasible {
+                break;
+            }
+        }
+        let planned = planned.expect("at least one replan attempt");
         let names = around
             .iter()
             .map(|i| i.to_string())
@@ -144,6 +163,9 @@ impl Stepper<'_> {
             lane,
             plan: planned,
         });
+        for &i in &around {
+            self.planned_around[i] = true;
+        }
         Ok(Some(candidate))
     }
 }

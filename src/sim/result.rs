@@ -56,7 +56,8 @@ pub enum EventKind {
     /// Neither braking to rest nor driving on keeps clear of a mover: the robot takes
     /// an escape (a shift to one side, a speed) that does.
     Escape,
-    /// A detour was planned and is driven.
+    /// A detour was planned and is driven, or a new global path around standing
+    /// obstacles was planned (or found to be missing).
     Replan,
     /// Back to cruise speed, or back on the global path after a detour.
     Resume,

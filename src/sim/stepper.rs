@@ -85,6 +85,9 @@ pub(super) struct Stepper<'a> {
     pub(super) sensor: Sensor,
     /// The new global paths tried so far (see [`super::replan`]).
     pub(super) replans: Vec<super::replan::Replan>,
+    /// For every mover, whether the path being driven was planned around it standing,
+    /// as a static obstacle: while it stands, nothing is decided for it.
+    pub(super) planned_around: Vec<bool>,
     /// A new global path from the last step's replan, for the loop to take up: the route
     /// that detours rejoin from then on.
     pub(super) new_global: Option<Route>,
@@ -132,6 +135,7 @@ impl<'a> Stepper<'a> {
             tracks: vec![None; n],
             sensor: Sensor::new(n, r.sensor_range),
             replans: Vec::new(),
+            planned_around: vec![false; n],
             new_global: None,
         }
     }
@@ -444,9 +448,18 @@ impl Stepper<'_> {
             track.probability.push(a.probability);
             track.action.push(a.action.as_str());
             track.collision_area.push(a.collision_area);
+            let around = self.planned_around[i]
+                && m.speed.abs() < super::replan::STATIONARY * self.limits.cruise.max(1e-3);
+            self.planned_around[i] = around;
             if self.last_action[i] != Some(a.action) {
                 self.last_action[i] = Some(a.action);
                 let mut detail = format!("{}: {}", a.encounter.as_str(), a.action.as_str());
+                if around && a.action != Action::None {
+                    detail.push_str(
+                        " (not taken: the path driven was planned around it standing, a static \
+                         obstacle kept d_safe from)",
+                    );
+                }
                 if self.detour_for.is_some_and(|(o, _)| o == i) && a.action != Action::None {
                     // the detour was checked against this obstacle in space and time, and is
                     // checked again every step (`detour_still_clear`)
@@ -487,6 +500,9 @@ impl Stepper<'_> {
                     Some(&a),
                     a.encounter.as_str().to_string(),
                 );
+            }
+            if around {
+                continue;
             }
             if self.detour_for.is_some_and(|(o, _)| o == i) {
                 if self.detour_still_clear(m, (route, s), v) {
