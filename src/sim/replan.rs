@@ -41,15 +41,16 @@ pub(super) struct Replan {
 
 impl Stepper<'_> {
     /// A route from arc `s` of `route` (the robot at `pose`, `blocker` standing in its
-    /// way) to the goal around every standing mover in `sensed`: the global planner,
-    /// with its settings, on the scenario with those movers made static obstacles (the
-    /// planner keeps `d_safe` from them, as from every obstacle) and the robot's pose as
-    /// the start, with a larger search where the first fails. Tried once for every set of
+    /// way) to the goal around every standing mover in `sensed` that keeps a constant
+    /// velocity (Assumption 5; not a recorded one): the global planner, with its
+    /// settings, on the scenario with those movers made static obstacles (the planner
+    /// keeps `d_safe` from them, as from every obstacle) and the robot's pose as the
+    /// start, with a larger search where the first fails. Tried once for every set of
     /// standing movers, again after the robot has moved a length, and again once it has
-    /// stood a while. `None` where the blocker moves, it was tried already, or no
-    /// path is found; and, before the robot is `stuck` (has stood a while), where the new
-    /// path is much longer than the rest of its route. The robot keeps a way out on the
-    /// new route (checked as every route is), or it is not taken.
+    /// stood a while. `None` where the blocker moves or is a recorded one, it was tried
+    /// already, or no path is found; and, before the robot is `stuck` (has stood a
+    /// while), where the new path is much longer than the rest of its route. The robot
+    /// keeps a way out on the new route (checked as every route is), or it is not taken.
     pub(super) fn replanned(
         &mut self,
         t: f64,
@@ -59,9 +60,15 @@ impl Stepper<'_> {
         stuck: bool,
         sensed: &[(usize, Mover)],
     ) -> Result<Option<Route>> {
+        // a recorded mover's speed is an estimate: one that stands now may walk on, and is
+        // waited for rather than planned around
+        let movers = &self.scenario.moving_obstacles;
         let still: Vec<&(usize, Mover)> = sensed
             .iter()
-            .filter(|(_, m)| m.speed.abs() < STATIONARY * self.limits.cruise.max(1e-3))
+            .filter(|(i, m)| {
+                movers[*i].trajectory.is_none()
+                    && m.speed.abs() < STATIONARY * self.limits.cruise.max(1e-3)
+            })
             .collect();
         let around: Vec<usize> = still.iter().map(|(i, _)| *i).collect();
         let length = self.footprint.length;

@@ -10,7 +10,7 @@ in at least 95% of the runs.
 
 The strict replay, from the first sensing of the mover that hit, also knows movers the
 robot had not sensed yet: on these seeds it finds no escapable contact either (the
-10,000-trial study, docs/testing.md, still finds 2).
+10,000-trial study, docs/testing.md, still finds 1).
 """
 
 from __future__ import annotations
