@@ -159,11 +159,9 @@ impl Stepper<'_> {
                 planned.elapsed_s * 1e3
             ),
         );
-        let lane = scenario.static_obstacles[self.scenario.static_obstacles.len()]
-            .polygon
-            .iter()
-            .map(|&[x, y]| parry2d_f64::na::Point2::new(x, y))
-            .collect();
+        // the first standing mover's rectangle stands for what the path avoids
+        let (_, first) = still[0];
+        let lane = first.footprint.corners(&first.pose).to_vec();
         self.result.local_paths.push(LocalPath {
             t,
             obstacle: around[0],
