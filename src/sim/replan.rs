@@ -18,7 +18,7 @@ use crate::scenario::{Pose, StaticObstacle};
 use crate::Result;
 
 /// Movers slower than this fraction of cruise speed count as standing for the replan.
-pub(super) const STATIONARY: f64 = 0.02;
+const STATIONARY: f64 = 0.02;
 /// How much longer than the rest of its route a new path may be while the robot is
 /// still slowing down behind what blocks it (once it has stood a while, any length).
 const LONGER_BEFORE_STUCK: f64 = 1.25;
@@ -40,6 +40,11 @@ pub(super) struct Replan {
 }
 
 impl Stepper<'_> {
+    /// Whether mover `m` stands, for the replan (see [`STATIONARY`]).
+    pub(super) fn stands(&self, m: &Mover) -> bool {
+        m.speed.abs() < STATIONARY * self.limits.cruise.max(1e-3)
+    }
+
     /// A route from arc `s` of `route` (the robot at `pose`, `blocker` standing in its
     /// way) to the goal around every standing mover in `sensed` that keeps a constant
     /// velocity (Assumption 5; not a recorded one): the global planner, with its
@@ -65,10 +70,7 @@ impl Stepper<'_> {
         let movers = &self.scenario.moving_obstacles;
         let still: Vec<&(usize, Mover)> = sensed
             .iter()
-            .filter(|(i, m)| {
-                movers[*i].trajectory.is_none()
-                    && m.speed.abs() < STATIONARY * self.limits.cruise.max(1e-3)
-            })
+            .filter(|(i, m)| movers[*i].trajectory.is_none() && self.stands(m))
             .collect();
         let around: Vec<usize> = still.iter().map(|(i, _)| *i).collect();
         let length = self.footprint.length;

@@ -448,8 +448,7 @@ impl Stepper<'_> {
             track.probability.push(a.probability);
             track.action.push(a.action.as_str());
             track.collision_area.push(a.collision_area);
-            let around = self.planned_around[i]
-                && m.speed.abs() < super::replan::STATIONARY * self.limits.cruise.max(1e-3);
+            let around = self.planned_around[i] && self.stands(m);
             self.planned_around[i] = around;
             if self.last_action[i] != Some(a.action) {
                 self.last_action[i] = Some(a.action);
