@@ -9,10 +9,16 @@ stands by then made a static obstacle (its rectangle from the scenario file), OM
 on a Dubins space (forward only, as the robot drives; ``benches/compare_ompl.py`` for the
 validity check and the measure) looks for a path to the goal, with ``--budget`` seconds
 and OMPL seeds ``1 .. --seeds``. The movers that still move are left out: the question is
-whether the static world, with what stands in it, left a way to the goal. A timeout with
-such a path is a run the robot could have finished; one without is a run whose goal the
-standing movers cut off (a trap of the world, not of the robot's decisions), or in which
-the robot stands too close to something for any path to start (within ``d_safe``).
+whether the static world, with what stands in it, left a way to the goal.
+
+It looks first in the method's map of that world: the virtual obstacles that fill every
+passage narrower than twice the robot's width (docs/method.md §2) count as obstacles
+there, as they do for the planner. A timeout with such a path is a run the robot could
+have finished. Where there is none, it looks again without them: a path found then goes
+through a passage the map closes (the paper's rule, not a miss of the robot's search).
+A timeout with neither is a run whose goal the standing movers cut off (a trap of the
+world, not of the robot's decisions), or one in which the robot stands too close to
+something for any path to start (within ``d_safe``).
 """
 
 from __future__ import annotations
@@ -52,6 +58,28 @@ def stuck_scenario(scenario: bs.Scenario, run: bs.SimResult) -> bs.Scenario:
     return bs.Scenario.from_dict(d)
 
 
+def mapped(scenario: bs.Scenario) -> bs.Scenario | None:
+    """``scenario`` with its virtual obstacles (narrow passages filled) made static ones,
+    or ``None`` where they cover the start (the robot stands in a filled passage)."""
+    d: dict[str, Any] = scenario.to_dict()
+    virtual = [{"polygon": v.tolist()} for v in bs.World(scenario).virtual_obstacles]
+    d["static_obstacles"] = d["static_obstacles"] + virtual
+    try:
+        return bs.Scenario.from_dict(d)
+    except bs.ScenarioError as e:
+        if not str(e).startswith("start:"):
+            raise
+        return None
+
+
+def way_on(scenario: bs.Scenario, budget: float, seeds: int) -> bool:
+    """Whether BIT* finds a path of ``scenario`` with any of OMPL seeds ``1 .. seeds``."""
+    judge = Judge(scenario)
+    return any(
+        plan_ompl(scenario, judge, "BIT*", budget, seed).feasible for seed in range(1, seeds + 1)
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("study", type=Path, help="a study's output directory")
@@ -89,13 +117,12 @@ def main() -> None:
                 stuck = None
             if stuck is None:
                 verdict = "stands within d_safe of an obstacle"
+            elif (in_map := mapped(stuck)) is not None and way_on(in_map, args.budget, args.seeds):
+                verdict = "a way on (OMPL finds a path)"
+            elif way_on(stuck, args.budget, args.seeds):
+                verdict = "a way on only through a passage narrower than twice the robot's width"
             else:
-                judge = Judge(stuck)
-                found = any(
-                    plan_ompl(stuck, judge, "BIT*", args.budget, seed).feasible
-                    for seed in range(1, args.seeds + 1)
-                )
-                verdict = "a way on (OMPL finds a path)" if found else "no way on found"
+                verdict = "no way on found"
         tally[verdict] += 1
         print(r["trial_id"], r["world_kind"], verdict, flush=True)
     print()

@@ -23,7 +23,7 @@ use parry2d_f64::na::Point2;
 
 use super::polish::polish;
 use super::search::plan_in;
-use super::{seeding, PlanRequest, PlanResult, PlanStatus};
+use super::{lattice, seeding, PlanRequest, PlanResult, PlanStatus};
 use crate::cancel::Cancel;
 use crate::ga::GenerationStats;
 use crate::path::EvaluatedPath;
@@ -91,6 +91,8 @@ pub(super) fn plan_extended(
     } else {
         max_control_points.max(route_control_points(world, request))
     };
+    // computed once, for the runs after the first
+    let mut kinematic: Option<Option<Vec<Point2<f64>>>> = None;
     while result.path.is_some()
         && !result.feasible()
         && result.status != PlanStatus::Timeout
@@ -106,7 +108,16 @@ pub(super) fn plan_extended(
             .ga
             .time_limit
             .map(|limit| limit.saturating_sub(started.elapsed()));
-        next.guesses = guesses(world, request, k, result.path.as_ref());
+        let kinematic = kinematic.get_or_insert_with(|| {
+            lattice::kinematic_route(world, &request.start, &request.goal, &request.limits)
+        });
+        next.guesses = guesses(
+            world,
+            request,
+            k,
+            result.path.as_ref(),
+            kinematic.as_deref(),
+        );
         let run = plan_in(world, &next, observer, cancel)?;
         result = PlanResult {
             attempts: [result.attempts, run.attempts].concat(),
@@ -136,12 +147,14 @@ pub(super) fn plan_extended(
 }
 
 /// The polygons of `k` control points that the next run starts from: the best path so far
-/// (its curve, resampled), then each distinct A* route.
+/// (its curve, resampled), the route that leaves along the start's heading
+/// ([`lattice::kinematic_route`]) where there is one, then each distinct A* route.
 fn guesses(
     world: &World,
     request: &PlanRequest,
     k: usize,
     best: Option<&EvaluatedPath>,
+    kinematic: Option<&[Point2<f64>]>,
 ) -> Vec<Vec<Point2<f64>>> {
     let (start, goal) = (request.start.position(), request.goal.position());
     let polygon_along = |line: &[Point2<f64>]| {
@@ -157,6 +170,7 @@ fn guesses(
             out.push(polygon_along(&curve));
         }
     }
+    out.extend(kinematic.map(polygon_along));
     let routes = seeding::distinct_routes(world, start, goal, request.limits.d_safe, ROUTES);
     out.extend(routes.iter().map(|route| polygon_along(route)));
     out

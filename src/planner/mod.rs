@@ -11,6 +11,7 @@
 
 mod adopt;
 mod extended;
+mod lattice;
 mod polish;
 mod population;
 mod problem;

@@ -162,8 +162,12 @@ impl Stepper<'_> {
         if let Some(e) = self.escape.take() {
             let plan = e.policy.plan(s, v, t, &self.limits);
             // kept while a threat lasts, or until the robot that it got going is past
-            // what blocked it; and only while it keeps clear
-            let needed = threat.is_some() || (e.unblocks && s < e.back);
+            // what blocked it (or stands again, where it pulled over short of it: what
+            // gets it past is looked for again); and only while it keeps clear
+            let stood_again = self
+                .standing_since
+                .is_some_and(|since| t - since >= STUCK_TIME);
+            let needed = threat.is_some() || (e.unblocks && s < e.back && !stood_again);
             let kept = if e.delays {
                 t < self.escape_retry
             } else {
@@ -400,6 +404,9 @@ impl Stepper<'_> {
             None,
             format!("{why}: {what}"),
         );
+        // standing is counted again from here: an escape that leaves the robot standing
+        // (pulled over short of what blocks it) is let go after a while
+        self.standing_since = None;
         self.escape = Some(escape);
         Ok(plan.first_step(self.scenario.sim.dt))
     }
