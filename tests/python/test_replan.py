@@ -11,9 +11,15 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from pathlib import Path
+
 import bumpsurf_rs as bs
 from bumpsurf_rs.study.contacts import shapely_collisions
+from bumpsurf_rs.study.encounters import add_movers, random_world
+from bumpsurf_rs.study.spec import load_spec
 from conftest import scenario_dict
+
+SAFETY_STUDY = Path(__file__).resolve().parents[2] / "studies" / "safety.toml"
 
 #: the island between the two passages (1 wide, below y = 1 and above y = 4)
 ISLAND = [[4.0, 1.0], [8.0, 1.0], [8.0, 4.0], [4.0, 4.0]]
@@ -93,3 +99,33 @@ def test_with_no_other_way_the_robot_waits_behind_the_car_and_says_why() -> None
     assert shapely_collisions(scenario, run) == []
     # it stands short of the car, in the passage's mouth
     assert max(run.trajectory["x"]) < 6.0
+
+
+def test_a_robot_that_pulled_over_short_of_a_parked_car_looks_again_and_arrives() -> None:
+    """Trial 8356 of the safety study: a mover from behind gone, a car parked ahead in a
+    15 x 5 world. The robot pulls over short of the car and stands; that escape is let
+    go once it has stood a while, and the robot plans a new global path round the car.
+    (It used to stand there until ``t_max``: the pull-over was kept until the robot got
+    past the point it stopped at, which it never did.)"""
+    spec = load_spec(SAFETY_STUDY)
+    trial = spec.trial(8356)
+    base = random_world(
+        trial.world_kind, trial.world_seed, spec.worlds.static_count, spec.changes(trial.grid_index)
+    )
+    plan = bs.plan(base)
+    scenario, kinds = add_movers(base, plan, trial.trial_seed, spec.movers.count, spec.movers.kinds)
+    assert "stationary" in kinds
+    run = bs.simulate(scenario, plan=plan)
+    escapes = [e for e in run.events if e["kind"] == "escape"]
+    pulled_over = [e["t"] for e in escapes if e["detail"].endswith("pulls over and stands")]
+    assert pulled_over, escapes
+    replanned_after = [
+        e
+        for e in run.events
+        if e["kind"] == "replan"
+        and e["detail"].startswith("a new global path")
+        and e["t"] > pulled_over[-1]
+    ]
+    assert replanned_after, run.events
+    assert run.reached_goal, run.outcome
+    assert shapely_collisions(scenario, run) == []
