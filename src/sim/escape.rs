@@ -317,8 +317,10 @@ impl Stepper<'_> {
     }
 
     /// `a`, unless the robot has stood for [`STUCK_TIME`] with no threat and `a` would
-    /// not get it going: then the first motion that drives on clear of every sensed
-    /// mover, on its route or around what blocks it (no deadlock behind a stopped car).
+    /// not get it going (it brakes, or it would drive into a mover that stands, which
+    /// the safety brake does not allow): then the first motion that drives on clear of
+    /// every sensed mover, on its route or around what blocks it (no deadlock behind a
+    /// stopped car).
     fn unblock(
         &mut self,
         a: f64,
@@ -328,7 +330,19 @@ impl Stepper<'_> {
         v: f64,
         sensed: &[(usize, Mover)],
     ) -> Result<f64> {
-        if a > 0.0 || t < self.escape_retry || sensed.is_empty() {
+        if t < self.escape_retry || sensed.is_empty() {
+            return Ok(a);
+        }
+        let held_back = || {
+            self.driving_on_hits(route, s, v, sensed)
+                .is_some_and(|(hit, _)| {
+                    hit.moving
+                        && sensed
+                            .iter()
+                            .any(|(i, m)| *i == hit.obstacle && self.stands(m))
+                })
+        };
+        if a > 0.0 && !held_back() {
             return Ok(a);
         }
         let stuck = self
@@ -597,6 +611,31 @@ impl Stepper<'_> {
             )
             .is_some();
         passive && self.clear(route, plan, sensed)
+    }
+
+    /// Where the decision algorithm asks for a detour: the speed, cruise speed or else
+    /// `max_speed`, at which driving on along the route keeps the decision's safety
+    /// margin from every sensed mover, standing included, within the horizon; `None`
+    /// when neither does. Decided together, the least change of course that keeps clear
+    /// of them all comes first: a meeting the paper's rule calls head-on may be passed
+    /// on the route (a mover on a lane beside it), and a detour leaves the route the
+    /// robot's way out was kept on.
+    pub(super) fn route_suffices(
+        &self,
+        t: f64,
+        (route, s): (&Route, f64),
+        v: f64,
+        sensed: &[(usize, Mover)],
+    ) -> Option<f64> {
+        let margin = self.params.safety_margin;
+        let horizon = self.escape_horizon();
+        [self.limits.cruise, self.limits.max_speed]
+            .into_iter()
+            .find(|&speed| {
+                let plan = Policy::Go { speed }.plan(s, v, t, &self.limits);
+                first_contact(route, &plan, &self.footprint, sensed, horizon, true, margin)
+                    .is_none()
+            })
     }
 
     /// Whether `plan` along `route` keeps clear of every sensed mover within the horizon,

@@ -15,6 +15,7 @@ use crate::geometry::Pose2;
 use crate::path::Route;
 use crate::planner::plan_with_observer;
 use crate::scenario::{Pose, StaticObstacle};
+use crate::world::World;
 use crate::Result;
 
 /// Movers slower than this fraction of cruise speed count as standing for the replan.
@@ -29,13 +30,19 @@ const REPLAN_EFFORT: [(usize, usize); 2] = [(1, 1), (3, 2)];
 /// How much the seed of a replan's GA differs from the global plan's, per replan (each
 /// replan its own stream of random numbers, the same in every run of the scenario).
 const SEED_STRIDE: u64 = 7_919;
+/// A robot standing closer than `d_safe` to an obstacle plans with this fraction of the
+/// room it has as the margin,
+const ROOM_KEPT: f64 = 0.9;
+/// unless the room is below this fraction of `d_safe`: no path starts that close.
+const LEAST_ROOM: f64 = 0.2;
 
-/// A replan once tried: around which standing movers, from which arc of the route,
-/// and whether the robot stood by then.
+/// A replan once tried: around which standing movers, from which arc of which route
+/// (known by its length: a detour since changes it), and whether the robot stood by then.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Replan {
     around: Vec<usize>,
     from: f64,
+    route_length: f64,
     stuck: bool,
 }
 
@@ -51,8 +58,8 @@ impl Stepper<'_> {
     /// settings, on the scenario with those movers made static obstacles (the planner
     /// keeps `d_safe` from them, as from every obstacle) and the robot's pose as the
     /// start, with a larger search where the first fails. Tried once for every set of
-    /// standing movers, again after the robot has moved a length, and again once it has
-    /// stood a while. `None` where the blocker moves or is a recorded one, it was tried
+    /// standing movers, again after the robot has moved a length or its route has changed
+    /// (a detour), and again once it has stood a while. `None` where the blocker moves or is a recorded one, it was tried
     /// already, or no path is found; and, before the robot is `stuck` (has stood a
     /// while), where the new path is much longer than the rest of its route. The robot
     /// keeps a way out on the new route (checked as every route is), or it is not taken.
@@ -74,16 +81,19 @@ impl Stepper<'_> {
             .collect();
         let around: Vec<usize> = still.iter().map(|(i, _)| *i).collect();
         let length = self.footprint.length;
-        let tried = self
-            .replans
-            .iter()
-            .any(|r| r.around == around && (r.from - s).abs() < length && r.stuck == stuck);
+        let tried = self.replans.iter().any(|r| {
+            r.around == around
+                && (r.from - s).abs() < length
+                && r.route_length == route.length()
+                && r.stuck == stuck
+        });
         if !around.contains(&blocker) || tried {
             return Ok(None);
         }
         self.replans.push(Replan {
             around: around.clone(),
             from: s,
+            route_length: route.length(),
             stuck,
         });
         self.cancel.check()?;
@@ -104,6 +114,32 @@ impl Stepper<'_> {
                     .collect(),
             }
         }));
+        // a robot that stopped closer than d_safe to something plans its way out with the
+        // room it has (a path must keep its margin from its first pose on)
+        let room = World::new(&scenario)?.clearance(pose, true);
+        let d_safe = scenario.planner.d_safe;
+        let names = around
+            .iter()
+            .map(|i| i.to_string())
+            .collect::<Vec<_>>()
+            .join(", ");
+        if room < d_safe {
+            if room < LEAST_ROOM * d_safe {
+                self.event(
+                    t,
+                    Some(around[0]),
+                    EventKind::Replan,
+                    None,
+                    format!(
+                        "no new global path around the standing obstacle(s) {names}: the robot \
+                         stands {room:.3} from an obstacle or a filled passage, too close to \
+                         start a path"
+                    ),
+                );
+                return Ok(None);
+            }
+            scenario.planner.d_safe = ROOM_KEPT * room;
+        }
         let planner = scenario.planner.clone();
         let mut planned = None;
         for (k, &(generations, population)) in REPLAN_EFFORT.iter().enumerate() {
@@ -121,11 +157,14 @@ impl Stepper<'_> {
             }
         }
         let planned = planned.expect("at least one replan attempt");
-        let names = around
-            .iter()
-            .map(|i| i.to_string())
-            .collect::<Vec<_>>()
-            .join(", ");
+        let margin = if scenario.planner.d_safe < d_safe {
+            format!(
+                ", keeping {:.3} from obstacles (the robot stands that close; d_safe {d_safe})",
+                scenario.planner.d_safe
+            )
+        } else {
+            String::new()
+        };
         let Some(path) = planned.path.as_ref().filter(|p| p.evaluation.feasible) else {
             let why = planned.reason.clone().unwrap_or_default();
             self.event(
@@ -133,7 +172,9 @@ impl Stepper<'_> {
                 Some(around[0]),
                 EventKind::Replan,
                 None,
-                format!("no new global path around the standing obstacle(s) {names}: {why}"),
+                format!(
+                    "no new global path around the standing obstacle(s) {names}{margin}: {why}"
+                ),
             );
             return Ok(None);
         };
@@ -155,7 +196,7 @@ impl Stepper<'_> {
             None,
             format!(
                 "a new global path around the standing obstacle(s) {names}: {} control points, \
-                 length {:.2}, planned in {:.1} ms",
+                 length {:.2}, planned in {:.1} ms{margin}",
                 path.control_points.len(),
                 path.evaluation.length,
                 planned.elapsed_s * 1e3

@@ -255,7 +255,9 @@ fn contact_within<P: SpeedProfile>(
             // the prediction's widening, and the fastest it widens before `moving_until`
             let a = if uncertain { m.accel_bound } else { 0.0 };
             let (widening, widening_rate) = (0.5 * a * tau * tau, a * moving_until);
-            if gap <= sliver + widening && (standing || v > 0.0) {
+            // a mover that stands cannot touch a robot at rest: neither moves
+            let both_stand = v <= 0.0 && m.speed <= 0.0 && widening <= 0.0;
+            if gap <= sliver + widening && (standing || v > 0.0) && !both_stand {
                 return Some(Hit {
                     obstacle: *i,
                     t: tau,
@@ -293,6 +295,7 @@ fn contact_within<P: SpeedProfile>(
     };
     sensed
         .iter()
+        .filter(|(_, m)| m.speed > 0.0)
         .filter_map(|(i, m)| {
             let velocity = m.pose.heading() * m.speed;
             let hit = query::cast_shapes(

@@ -64,6 +64,9 @@ pub(super) struct Stepper<'a> {
     pub(super) last_speed: f64,
     /// The speed command to keep if the detour tried instead of it cannot be planned.
     pub(super) fallback: Option<Command>,
+    /// The obstacle a detour was asked for and not needed, the route keeping clear of
+    /// every sensed mover (logged once, see [`Stepper::route_suffices`]).
+    pub(super) route_kept: Option<usize>,
     /// The mover the passive-safety check brakes for, while it does.
     pub(super) safety_braking: Option<usize>,
     /// For every mover, the time before which no new detour is searched for it (one
@@ -125,6 +128,7 @@ impl<'a> Stepper<'a> {
             last_command: Command::Cruise,
             last_speed: r.speed,
             fallback: None,
+            route_kept: None,
             safety_braking: None,
             detour_retry: vec![0.0; n],
             escape: None,
@@ -591,6 +595,33 @@ impl Stepper<'_> {
         if matches!(command, Command::Detour { .. }) && self.escape.is_some() {
             // an escape is being driven: it keeps clear of every sensed mover already
             command = self.fallback.take().unwrap_or(Command::Cruise);
+        }
+        if let Command::Detour { obstacle } = command {
+            let sensed = self.sensed(t, pose, movers);
+            let v = self.last_speed;
+            if let Some(speed) = self.route_suffices(t, (route, s), v, &sensed) {
+                command = if speed > self.limits.cruise {
+                    Command::Accelerate(Rate::set(self.limits.max_accel))
+                } else {
+                    Command::Cruise
+                };
+                if self.route_kept != Some(obstacle) {
+                    self.route_kept = Some(obstacle);
+                    self.event(
+                        t,
+                        Some(obstacle),
+                        EventKind::of_command(&command),
+                        None,
+                        format!(
+                            "no detour: driving on along the route at {speed:.2} keeps the \
+                             safety margin from every sensed mover"
+                        ),
+                    );
+                }
+                self.last_command = command;
+                return Ok(command);
+            }
+            self.route_kept = None;
         }
         if let Command::Detour { obstacle } = command {
             match self.detour(t, s, pose, movers, obstacle, route, global)? {

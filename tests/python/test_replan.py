@@ -9,15 +9,15 @@ judged by shapely on the trajectory, the car's rectangle recomputed from the sce
 from __future__ import annotations
 
 import math
-from typing import Any
-
 from pathlib import Path
+from typing import Any
 
 import bumpsurf_rs as bs
 from bumpsurf_rs.study.contacts import shapely_collisions
 from bumpsurf_rs.study.encounters import add_movers, random_world
 from bumpsurf_rs.study.spec import load_spec
 from conftest import scenario_dict
+from oracle import assert_drivable_and_safe
 
 SAFETY_STUDY = Path(__file__).resolve().parents[2] / "studies" / "safety.toml"
 
@@ -129,3 +129,20 @@ def test_a_robot_that_pulled_over_short_of_a_parked_car_looks_again_and_arrives(
     assert replanned_after, run.events
     assert run.reached_goal, run.outcome
     assert shapely_collisions(scenario, run) == []
+
+
+STUCK = sorted((Path(__file__).resolve().parents[1] / "data" / "stuck").glob("*.json"))
+
+
+def test_from_where_robots_stood_stuck_the_planner_turns_round_and_finds_a_way() -> None:
+    """Poses at which robots of the safety study stood behind a parked car, facing it, and
+    found no new global path: the heading points away from every grid route round the
+    car. The planner's later runs, seeded with a route that leaves along the heading
+    (docs/method.md §6), find a path, which shapely and the continuous check confirm."""
+    assert len(STUCK) == 3
+    for path in STUCK:
+        scenario = bs.Scenario.from_json(path.read_text())
+        result = bs.plan(scenario)
+        assert result.feasible, (path.name, result.reason)
+        assert len(result.attempts) > 1, path.name  # the first run, unseeded by it, fails
+        assert_drivable_and_safe(scenario, result)
