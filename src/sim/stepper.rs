@@ -65,7 +65,8 @@ pub(super) struct Stepper<'a> {
     /// The speed command to keep if the detour tried instead of it cannot be planned.
     pub(super) fallback: Option<Command>,
     /// The obstacle a detour was asked for and not needed, the route keeping clear of
-    /// every sensed mover (logged once, see [`Stepper::route_suffices`]).
+    /// every sensed mover (see [`Stepper::route_suffices`]): the robot drives on along it
+    /// while that holds and the obstacle is not clear.
     pub(super) route_kept: Option<usize>,
     /// The mover the passive-safety check brakes for, while it does.
     pub(super) safety_braking: Option<usize>,
@@ -596,7 +597,15 @@ impl Stepper<'_> {
             // an escape is being driven: it keeps clear of every sensed mover already
             command = self.fallback.take().unwrap_or(Command::Cruise);
         }
-        if let Command::Detour { obstacle } = command {
+        // asked for a detour, or driving on since one was asked for by an obstacle not
+        // yet clear: the route, where it keeps clear of every sensed mover, supersedes the
+        // detour and the speed commands
+        self.route_kept = self.route_kept.filter(|&o| self.risky[o]);
+        let asked = match command {
+            Command::Detour { obstacle } => Some(obstacle),
+            _ => self.route_kept,
+        };
+        if let Some(obstacle) = asked.filter(|_| self.escape.is_none()) {
             let sensed = self.sensed(t, pose, movers);
             let v = self.last_speed;
             if let Some(speed) = self.route_suffices(t, (route, s), v, &sensed) {
