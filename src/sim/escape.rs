@@ -619,7 +619,8 @@ impl Stepper<'_> {
     /// when neither does. Decided together, the least change of course that keeps clear
     /// of them all comes first: a meeting the paper's rule calls head-on may be passed
     /// on the route (a mover on a lane beside it), and a detour leaves the route the
-    /// robot's way out was kept on.
+    /// robot's way out was kept on. Only on predictions that hold by assumption: with a
+    /// recorded mover in view, whose velocity is an estimate, the paper's rules decide.
     pub(super) fn route_suffices(
         &self,
         t: f64,
@@ -627,6 +628,9 @@ impl Stepper<'_> {
         v: f64,
         sensed: &[(usize, Mover)],
     ) -> Option<f64> {
+        if !self.predicted_exactly(sensed) {
+            return None;
+        }
         let margin = self.params.safety_margin;
         let horizon = self.escape_horizon();
         [self.limits.cruise, self.limits.max_speed]

@@ -57,11 +57,13 @@ impl Stepper<'_> {
     /// velocity (Assumption 5; not a recorded one): the global planner, with its
     /// settings, on the scenario with those movers made static obstacles (the planner
     /// keeps `d_safe` from them, as from every obstacle) and the robot's pose as the
-    /// start, with a larger search where the first fails. Tried once for every set of
-    /// standing movers, again after the robot has moved a length or its route has changed
-    /// (a detour), and again once it has stood a while. `None` where the blocker moves or is a recorded one, it was tried
-    /// already, or no path is found; and, before the robot is `stuck` (has stood a
-    /// while), where the new path is much longer than the rest of its route. The robot
+    /// start, with a larger search where the first fails, and with the room it has as
+    /// the margin where the robot stands closer than `d_safe` to something. Tried once
+    /// for every set of standing movers, again after the robot has moved a length or its
+    /// route has changed (a detour), and again once it has stood a while. `None` where
+    /// the blocker moves or is a recorded one, it was tried already, the robot stands
+    /// too close to start a path, or no path is found; and, before the robot is `stuck`
+    /// (has stood a while), where the new path is much longer than the rest of its route. The robot
     /// keeps a way out on the new route (checked as every route is), or it is not taken.
     pub(super) fn replanned(
         &mut self,

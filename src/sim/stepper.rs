@@ -597,40 +597,9 @@ impl Stepper<'_> {
             // an escape is being driven: it keeps clear of every sensed mover already
             command = self.fallback.take().unwrap_or(Command::Cruise);
         }
-        // asked for a detour, or driving on since one was asked for by an obstacle not
-        // yet clear: the route, where it keeps clear of every sensed mover, supersedes the
-        // detour and the speed commands
-        self.route_kept = self.route_kept.filter(|&o| self.risky[o]);
-        let asked = match command {
-            Command::Detour { obstacle } => Some(obstacle),
-            _ => self.route_kept,
-        };
-        if let Some(obstacle) = asked.filter(|_| self.escape.is_none()) {
-            let sensed = self.sensed(t, pose, movers);
-            let v = self.last_speed;
-            if let Some(speed) = self.route_suffices(t, (route, s), v, &sensed) {
-                command = if speed > self.limits.cruise {
-                    Command::Accelerate(Rate::set(self.limits.max_accel))
-                } else {
-                    Command::Cruise
-                };
-                if self.route_kept != Some(obstacle) {
-                    self.route_kept = Some(obstacle);
-                    self.event(
-                        t,
-                        Some(obstacle),
-                        EventKind::of_command(&command),
-                        None,
-                        format!(
-                            "no detour: driving on along the route at {speed:.2} keeps the \
-                             safety margin from every sensed mover"
-                        ),
-                    );
-                }
-                self.last_command = command;
-                return Ok(command);
-            }
-            self.route_kept = None;
+        if let Some(on_route) = self.kept_on_route(command, t, (route, s), pose, movers) {
+            self.last_command = on_route;
+            return Ok(on_route);
         }
         if let Command::Detour { obstacle } = command {
             match self.detour(t, s, pose, movers, obstacle, route, global)? {
@@ -675,6 +644,52 @@ impl Stepper<'_> {
         }
         self.last_command = command;
         Ok(command)
+    }
+}
+
+impl Stepper<'_> {
+    /// Where a detour is asked for, or the robot drives on since one was asked for by an
+    /// obstacle not yet clear: the command to drive on along the route, where that keeps
+    /// clear of every sensed mover (see [`Stepper::route_suffices`]), superseding the
+    /// detour and the speed commands; `None` otherwise, and while an escape is driven.
+    fn kept_on_route(
+        &mut self,
+        command: Command,
+        t: f64,
+        (route, s): (&Route, f64),
+        pose: &Pose2,
+        movers: &[Option<Mover>],
+    ) -> Option<Command> {
+        self.route_kept = self.route_kept.filter(|&o| self.risky[o]);
+        let asked = match command {
+            Command::Detour { obstacle } => Some(obstacle),
+            _ => self.route_kept,
+        };
+        let obstacle = asked.filter(|_| self.escape.is_none())?;
+        let sensed = self.sensed(t, pose, movers);
+        let Some(speed) = self.route_suffices(t, (route, s), self.last_speed, &sensed) else {
+            self.route_kept = None;
+            return None;
+        };
+        let command = if speed > self.limits.cruise {
+            Command::Accelerate(Rate::set(self.limits.max_accel))
+        } else {
+            Command::Cruise
+        };
+        if self.route_kept != Some(obstacle) {
+            self.route_kept = Some(obstacle);
+            self.event(
+                t,
+                Some(obstacle),
+                EventKind::of_command(&command),
+                None,
+                format!(
+                    "no detour: driving on along the route at {speed:.2} keeps the safety \
+                     margin from every sensed mover"
+                ),
+            );
+        }
+        Some(command)
     }
 }
 

@@ -258,3 +258,39 @@ def test_another_robot_and_a_mover_of_its_own_size_are_checked_at_their_sizes() 
         if poly is not None:
             gaps.append(footprint_polygon(np.array([x, y, th]), robot).distance(poly))
     assert r.min_separation == pytest.approx(min(gaps), abs=1e-9)
+
+
+def _head_on_beside(offset: float) -> tuple[bs.Scenario, bs.SimResult]:
+    """The head-on scenario with the mover's lane ``offset`` beside the straight path."""
+    d = bs.Scenario.load(SCENARIOS / "head_on.json").to_dict()
+    d["moving_obstacles"][0]["y"] += offset
+    scenario = bs.Scenario.from_dict(d)
+    return scenario, bs.simulate(scenario)
+
+
+def _closest_approach(scenario: bs.Scenario, run: bs.SimResult) -> float:
+    """The smallest distance between the robot's and the mover's rectangles (shapely)."""
+    d = scenario.to_dict()
+    tr = run.trajectory
+    gaps = []
+    for t, x, y, th in zip(tr["t"], tr["x"], tr["y"], tr["theta"], strict=True):
+        mover = mover_polygon(d["moving_obstacles"][0], d["robot"], float(t))
+        if mover is not None:
+            gaps.append(footprint_polygon((x, y, th), d["robot"]).distance(mover))
+    return min(gaps)
+
+
+def test_a_head_on_mover_on_a_lane_beside_the_route_is_passed_on_the_route() -> None:
+    # 0.4 beside: the paper's rule calls it head-on and asks for a detour, but the route
+    # at cruise speed keeps the safety margin (0.1) from it: no detour is planned
+    scenario, run = _head_on_beside(0.4)
+    details = [e["detail"] for e in run.events]
+    assert any(x.startswith("no detour: driving on along the route at 1.00") for x in details)
+    assert "replan" not in kinds(run) and run.local_paths == []
+    assert run.reached_goal and shapely_collisions(scenario, run) == []
+    assert _closest_approach(scenario, run) >= scenario.decision["safety_margin"]
+    # 0.3 beside, the route would pass within the margin: the robot detours
+    scenario, run = _head_on_beside(0.3)
+    assert "replan" in kinds(run) and len(run.local_paths) == 1
+    assert run.reached_goal and shapely_collisions(scenario, run) == []
+    assert _closest_approach(scenario, run) >= scenario.decision["safety_margin"]
