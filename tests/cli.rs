@@ -228,3 +228,36 @@ fn import_writes_a_valid_scenario_and_names_a_bad_line() {
     assert_eq!(commonroad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&commonroad.stderr).contains("python -m bumpsurf_rs"));
 }
+
+#[test]
+fn the_binary_lists_the_python_only_subcommands_and_says_where_they_run() {
+    let help = bumpsurf(&["--help"]);
+    assert!(help.status.success());
+    let text = String::from_utf8_lossy(&help.stdout);
+    for name in ["plot", "study"] {
+        let line = text
+            .lines()
+            .find(|l| l.trim_start().starts_with(name))
+            .unwrap_or_else(|| panic!("{name} is not listed:\n{text}"));
+        assert!(line.contains("[needs the Python package]"), "{line}");
+    }
+    assert!(text.contains("python -m bumpsurf_rs"), "{text}");
+    for args in [
+        &["plot", "scenarios/head_on.json"][..],
+        &[
+            "study",
+            "studies/safety.toml",
+            "--out",
+            "o",
+            "--limit",
+            "-1",
+        ][..],
+    ] {
+        let out = bumpsurf(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(stderr.contains("needs the Python package"), "{stderr}");
+        assert!(out.stdout.is_empty());
+    }
+}

@@ -34,6 +34,20 @@ use args::{Cli, Command, ImportCommand, ScenarioCommand};
 
 pub use commands::side_name;
 
+/// The subcommands only the Python package runs, `(name, one-line help)`: the standalone
+/// binary lists them, saying where they run, and refuses them with one line (exit 2).
+pub const PYTHON_ONLY: &[(&str, &str)] = &[
+    ("plot", "Plan, drive and draw a scenario's pictures (PNG)"),
+    (
+        "study",
+        "Run a study of random encounters into a folder (Parquet rows, a summary)",
+    ),
+];
+
+/// Where the Python-only subcommands run, for the binary's help and its refusal.
+const PYTHON_FACES: &str = "the bumpsurf that pip installs (pip install bumpsurf_rs) or \
+                            python -m bumpsurf_rs";
+
 /// Draws the demo's pictures into a folder and returns the names of the files written.
 pub type Pictures<'a> = dyn FnMut(&Scenario, &SimResult, &Path) -> Result<Vec<String>, Error> + 'a;
 
@@ -103,11 +117,33 @@ where
     for &(name, about) in face.extra_commands {
         command = command.subcommand(clap::Command::new(name.to_string()).about(about.to_string()));
     }
+    let elsewhere = python_only_elsewhere(&face);
+    for &(name, about) in &elsewhere {
+        command = command.subcommand(
+            clap::Command::new(name.to_string())
+                .about(format!("{about} [needs the Python package]"))
+                .arg(
+                    clap::Arg::new("args")
+                        .num_args(0..)
+                        .allow_hyphen_values(true),
+                ),
+        );
+    }
+    if !elsewhere.is_empty() {
+        command = command.after_help(format!(
+            "Subcommands marked [needs the Python package], and `import commonroad`, run in \
+             {PYTHON_FACES}."
+        ));
+    }
     let matches = match command.try_get_matches_from(args) {
         Ok(m) => m,
         Err(e) => return usage_error(&prog, &e),
     };
     if let Some(name) = matches.subcommand_name() {
+        if elsewhere.iter().any(|&(other, _)| other == name) {
+            eprintln!("{prog}: {name} needs the Python package: run it in {PYTHON_FACES}");
+            return 2;
+        }
         if face.extra_commands.iter().any(|&(extra, _)| extra == name) {
             eprintln!("{prog}: {name}: handled by the caller, not by this command line");
             return 2;
@@ -128,6 +164,15 @@ where
             2
         }
     }
+}
+
+/// The Python-only subcommands that `face` does not run itself.
+fn python_only_elsewhere(face: &Face<'_>) -> Vec<(&'static str, &'static str)> {
+    PYTHON_ONLY
+        .iter()
+        .copied()
+        .filter(|&(name, _)| !face.extra_commands.iter().any(|&(own, _)| own == name))
+        .collect()
 }
 
 /// The message on one line, whatever it quotes (an unknown key with a line break in it,

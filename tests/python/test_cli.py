@@ -100,20 +100,42 @@ def invocations(files: dict[str, str]) -> dict[str, list[list[str]]]:
     }
 
 
-def test_every_subcommand_of_bumpsurf_is_in_python_m_bumpsurf_rs(tmp_path: Path) -> None:
-    rust = run([BUMPSURF], ["--help"], tmp_path)
+def test_bumpsurf_and_python_m_bumpsurf_rs_have_the_same_subcommands(tmp_path: Path) -> None:
+    installed = run([BUMPSURF], ["--help"], tmp_path)
     python = run(PYTHON_M, ["--help"], tmp_path)
-    assert rust.returncode == python.returncode == 0
-    rust_names, python_names = subcommands(rust.stdout), subcommands(python.stdout)
-    assert {"validate", "schema", "info", "plan", "simulate", "demo"} <= set(rust_names)
-    assert set(rust_names) <= set(python_names)
-    assert "plot" in python_names  # the pictures, Python's own
+    assert installed.returncode == python.returncode == 0
+    names = subcommands(installed.stdout)
+    assert names == subcommands(python.stdout)
+    assert {"validate", "schema", "info", "plan", "simulate", "demo", "plot", "study"} <= set(names)
+    # the same help, each naming its own program
+    assert installed.stdout.replace("bumpsurf", "B") == python.stdout.replace(
+        "python -m bumpsurf_rs", "bumpsurf"
+    ).replace("bumpsurf", "B")
+
+
+@pytest.mark.parametrize("name", ["plot", "study"])
+def test_python_only_subcommands_run_through_the_installed_command(
+    name: str, tmp_path: Path
+) -> None:
+    """``bumpsurf plot`` and ``bumpsurf study`` are the Python package's, as ``python -m
+    bumpsurf_rs``'s are: a missing file is their own one-line refusal, not an unknown
+    subcommand."""
+    for command, prog in (([BUMPSURF], "bumpsurf"), (PYTHON_M, "python -m bumpsurf_rs")):
+        args = ["no/such/file.json"] if name == "plot" else ["no/such/spec.toml", "--out", "o"]
+        out = run(command, [name, *args], tmp_path)
+        assert out.returncode == 2, (command, out.stderr)
+        assert len(out.stderr.splitlines()) == 1 and out.stderr.startswith(f"{prog}: "), out.stderr
+        assert "no/such" in out.stderr, out.stderr
+        assert "needs the Python package" not in out.stderr
+        helped = run(command, [name, "--help"], tmp_path)
+        assert helped.returncode == 0 and f"usage: {prog} {name}" in helped.stdout
 
 
 def test_both_faces_print_the_same_and_exit_the_same(tmp_path: Path, files: dict[str, str]) -> None:
     table = invocations(files)
     listed = subcommands(run([BUMPSURF], ["--help"], tmp_path).stdout)
-    assert sorted(table) == sorted(listed), "a subcommand without a comparison"
+    # plot and study are compared by the test above and test_plot / test_study
+    assert sorted(table) == sorted(set(listed) - {"plot", "study"}), "a subcommand not compared"
     codes = set()
     for name, lines in table.items():
         for args in lines:
@@ -125,12 +147,9 @@ def test_both_faces_print_the_same_and_exit_the_same(tmp_path: Path, files: dict
             codes.add(rust.returncode)
             expected = without_timings(rust.stdout).splitlines()
             got = without_timings(python.stdout).splitlines()
-            if name == "demo":
-                # the same text, and one more line for the pictures
-                assert got[: len(expected)] == expected, args
-                assert len(got) == len(expected) + 1 and got[-1].startswith("wrote world.png")
-            else:
-                assert got == expected, args
+            assert got == expected, args
+            if name == "demo":  # both draw the pictures
+                assert got[-1].startswith("wrote world.png"), got
             if rust.returncode == 2:
                 assert len(rust.stderr.splitlines()) == 1, rust.stderr
                 assert len(python.stderr.splitlines()) == 1, python.stderr
@@ -178,7 +197,7 @@ def test_ctrl_c_stops_a_plan_run_in_process_within_a_generation(tmp_path: Path) 
         "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "from bumpsurf_rs.__main__ import main\n"
         "print('started', flush=True)\n"
-        f"code = main(['plan', {str(SCENARIOS / 'paper_like.json')!r}, '--generations', '20000',"
+        f"code = main(['plan', {str(SCENARIOS / 'paper_like.json')!r}, '--generations', '10000000',"
         " '--quiet'])\n"
         "print('code', code)\n"
     )
@@ -191,10 +210,10 @@ def test_ctrl_c_stops_a_plan_run_in_process_within_a_generation(tmp_path: Path) 
     )
     assert p.stdout is not None and p.stdout.readline() == "started\n"
     time.sleep(0.5)
-    sent = time.perf_counter()
     p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
-    assert time.perf_counter() - sent < 5  # the full plan would take minutes
+    # ten million generations take hours: an answer at all means the signal was heard (the
+    # timeout only guards against a hang; how soon it stops is measured in benchmarks)
+    out, err = p.communicate(timeout=600)
     assert p.returncode == 0 and out == "code 130\n", (out, err)
     assert err == "python -m bumpsurf_rs: interrupted\n"
 
