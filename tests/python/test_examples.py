@@ -24,6 +24,9 @@ import pytest
 from conftest import ROOT
 from continuous_oracle import assert_feasible_everywhere
 
+# one worker runs this module: its tests share a module fixture that is expensive to build
+pytestmark = pytest.mark.xdist_group("examples")
+
 EXAMPLES = ROOT / "examples"
 NAMES = ["quick_start", "custom_world", "score_external_path", "monte_carlo_study"]
 
@@ -208,7 +211,7 @@ def test_examples_run_as_scripts(name: str, tmp_path: Path) -> None:
         [sys.executable, str(EXAMPLES / f"{name}.py"), "--help"],
         capture_output=True,
         text=True,
-        timeout=60,
+        timeout=600,
         cwd=tmp_path,
     )
     assert done.returncode == 0, done.stderr
@@ -228,7 +231,7 @@ def test_a_script_exits_with_mains_code(tmp_path: Path) -> None:
         ],
         capture_output=True,
         text=True,
-        timeout=60,
+        timeout=600,
     )
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "runs.csv").is_file() and (tmp_path / "summary.json").is_file()

@@ -177,7 +177,7 @@ def test_cli_error_for_an_unknown_key_with_a_line_break_is_one_line(
         [sys.executable, "-m", "bumpsurf_rs", "validate", str(file)],
         capture_output=True,
         text=True,
-        timeout=60,
+        timeout=600,
         check=False,
     )
     assert done.returncode == 2

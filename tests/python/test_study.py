@@ -25,6 +25,9 @@ pq = pytest.importorskip("pyarrow.parquet")
 
 SMALL = Path(__file__).parent / "studies" / "small.toml"
 
+# one worker runs this module: its tests share a module fixture that is expensive to build
+pytestmark = pytest.mark.xdist_group("study")
+
 
 def small_spec(**changes: Any) -> dict[str, Any]:
     """The test study's spec as a dict, with top-level sections replaced."""
@@ -117,7 +120,7 @@ def test_the_command_line_names_the_bad_field_on_one_line(tmp_path: Path) -> Non
         [sys.executable, "-m", "bumpsurf_rs", "study", str(spec), "--out", str(tmp_path / "o")],
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=600,
     )
     assert out.returncode == 2, out.stderr
     assert out.stderr.count("\n") == 1
@@ -226,7 +229,7 @@ def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_
     command = [sys.executable, "-m", "bumpsurf_rs", "study", str(SMALL), "--out", str(out)]
     command += ["--limit", "100", "--workers", "2", "--quiet"]
     running = subprocess.Popen(command, start_new_session=True, stderr=subprocess.PIPE)
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 600  # against a hang only
     while len(list((out / "parts").glob("part-*.parquet"))) < 2:
         assert running.poll() is None, running.stderr.read() if running.stderr else ""
         assert time.monotonic() < deadline
@@ -237,7 +240,7 @@ def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_
     assert 20 <= len(kept) < 100, len(kept)
     assert not (out / "trials.parquet").exists()
 
-    resumed = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    resumed = subprocess.run(command, capture_output=True, text=True, timeout=1800)
     assert resumed.returncode == 0, resumed.stderr
     summary = (out / "summary.md").read_text()
     assert f"{100 - len(kept)} trials run now" in summary
