@@ -7,4 +7,6 @@ python -m pip install --quiet ".[test]"
 # then each benchmark once as a test
 cargo test --release
 cargo test --release --benches
-python -m pytest -q tests/python
+# the Python tests on two processes; a module's expensive shared fixture stays on one
+# (docs/testing.md, "Running the suite")
+python -m pytest -q -n 2 --dist loadgroup tests/python

@@ -15,6 +15,9 @@ from bumpsurf_rs import plot  # noqa: E402
 from conftest import SCENARIOS  # noqa: E402
 from PIL import Image  # noqa: E402
 
+# one worker runs this module: its tests share a module fixture that is expensive to build
+pytestmark = pytest.mark.xdist_group("pictures")
+
 
 @pytest.fixture(scope="module")
 def head_on() -> tuple[bs.Scenario, bs.SimResult]:
@@ -56,6 +59,7 @@ def test_animation_gif(tmp_path: Path, head_on: tuple[bs.Scenario, bs.SimResult]
 def test_demo_writes_the_report_files_and_every_picture(
     tmp_path: Path, capfd: pytest.CaptureFixture[str]
 ) -> None:
+
     from bumpsurf_rs.__main__ import main
 
     assert main(["demo", "--out", str(tmp_path)]) == 0
