@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle, Polygon
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Polygon
 
 import bumpsurf_rs as bs
 
@@ -39,6 +40,45 @@ ROBOT = "#d62728"
 MOVER = "#17becf"
 DETOUR = "#e377c2"
 AREA = "#ff7f0e"
+
+#: What each colour of a world or simulation picture means: a legend entry's artist,
+#: made anew for each legend (proxies: the drawn patches move and hide, the key stays).
+KEY: dict[str, Callable[[], Any]] = {
+    "obstacle": lambda: Patch(color=OBSTACLE, alpha=0.9),
+    "virtual obstacle (narrow passage closed)": lambda: Patch(color=VIRTUAL, alpha=0.8),
+    "global path": lambda: Line2D([], [], color=PATH, lw=1.5),
+    "robot": lambda: Patch(color=ROBOT),
+    "robot at start and goal": lambda: Patch(color=ROBOT, alpha=0.6),
+    "robot footprint along the path": lambda: Patch(fill=False, ec=ROBOT, lw=0.8),
+    "moving obstacle": lambda: Patch(color=MOVER),
+    "sensor range": lambda: Line2D([], [], color="black", ls="--", lw=0.8),
+    "detour (local path)": lambda: Line2D([], [], color=DETOUR, lw=1.5),
+    "lane the detour avoids": lambda: Patch(color=DETOUR, alpha=0.2),
+    "collision area (risk)": lambda: Patch(fc=AREA, ec=AREA, alpha=0.45, hatch="///"),
+}
+
+
+def _key(*names: str) -> tuple[list[Any], list[str]]:
+    """The legend's handles and labels for the named entries of ``KEY``."""
+    return [KEY[n]() for n in names], list(names)
+
+
+def _label_inside(ax: Any, label: str, x: float, y: float, bounds: Sequence[float]) -> None:
+    """Writes ``label`` beside (x, y), on the side facing the world's centre, so that a
+    start or goal near the border keeps its label inside the frame."""
+    xmin, ymin, xmax, ymax = bounds
+    right = x < (xmin + xmax) / 2
+    up = y < (ymin + ymax) / 2
+    ax.annotate(
+        label,
+        (x, y),
+        xytext=(8 if right else -8, 8 if up else -8),
+        textcoords="offset points",
+        ha="left" if right else "right",
+        va="bottom" if up else "top",
+        fontweight="bold",
+        annotation_clip=True,
+    )
 
 
 def _as_dict(result: Any) -> dict[str, Any]:
@@ -87,9 +127,21 @@ def world(
             ax.plot(cps[:, 0], cps[:, 1], "o--", color="navy", ms=5, lw=0.8, label="control points")
     for (x, y, th), label in zip(ends, ("start", "goal"), strict=True):
         ax.add_patch(Polygon(w.footprints(np.array([[x, y, th]]))[0], color=ROBOT, alpha=0.6))
-        ax.annotate(label, (x, y), xytext=(6, 6), textcoords="offset points")
+        _label_inside(ax, label, x, y, w.bounds)
     ax.set_title(scenario.name or "world")
-    ax.legend(loc="lower right")
+    handles, labels = ax.get_legend_handles_labels()
+    names = ["obstacle", "virtual obstacle (narrow passage closed)", "robot at start and goal"]
+    if plan is not None:
+        names.append("robot footprint along the path")
+    more, more_labels = _key(*names)
+    ax.legend(
+        handles + more,
+        labels + more_labels,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.06),
+        ncol=2,
+        fontsize="small",
+    )
     return fig
 
 
@@ -111,7 +163,7 @@ def bump_surface(
         if len(poses):
             z = surface.height(poses[:, :2])
             ax.plot(poses[:, 0], poses[:, 1], z + 0.01, color=ROBOT, lw=2.5, label="surfaced path")
-            ax.legend()
+            ax.legend(loc="upper left")
     ax.set_zlim(0, max(1.0, float(grid[:, :, 2].max())))
     ax.set_xlabel("x")
     ax.set_ylabel("y")
@@ -126,7 +178,7 @@ def speed_profile(sim: bs.SimResult | Mapping[str, Any]) -> Figure:
     tr = d["trajectory"]
     fig = Figure(figsize=(8, 4))
     ax = fig.subplots()
-    ax.plot(tr["t"], tr["v"], color=ROBOT, lw=2)
+    ax.plot(tr["t"], tr["v"], color=ROBOT, lw=2, label="robot's speed")
     marks = {  # one marker and colour per kind of event
         "accelerate": ("^", "tab:blue"),
         "decelerate": ("v", "tab:purple"),
@@ -145,7 +197,7 @@ def speed_profile(sim: bs.SimResult | Mapping[str, Any]) -> Figure:
     handles, labels = ax.get_legend_handles_labels()
     unique = dict(zip(labels, handles, strict=True))
     if unique:
-        ax.legend(unique.values(), unique.keys())
+        ax.legend(unique.values(), unique.keys(), loc="upper right")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("speed")
     ax.set_title("speed profile")
@@ -168,8 +220,10 @@ def ttc_profile(sim: bs.SimResult | Mapping[str, Any], scenario: bs.Scenario) ->
         if not len(a["t"]):
             continue
         ttc = np.array([np.nan if x is None else x for x in a["ttc"]], dtype=float)
-        top.plot(a["t"], np.where(np.isfinite(ttc), ttc, np.nan), lw=2, label=f"obstacle {i}")
-        bottom.plot(a["t"], a["probability"], lw=2, label=f"obstacle {i}")
+        top.plot(
+            a["t"], np.where(np.isfinite(ttc), ttc, np.nan), lw=2, label=f"moving obstacle {i}"
+        )
+        bottom.plot(a["t"], a["probability"], lw=2, label=f"moving obstacle {i}")
     top.set_ylim(0, dec["ttc_warning"] * 1.3)
     top.set_ylabel("TTC (s)")
     top.legend(loc="upper right")
@@ -272,6 +326,20 @@ def _scene(ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any]) -> Ca
     return show
 
 
+#: The legend of every simulation picture.
+SCENE_KEY = (
+    "robot",
+    "moving obstacle",
+    "sensor range",
+    "global path",
+    "detour (local path)",
+    "lane the detour avoids",
+    "collision area (risk)",
+    "obstacle",
+    "virtual obstacle (narrow passage closed)",
+)
+
+
 def snapshots(
     sim: bs.SimResult | Mapping[str, Any], scenario: bs.Scenario, times: Sequence[float]
 ) -> Figure:
@@ -289,6 +357,8 @@ def snapshots(
         _scene(ax, w, scenario, d)(int(np.clip(np.searchsorted(t, when), 0, len(t) - 1)))
     for ax in axes.ravel()[len(times) :]:
         ax.axis("off")
+    fig.legend(*_key(*SCENE_KEY), loc="lower center", ncol=5, fontsize="small", frameon=False)
+    fig.subplots_adjust(bottom=0.1 if rows == 1 else 0.06)
     return fig
 
 
@@ -311,7 +381,8 @@ def animate(
     frames = list(range(0, n, step))
     show = _scene(ax, w, scenario, d)
     ax.set_axis_off()  # ticks and labels are most of the drawing time of a frame
-    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.02, top=0.93)
+    fig.legend(*_key(*SCENE_KEY), loc="lower center", ncol=3, fontsize="x-small", frameon=False)
+    fig.subplots_adjust(left=0.02, right=0.98, bottom=0.14, top=0.93)
     anim = FuncAnimation(fig, show, frames=frames)
     out = Path(path)
     if out.suffix == ".mp4":
