@@ -228,3 +228,84 @@ fn import_writes_a_valid_scenario_and_names_a_bad_line() {
     assert_eq!(commonroad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&commonroad.stderr).contains("python -m bumpsurf_rs"));
 }
+
+#[test]
+fn a_negative_or_extreme_number_is_refused_by_the_options_rule() {
+    let map = "data/movingai/den312d.map";
+    let scen = "data/movingai/den312d.map.scen";
+    for (args, want) in [
+        (
+            vec![
+                "import",
+                "movingai",
+                map,
+                "--scen",
+                scen,
+                "--cell-size",
+                "-1",
+                "-o",
+                "x",
+            ],
+            "invalid value '-1' for '--cell-size <CELL_SIZE>': must be a number > 0",
+        ),
+        (
+            vec![
+                "import",
+                "movingai",
+                map,
+                "--scen",
+                scen,
+                "--problem",
+                "-1",
+                "-o",
+                "x",
+            ],
+            "invalid value '-1' for '--problem <PROBLEM>': must be a whole number >= 0",
+        ),
+        (
+            vec!["scenario", "random", "--seed", "-3", "-o", "x"],
+            "invalid value '-3' for '--seed <SEED>': must be a whole number in",
+        ),
+        (
+            vec![
+                "import",
+                "movingai",
+                map,
+                "--scen",
+                scen,
+                "--cell-size",
+                "1e-300",
+                "--problem",
+                "0",
+                "-o",
+                "/nonexistent-dir/x.json",
+            ],
+            "",
+        ),
+    ] {
+        let out = bumpsurf(&args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{stderr}");
+        assert!(stderr.contains(want), "{args:?}: {stderr}");
+    }
+    let dir = std::env::temp_dir().join(format!("bumpsurf-cell-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("den.json");
+    let tiny = bumpsurf(&[
+        "import",
+        "movingai",
+        map,
+        "--scen",
+        scen,
+        "--cell-size",
+        "1e-300",
+        "--problem",
+        "0",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&tiny.stderr);
+    assert_eq!(tiny.status.code(), Some(2));
+    assert!(stderr.contains("cell_size: must be at least"), "{stderr}");
+}

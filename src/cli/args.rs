@@ -5,6 +5,41 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
+/// The rules of the numeric options, stated in their errors. Each option that takes a
+/// number also takes a negative one as its value (`allow_negative_numbers`), so that
+/// `--cell-size -1` is refused by the option's rule, not as an unknown argument `-1`.
+mod rule {
+    /// A number > 0 (`--cell-size`, `--time-limit`).
+    pub fn positive(text: &str) -> Result<f64, String> {
+        match text.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+            _ => Err(format!("must be a number > 0, got {text:?}")),
+        }
+    }
+
+    /// A number >= 0 (`--time-offset`).
+    pub fn non_negative(text: &str) -> Result<f64, String> {
+        match text.trim().parse::<f64>() {
+            Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+            _ => Err(format!("must be a number >= 0, got {text:?}")),
+        }
+    }
+
+    /// A whole number >= 0 (counts, indices).
+    pub fn count(text: &str) -> Result<usize, String> {
+        text.trim()
+            .parse::<usize>()
+            .map_err(|_| format!("must be a whole number >= 0, got {text:?}"))
+    }
+
+    /// A seed: a whole number in `0..=2^64 - 1`.
+    pub fn seed(text: &str) -> Result<u64, String> {
+        text.trim()
+            .parse::<u64>()
+            .map_err(|_| format!("must be a whole number in 0..={}, got {text:?}", u64::MAX))
+    }
+}
+
 /// Motion planning for a car-like robot among static and moving obstacles (Xidias 2021).
 #[derive(Parser)]
 #[command(name = "bumpsurf", version, about)]
@@ -72,10 +107,10 @@ pub struct MovingAiArgs {
     pub scen: PathBuf,
     /// The problem (from 0, in file order); without it every problem is written, as
     /// OUTPUT/NAME_N.json.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = rule::count)]
     pub problem: Option<usize>,
     /// Side of a cell in world units.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true, value_parser = rule::positive)]
     pub cell_size: f64,
     /// Write the scenario here (JSON); a folder when --problem is not given.
     #[arg(short, long)]
@@ -108,7 +143,7 @@ pub struct EthUcyArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub goal: String,
     /// Seconds into the recording at which the run starts.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = rule::non_negative)]
     pub time_offset: f64,
     /// Write the scenario here (JSON).
     #[arg(short, long)]
@@ -125,17 +160,17 @@ pub enum ScenarioCommand {
 #[derive(Args)]
 pub struct RandomArgs {
     /// The seed: the same seed gives the same scenario.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = rule::seed)]
     pub seed: u64,
     /// The static world: sparse, cluttered, nonconvex, wall_gap, slalom or nonsquare.
     #[arg(long, default_value = "sparse")]
     pub kind: String,
     /// Number of static obstacles (walls for slalom; wall_gap is always 2 pieces); the kind's
     /// own by default.
-    #[arg(long = "static")]
+    #[arg(long = "static", allow_negative_numbers = true, value_parser = rule::count)]
     pub statics: Option<usize>,
     /// Number of moving obstacles, placed on the planned path (which takes a plan).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, allow_negative_numbers = true, value_parser = rule::count)]
     pub moving: usize,
     /// Write the scenario here (JSON).
     #[arg(short, long)]
@@ -148,7 +183,12 @@ pub struct DemoArgs {
     #[arg(long, default_value = "demo")]
     pub out: PathBuf,
     /// The planner's seed (the movers are placed on the path it gives).
-    #[arg(long, default_value_t = crate::experiment::DEMO_SEED)]
+    #[arg(
+        long,
+        default_value_t = crate::experiment::DEMO_SEED,
+        allow_negative_numbers = true,
+        value_parser = rule::seed
+    )]
     pub seed: u64,
 }
 
@@ -172,22 +212,22 @@ pub struct PlanArgs {
     #[arg(short, long)]
     pub output: Option<PathBuf>,
     /// Override planner.seed.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = rule::seed)]
     pub seed: Option<u64>,
     /// Override planner.threads (capped at 2).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = rule::count)]
     pub threads: Option<usize>,
     /// Override planner.population.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = rule::count)]
     pub population: Option<usize>,
     /// Override planner.generations.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = rule::count)]
     pub generations: Option<usize>,
     /// Override planner.control_points.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = rule::count)]
     pub control_points: Option<usize>,
     /// Override planner.time_limit (seconds).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = rule::positive)]
     pub time_limit: Option<f64>,
     /// No progress bar.
     #[arg(short, long)]

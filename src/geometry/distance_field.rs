@@ -49,8 +49,7 @@ impl DistanceField {
     /// (coarsened to stay within [`MAX_FIELD_NODES`]), exact within `band` of the
     /// obstacles' edges.
     pub fn new(obstacles: &ObstacleSet, bounds: &Bounds, step: f64, band: f64) -> Self {
-        let area = bounds.width().max(step) * bounds.height().max(step);
-        let step = step.max((area / MAX_FIELD_NODES as f64).sqrt() * 1.01);
+        let step = coarse_enough(bounds.width(), bounds.height(), step);
         let nx = (bounds.width() / step).ceil() as usize + 1;
         let ny = (bounds.height() / step).ceil() as usize + 1;
         let origin = Point2::new(bounds.xmin, bounds.ymin);
@@ -137,6 +136,20 @@ fn toward_zero(v: f64) -> f32 {
 }
 
 type Grid = (Point2<f64>, f64, usize, usize);
+
+/// The finest step from `step` on whose grid over a `width × height` box has at most
+/// [`MAX_FIELD_NODES`] nodes, counted as they are allocated, `(⌈w/s⌉ + 1)(⌈h/s⌉ + 1)`:
+/// a bound on the area alone would let a long thin box (one far-away point of a recording)
+/// have billions of nodes in its one row.
+fn coarse_enough(width: f64, height: f64, step: f64) -> f64 {
+    let nodes = |s: f64| ((width / s).ceil() + 1.0) * ((height / s).ceil() + 1.0);
+    let area = width.max(step) * height.max(step);
+    let mut step = step.max((area / MAX_FIELD_NODES as f64).sqrt() * 1.01);
+    while nodes(step) > MAX_FIELD_NODES as f64 {
+        step *= 1.25;
+    }
+    step
+}
 
 /// What one node's distance query to a polygon's boundary (through its BVH) costs, in
 /// point-to-segment distances.
@@ -258,6 +271,31 @@ fn mark_inside(
                 values[index] = -toward_zero(distance[index]);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod coarse_tests {
+    use super::*;
+
+    #[test]
+    fn a_long_thin_box_gets_no_more_nodes_than_the_cap() {
+        for (w, h) in [
+            (1e12, 4.0),
+            (4.0, 1e12),
+            (1e300, 1e-3),
+            (3.0, 3.0),
+            (1e6, 1e6),
+        ] {
+            let s = coarse_enough(w, h, 0.05);
+            let nodes = ((w / s).ceil() + 1.0) * ((h / s).ceil() + 1.0);
+            assert!(nodes <= MAX_FIELD_NODES as f64, "{w} x {h}: {nodes} nodes");
+        }
+        assert_eq!(
+            coarse_enough(3.0, 3.0, 0.05),
+            0.05,
+            "a small box keeps its step"
+        );
     }
 }
 

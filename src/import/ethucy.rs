@@ -49,9 +49,16 @@ pub struct TrackRow {
     pub y: f64,
 }
 
-/// Parses a track file; `file` names it in errors.
+/// The largest pedestrian id read: every whole number up to it is exact in an `f64`, so
+/// two ids written differently are two pedestrians.
+pub const MAX_ID: f64 = 9_007_199_254_740_992.0; // 2^53
+
+/// Parses a track file; `file` names it in errors. A pedestrian id must be a whole number
+/// (`3` or `3.0`; `3.5` would be merged with pedestrian 3 by any rounding), and a
+/// pedestrian is seen at most once a frame.
 pub fn parse_tracks(text: &str, file: &str) -> Result<Vec<TrackRow>> {
     let mut rows = Vec::new();
+    let mut seen: std::collections::HashMap<(u64, i64), usize> = std::collections::HashMap::new();
     for (n, line) in text.lines().enumerate() {
         if line.trim().is_empty() {
             continue;
@@ -74,6 +81,28 @@ pub fn parse_tracks(text: &str, file: &str) -> Result<Vec<TrackRow>> {
                 .ok_or_else(|| {
                     Error::format(file, at(), format!("{name} must be a number, got {text:?}"))
                 })?;
+        }
+        if v[1].fract() != 0.0 || v[1].abs() > MAX_ID {
+            return Err(Error::format(
+                file,
+                at(),
+                format!(
+                    "id must be a whole number of at most 2^53 in size, got {:?}",
+                    fields[1]
+                ),
+            ));
+        }
+        // +0.0 and -0.0 are one frame
+        let frame_key = (v[0] + 0.0).to_bits();
+        if let Some(first) = seen.insert((frame_key, v[1] as i64), n + 1) {
+            return Err(Error::format(
+                file,
+                at(),
+                format!(
+                    "pedestrian {} is at frame {} already on line {first}",
+                    fields[1], fields[0]
+                ),
+            ));
         }
         rows.push(TrackRow {
             frame: v[0],
@@ -213,6 +242,21 @@ mod tests {
         assert_eq!(
             e.to_string(),
             "f.txt: line 2: x must be a number, got \"x\""
+        );
+    }
+
+    #[test]
+    fn ids_are_whole_numbers_and_a_pedestrian_is_once_a_frame() {
+        let e = parse_tracks("10 1 0 0\n10 1.5 1 1\n", "f.txt").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "f.txt: line 2: id must be a whole number of at most 2^53 in size, got \"1.5\""
+        );
+        assert!(parse_tracks("10 1.0 0 0\n20 1 1 1\n", "f").is_ok());
+        let e = parse_tracks("10 1 0 0\n\n10 1 1 1\n", "f.txt").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "f.txt: line 3: pedestrian 1 is at frame 10 already on line 1"
         );
     }
 }

@@ -8,7 +8,74 @@
 
 use std::collections::BinaryHeap;
 
-use crate::scenario::{StaticObstacle, WorldBounds};
+use crate::scenario::{StaticObstacle, WorldBounds, MAX_OBSTACLE_VERTICES};
+
+/// The most cells a grid map may have (`width × height`, 2048 × 2048): the grid route's
+/// search keeps 17 bytes a cell and visits each, so this bounds a problem at about 70 MB
+/// and a second or two. Checked from the header, before any cell is stored.
+pub const MAX_GRID_CELLS: usize = 1 << 22;
+
+/// The most cells a side of a grid map may have.
+pub const MAX_GRID_SIDE: usize = 1 << 14;
+
+/// The most rectangles a grid's blocked cells may become: four vertices each, within the
+/// scenario's cap on static obstacle vertices ([`MAX_OBSTACLE_VERTICES`]). Counted while
+/// they are merged, before any polygon is built.
+pub const MAX_GRID_RECTANGLES: usize = MAX_OBSTACLE_VERTICES / 4;
+
+/// How many cell sides apart the coordinates of a grid's corners may be at most, relative
+/// to their size: a cell smaller than `2^-32` of the largest coordinate has corners that
+/// floating point cannot tell apart well enough to measure its area.
+const CELL_RESOLUTION: f64 = 4_294_967_296.0;
+
+/// The size of a grid map's header, checked before its cells are read: each side in
+/// `1..=`[`MAX_GRID_SIDE`] and `width × height` at most [`MAX_GRID_CELLS`]. `Err` says
+/// what is wrong, with the values.
+pub fn check_size(width: usize, height: usize) -> Result<(), String> {
+    if !(1..=MAX_GRID_SIDE).contains(&width) || !(1..=MAX_GRID_SIDE).contains(&height) {
+        return Err(format!(
+            "width and height must be in 1..={MAX_GRID_SIDE}, got {width} x {height}"
+        ));
+    }
+    if width * height > MAX_GRID_CELLS {
+        return Err(format!(
+            "a {width} x {height} map has {} cells, over the cap of {MAX_GRID_CELLS}",
+            width * height
+        ));
+    }
+    Ok(())
+}
+
+/// Whether cells of side `cell` make a grid of `width × height` cells at `origin` that
+/// floating point can hold: the map's extent finite with room to square it (areas and
+/// cross products of its coordinates stay finite), and a cell at least `2^-32` of the
+/// largest coordinate (its corners distinct, its area not zero). `Err` states the rule
+/// with the value.
+pub fn check_cell(cell: f64, origin: [f64; 2], width: usize, height: usize) -> Result<(), String> {
+    if !(cell.is_finite() && cell > 0.0) {
+        return Err(format!("must be a number > 0, got {cell}"));
+    }
+    let side = width.max(height) as f64;
+    let scale = origin[0].abs().max(origin[1].abs()) + side * cell;
+    // a square of the coordinates' size must stay finite, with a factor of 16 to spare
+    let largest = (f64::MAX / 16.0).sqrt();
+    if scale > largest {
+        return Err(format!(
+            "must keep the map's coordinates within {largest:e}: a {width} x {height} map of \
+             cells of {cell} at ({}, {}) reaches {scale:e}",
+            origin[0], origin[1]
+        ));
+    }
+    let least = (scale / CELL_RESOLUTION).max(f64::MIN_POSITIVE.sqrt() * 16.0);
+    if cell < least {
+        return Err(format!(
+            "must be at least {least:e} for a {width} x {height} map at ({}, {}) (2^-32 of its \
+             largest coordinate, so that a cell's corners and area are told apart), got {cell:e}",
+            origin[0], origin[1]
+        ));
+    }
+    Ok(())
+}
 
 /// A grid of square cells, each free or blocked.
 #[derive(Debug, Clone, PartialEq)]
@@ -97,6 +164,13 @@ impl OccupancyGrid {
     /// span is. Greedy, not the fewest possible, but a street block of any size becomes
     /// one or a handful of rectangles rather than one polygon per cell.
     pub fn rectangles(&self) -> Vec<CellRect> {
+        self.rectangles_at_most(usize::MAX)
+            .unwrap_or_else(|_| unreachable!("no grid has usize::MAX rectangles"))
+    }
+
+    /// [`OccupancyGrid::rectangles`], or `Err(limit)` as soon as there would be more than
+    /// `limit`: the count is known before the rest are merged or any polygon is built.
+    pub fn rectangles_at_most(&self, limit: usize) -> Result<Vec<CellRect>, usize> {
         let (w, h) = (self.width, self.height);
         let mut covered = vec![false; w * h];
         let free_at =
@@ -121,6 +195,9 @@ impl OccupancyGrid {
                         covered[r * w + c] = true;
                     }
                 }
+                if out.len() == limit {
+                    return Err(limit);
+                }
                 out.push(CellRect {
                     col,
                     row,
@@ -129,13 +206,17 @@ impl OccupancyGrid {
                 });
             }
         }
-        out
+        Ok(out)
     }
 
     /// The blocked cells as static obstacles: one counter-clockwise rectangle each of
-    /// [`OccupancyGrid::rectangles`], in world units.
-    pub fn obstacles(&self) -> Vec<StaticObstacle> {
-        self.rectangles()
+    /// [`OccupancyGrid::rectangles`], in world units; `Err` with the cap when they would
+    /// be more than [`MAX_GRID_RECTANGLES`] (a scenario could not hold their vertices).
+    pub fn obstacles(&self) -> Result<Vec<StaticObstacle>, String> {
+        let rectangles = self
+            .rectangles_at_most(MAX_GRID_RECTANGLES)
+            .map_err(too_many)?;
+        Ok(rectangles
             .into_iter()
             .map(|r| {
                 let x0 = self.origin[0] + r.col as f64 * self.cell;
@@ -146,7 +227,7 @@ impl OccupancyGrid {
                     polygon: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
                 }
             })
-            .collect()
+            .collect())
     }
 
     /// The shortest 8-connected route of free cells from `from` to `to` (`(col, row)`), by
@@ -233,6 +314,25 @@ impl OccupancyGrid {
         let dx = b.0 as f64 - a.0 as f64;
         let dy = a.1 as f64 - b.1 as f64; // rows grow downwards
         dy.atan2(dx)
+    }
+}
+
+/// The error of a grid whose blocked cells make more than `cap` rectangles.
+fn too_many(cap: usize) -> String {
+    format!(
+        "its blocked cells make more than {cap} rectangles ({} vertices, over the cap of static \
+         obstacle vertices)",
+        4 * cap
+    )
+}
+
+impl OccupancyGrid {
+    /// Whether the blocked cells make at most [`MAX_GRID_RECTANGLES`] rectangles, counted
+    /// without building them: checked when a map is read, before any of its problems.
+    pub fn check_rectangles(&self) -> Result<(), String> {
+        self.rectangles_at_most(MAX_GRID_RECTANGLES)
+            .map(drop)
+            .map_err(too_many)
     }
 }
 

@@ -40,26 +40,31 @@ fn file_name(path: &Path) -> String {
 
 /// The scenario of a grid map: the world is the grid, the blocked cells its static
 /// obstacles (merged into rectangles), the planner's settings those of a long route
-/// ([`long_route_planner`]).
+/// ([`long_route_planner`]). `file` names the map when its blocked cells make more
+/// rectangles than a scenario may hold ([`grid::MAX_GRID_RECTANGLES`]).
 fn grid_scenario(
+    file: &str,
     grid: &OccupancyGrid,
     robot: &Robot,
     start: Pose,
     goal: Pose,
     name: String,
     description: String,
-) -> Scenario {
-    Scenario {
+) -> Result<Scenario> {
+    let static_obstacles = grid
+        .obstacles()
+        .map_err(|message| Error::format(file, "map", message))?;
+    Ok(Scenario {
         name: Some(name),
         description: Some(description),
         world: grid.bounds(),
         robot: robot.clone(),
         start,
         goal,
-        static_obstacles: grid.obstacles(),
+        static_obstacles,
         moving_obstacles: Vec::new(),
         planner: PlannerConfig::default(),
         decision: DecisionConfig::default(),
         sim: SimConfig::default(),
-    }
+    })
 }

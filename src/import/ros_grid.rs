@@ -11,7 +11,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::grid::OccupancyGrid;
+use super::grid::{check_cell, check_size, OccupancyGrid, MAX_GRID_SIDE};
 use super::read_text;
 use crate::scenario::{Pose, Robot, Scenario};
 use crate::{Error, Result};
@@ -23,6 +23,8 @@ pub struct MapMetadata {
     pub image: PathBuf,
     /// World units a pixel.
     pub resolution: f64,
+    /// The line of `resolution` (from 1), named when it does not fit the image's size.
+    pub resolution_line: usize,
     /// The lower-left pixel's corner `(x, y)`.
     pub origin: [f64; 2],
     /// Whether white means occupied.
@@ -33,15 +35,51 @@ pub struct MapMetadata {
     pub free_thresh: f64,
 }
 
-/// Parses map_server's YAML; `file` names it in errors.
+/// A line without its YAML comment: `#` begins one at the start of the line or after
+/// whitespace, outside quotes (`image: "map#2.pgm"` keeps its `#`).
+fn strip_comment(line: &str) -> &str {
+    let mut quote = None;
+    let mut before = ' ';
+    for (i, c) in line.char_indices() {
+        match quote {
+            Some(q) if c == q => quote = None,
+            Some(_) => {}
+            None if c == '"' || c == '\'' => quote = Some(c),
+            None if c == '#' && before.is_whitespace() => return &line[..i],
+            None => {}
+        }
+        before = c;
+    }
+    line
+}
+
+/// A scalar's text: a quoted one without its quotes, a plain one as it is; `Err` for a
+/// quote that is not closed at the value's end.
+fn scalar(value: &str) -> Result<&str, String> {
+    for q in ['"', '\''] {
+        if let Some(rest) = value.strip_prefix(q) {
+            return rest
+                .strip_suffix(q)
+                .filter(|inner| !inner.contains(q))
+                .ok_or_else(|| format!("a value opened with {q} must end with it, got {value:?}"));
+        }
+    }
+    Ok(value)
+}
+
+/// Parses map_server's YAML; `file` names it in errors. Each key may be given once; the
+/// thresholds must satisfy `0 <= free_thresh <= occupied_thresh <= 1` (map_server's
+/// trinary rule reads them as occupancies).
 pub fn parse_yaml(text: &str, file: &str) -> Result<MapMetadata> {
     let mut image = None;
     let mut resolution = None;
     let mut origin = None;
     let (mut negate, mut occupied_thresh, mut free_thresh) = (false, 0.65, 0.196);
+    let mut seen: Vec<(String, usize)> = Vec::new();
+    let mut thresh_line = [0usize; 2]; // occupied, free; 0: the default
     for (n, raw) in text.lines().enumerate() {
         let at = || format!("line {}", n + 1);
-        let line = raw.split('#').next().unwrap_or("").trim();
+        let line = strip_comment(raw.trim_end_matches('\r')).trim();
         if line.is_empty() {
             continue;
         }
@@ -52,24 +90,36 @@ pub fn parse_yaml(text: &str, file: &str) -> Result<MapMetadata> {
                 format!("expected `key: value`, got {raw:?}"),
             ));
         };
-        let value = value.trim().trim_matches(|c| c == '"' || c == '\'');
-        let number = |name: &str| -> Result<f64> {
-            value
+        let key = key.trim();
+        if let Some((_, first)) = seen.iter().find(|(k, _)| k == key) {
+            return Err(Error::format(
+                file,
+                at(),
+                format!("{key} is given twice (first on line {first})"),
+            ));
+        }
+        seen.push((key.to_string(), n + 1));
+        let value = scalar(value.trim()).map_err(|message| Error::format(file, at(), message))?;
+        let number = |name: &str, text: &str| -> Result<f64> {
+            text.trim()
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| {
-                    Error::format(
-                        file,
-                        at(),
-                        format!("{name} must be a number, got {value:?}"),
-                    )
+                    Error::format(file, at(), format!("{name} must be a number, got {text:?}"))
                 })
         };
-        match key.trim() {
+        match key {
+            "image" if value.is_empty() => {
+                return Err(Error::format(
+                    file,
+                    at(),
+                    "image must name a file, got \"\"",
+                ))
+            }
             "image" => image = Some(PathBuf::from(value)),
             "resolution" => {
-                let r = number("resolution")?;
+                let r = number("resolution", value)?;
                 if r <= 0.0 {
                     return Err(Error::format(
                         file,
@@ -77,32 +127,47 @@ pub fn parse_yaml(text: &str, file: &str) -> Result<MapMetadata> {
                         format!("resolution must be > 0, got {r}"),
                     ));
                 }
-                resolution = Some(r);
+                resolution = Some((r, n + 1));
             }
             "origin" => {
                 let inner = value.strip_prefix('[').and_then(|v| v.strip_suffix(']'));
-                let parts: Option<Vec<f64>> = inner.map(|v| {
-                    v.split(',')
-                        .filter_map(|p| p.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
-                        .collect()
-                });
-                match parts.as_deref() {
-                    Some([x, y, yaw]) if *yaw == 0.0 => origin = Some([*x, *y]),
-                    Some([_, _, yaw]) => {
-                        return Err(Error::format(
-                            file,
-                            at(),
-                            format!("origin yaw must be 0 (the world is axis-aligned), got {yaw}"),
-                        ))
-                    }
-                    _ => {
-                        return Err(Error::format(
-                            file,
-                            at(),
-                            format!("origin must be [x, y, yaw], got {value:?}"),
-                        ))
-                    }
+                let Some(inner) = inner else {
+                    return Err(Error::format(
+                        file,
+                        at(),
+                        format!("origin must be [x, y, yaw], got {value:?}"),
+                    ));
+                };
+                let parts: Vec<&str> = inner.split(',').collect();
+                if parts.len() != 3 {
+                    return Err(Error::format(
+                        file,
+                        at(),
+                        format!(
+                            "origin must be [x, y, yaw] (3 numbers), got {} entries in {value:?}",
+                            parts.len()
+                        ),
+                    ));
                 }
+                let mut xyz = [0.0; 3];
+                for (k, (name, part)) in ["origin x", "origin y", "origin yaw"]
+                    .iter()
+                    .zip(&parts)
+                    .enumerate()
+                {
+                    xyz[k] = number(name, part)?;
+                }
+                if xyz[2] != 0.0 {
+                    return Err(Error::format(
+                        file,
+                        at(),
+                        format!(
+                            "origin yaw must be 0 (the world is axis-aligned), got {}",
+                            xyz[2]
+                        ),
+                    ));
+                }
+                origin = Some([xyz[0], xyz[1]]);
             }
             "negate" => {
                 negate = match value {
@@ -117,8 +182,21 @@ pub fn parse_yaml(text: &str, file: &str) -> Result<MapMetadata> {
                     }
                 }
             }
-            "occupied_thresh" => occupied_thresh = number("occupied_thresh")?,
-            "free_thresh" => free_thresh = number("free_thresh")?,
+            "occupied_thresh" | "free_thresh" => {
+                let t = number(key, value)?;
+                if !(0.0..=1.0).contains(&t) {
+                    return Err(Error::format(
+                        file,
+                        at(),
+                        format!("{key} must be in [0, 1] (an occupancy), got {t}"),
+                    ));
+                }
+                if key == "occupied_thresh" {
+                    (occupied_thresh, thresh_line[0]) = (t, n + 1);
+                } else {
+                    (free_thresh, thresh_line[1]) = (t, n + 1);
+                }
+            }
             "mode" if value != "trinary" => {
                 return Err(Error::format(
                     file,
@@ -129,10 +207,29 @@ pub fn parse_yaml(text: &str, file: &str) -> Result<MapMetadata> {
             _ => {} // other keys (mode: trinary) change nothing here
         }
     }
+    if free_thresh > occupied_thresh {
+        // name the later of the two lines (the default's line is none)
+        let line = thresh_line[0].max(thresh_line[1]);
+        let at = if line == 0 {
+            "end of file".to_string()
+        } else {
+            format!("line {line}")
+        };
+        return Err(Error::format(
+            file,
+            at,
+            format!(
+                "free_thresh must be <= occupied_thresh, got free_thresh {free_thresh} and \
+                 occupied_thresh {occupied_thresh}"
+            ),
+        ));
+    }
     let missing = |key: &str| Error::format(file, "end of file", format!("`{key}` is missing"));
+    let (resolution, resolution_line) = resolution.ok_or_else(|| missing("resolution"))?;
     Ok(MapMetadata {
         image: image.ok_or_else(|| missing("image"))?,
-        resolution: resolution.ok_or_else(|| missing("resolution"))?,
+        resolution,
+        resolution_line,
         origin: origin.ok_or_else(|| missing("origin"))?,
         negate,
         occupied_thresh,
@@ -200,8 +297,9 @@ pub fn parse_pgm(bytes: &[u8], file: &str) -> Result<Pgm> {
                 )
             })
     };
-    let width = number("width", 1 << 14)?;
-    let height = number("height", 1 << 14)?;
+    let width = number("width", MAX_GRID_SIDE)?;
+    let height = number("height", MAX_GRID_SIDE)?;
+    check_size(width, height).map_err(|message| Error::format(file, "header", message))?;
     let maxval = number("maxval", 65535)? as u16;
     let n = width * height;
     let pixels: Vec<u16> = if magic == "P5" {
@@ -267,23 +365,51 @@ pub fn parse_pgm(bytes: &[u8], file: &str) -> Result<Pgm> {
     })
 }
 
-/// The grid of an image under `meta`'s thresholds (unknown cells blocked).
-pub fn grid_of(pgm: &Pgm, meta: &MapMetadata) -> OccupancyGrid {
-    let max = f64::from(pgm.maxval);
+/// What map_server's trinary rule makes of a pixel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Occupancy {
+    /// Occupancy above `occupied_thresh`.
+    Occupied,
+    /// Occupancy below `free_thresh`.
+    Free,
+    /// In between: nobody looked.
+    Unknown,
+}
+
+/// The trinary class of pixel `p` of an image with white `maxval` under `meta`.
+pub fn occupancy(p: u16, maxval: u16, meta: &MapMetadata) -> Occupancy {
+    let (p, max) = (f64::from(p), f64::from(maxval));
+    let occupancy = if meta.negate {
+        p / max
+    } else {
+        (max - p) / max
+    };
+    if occupancy > meta.occupied_thresh {
+        Occupancy::Occupied
+    } else if occupancy < meta.free_thresh {
+        Occupancy::Free
+    } else {
+        Occupancy::Unknown
+    }
+}
+
+/// The grid of an image under `meta`'s thresholds: occupied and unknown cells blocked.
+/// `Err` states the rule `resolution` breaks for this image's size at this origin
+/// ([`check_cell`]).
+pub fn grid_of(pgm: &Pgm, meta: &MapMetadata) -> Result<OccupancyGrid, String> {
+    check_cell(meta.resolution, meta.origin, pgm.width, pgm.height)?;
     let blocked = pgm
         .pixels
         .iter()
-        .map(|&p| {
-            let p = f64::from(p);
-            let occupancy = if meta.negate {
-                p / max
-            } else {
-                (max - p) / max
-            };
-            occupancy >= meta.free_thresh // occupied or unknown
-        })
+        .map(|&p| occupancy(p, pgm.maxval, meta) != Occupancy::Free)
         .collect();
-    OccupancyGrid::new(pgm.width, pgm.height, meta.resolution, meta.origin, blocked)
+    Ok(OccupancyGrid::new(
+        pgm.width,
+        pgm.height,
+        meta.resolution,
+        meta.origin,
+        blocked,
+    ))
 }
 
 /// Reads the YAML at `yaml` and its image into a grid.
@@ -299,7 +425,13 @@ pub fn read_grid(yaml: &Path) -> Result<OccupancyGrid> {
         source,
     })?;
     let pgm = parse_pgm(&bytes, &image.display().to_string())?;
-    Ok(grid_of(&pgm, &meta))
+    grid_of(&pgm, &meta).map_err(|message| {
+        Error::format(
+            &file,
+            format!("line {}", meta.resolution_line),
+            format!("resolution {message}"),
+        )
+    })
 }
 
 /// The scenario of a ROS map with the caller's start and goal.
@@ -307,6 +439,7 @@ pub fn from_grid(yaml: &Path, start: Pose, goal: Pose, robot: &Robot) -> Result<
     let grid = read_grid(yaml)?;
     let name = super::file_name(yaml);
     let scenario = super::grid_scenario(
+        &yaml.display().to_string(),
         &grid,
         robot,
         start,
@@ -316,7 +449,7 @@ pub fn from_grid(yaml: &Path, start: Pose, goal: Pose, robot: &Robot) -> Result<
             "ROS occupancy grid {name}: {}x{} cells of {} world units",
             grid.width, grid.height, grid.cell
         ),
-    );
+    )?;
     scenario.validate()?;
     Ok(scenario)
 }
@@ -335,7 +468,7 @@ mod tests {
         .unwrap();
         // white free, black occupied, grey (205, map_server's unknown) blocked too
         let pgm = parse_pgm(b"P2\n# a comment\n3 1\n255\n254 0 205\n", "m.pgm").unwrap();
-        let grid = grid_of(&pgm, &meta);
+        let grid = grid_of(&pgm, &meta).unwrap();
         assert!(!grid.is_blocked(0, 0) && grid.is_blocked(1, 0) && grid.is_blocked(2, 0));
         assert_eq!(grid.cell_center(0, 0), [-0.75, 2.25]);
         let binary = parse_pgm(b"P5 3 1 255\n\xfe\x00\xcd", "m.pgm").unwrap();
@@ -362,5 +495,91 @@ mod tests {
             e.to_string(),
             "m.pgm: pixels: expected 6 bytes of pixels, got 2"
         );
+    }
+
+    const YAML: &str = "image: m.pgm\nresolution: 0.5\norigin: [-1.0, 2.0, 0.0]\n";
+
+    #[test]
+    fn comments_and_quotes_are_read_as_yaml_reads_them() {
+        let meta = parse_yaml(
+            "image: \"map #2.pgm\"  # the image\nresolution: 0.5 #m\norigin: [0, 0, 0]\n",
+            "m.yaml",
+        )
+        .unwrap();
+        assert_eq!(meta.image, PathBuf::from("map #2.pgm"));
+        assert_eq!(
+            parse_yaml("image: a#b.pgm\nresolution: 1\norigin: [0, 0, 0]\n", "m")
+                .unwrap()
+                .image,
+            PathBuf::from("a#b.pgm")
+        );
+        let e = parse_yaml("image: \"m.pgm\nresolution: 1\n", "m.yaml").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("m.yaml: line 1: a value opened with"),
+            "{e}"
+        );
+        let e = parse_yaml(&format!("{YAML}resolution: 2\n"), "m.yaml").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "m.yaml: line 4: resolution is given twice (first on line 2)"
+        );
+    }
+
+    #[test]
+    fn an_origin_is_three_numbers_each_read() {
+        for (origin, want) in [
+            ("[1, x, 2, 0]", "4 entries"),
+            ("[1, x, 0]", "origin y must be a number, got \" x\""),
+            ("[1, 2]", "2 entries"),
+            ("[1, nan, 0]", "origin y must be a number"),
+        ] {
+            let text = YAML.replace("[-1.0, 2.0, 0.0]", origin);
+            let e = parse_yaml(&text, "m.yaml").unwrap_err().to_string();
+            assert!(
+                e.starts_with("m.yaml: line 3: ") && e.contains(want),
+                "{origin}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_thresholds_are_checked_against_each_other() {
+        let e = parse_yaml(&format!("{YAML}free_thresh: 1.5\n"), "m.yaml").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "m.yaml: line 4: free_thresh must be in [0, 1] (an occupancy), got 1.5"
+        );
+        let text = format!("{YAML}occupied_thresh: 0.3\nfree_thresh: 0.6\n");
+        let e = parse_yaml(&text, "m.yaml").unwrap_err().to_string();
+        assert!(
+            e.starts_with("m.yaml: line 5: free_thresh must be <= occupied_thresh"),
+            "{e}"
+        );
+        // occupied_thresh is read: a pixel above it is occupied, between the two unknown
+        let meta = parse_yaml(&format!("{YAML}occupied_thresh: 0.9\n"), "m").unwrap();
+        assert_eq!(occupancy(0, 255, &meta), Occupancy::Occupied);
+        assert_eq!(occupancy(128, 255, &meta), Occupancy::Unknown);
+        assert_eq!(occupancy(254, 255, &meta), Occupancy::Free);
+    }
+
+    #[test]
+    fn a_declared_size_and_resolution_are_checked_before_the_pixels() {
+        let e = parse_pgm(b"P5 16384 16384 255\n", "m.pgm")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("m.pgm: header: a 16384 x 16384 map has"),
+            "{e}"
+        );
+        let meta = parse_yaml(&YAML.replace("0.5", "1e-300"), "m.yaml").unwrap();
+        let pgm = parse_pgm(b"P2 2 1 255\n0 255\n", "m.pgm").unwrap();
+        assert!(grid_of(&pgm, &meta)
+            .unwrap_err()
+            .starts_with("must be at least"));
+        let meta = parse_yaml(&YAML.replace("-1.0", "1e300"), "m.yaml").unwrap();
+        assert!(grid_of(&pgm, &meta)
+            .unwrap_err()
+            .starts_with("must keep the map's"));
     }
 }

@@ -70,7 +70,7 @@ pub fn validate(scenario: &Scenario) -> Result<()> {
     }
     for (i, obstacle) in scenario.moving_obstacles.iter().enumerate() {
         let at = format!("moving_obstacles[{i}]");
-        check_moving_obstacle(&at, obstacle, &scenario.robot)?;
+        check_moving_obstacle(&at, obstacle, &scenario.robot, &scenario.world)?;
     }
     check_planner(&scenario.planner)?;
     check_decision(&scenario.decision, &scenario.planner)?;
@@ -184,13 +184,19 @@ fn check_static_obstacle(at: &str, obstacle: &StaticObstacle) -> Result<()> {
     check_simple_polygon(&obstacle.polygon).map_err(|problem| Error::scenario(polygon, problem))
 }
 
-fn check_moving_obstacle(at: &str, obstacle: &MovingObstacle, robot: &Robot) -> Result<()> {
+fn check_moving_obstacle(
+    at: &str,
+    obstacle: &MovingObstacle,
+    robot: &Robot,
+    world: &WorldBounds,
+) -> Result<()> {
     let field = |name: &str| format!("{at}.{name}");
     if let Some(points) = &obstacle.trajectory {
-        check_trajectory(&field("trajectory"), points)?;
+        check_trajectory(&field("trajectory"), points, world)?;
     }
     finite(&field("x"), obstacle.x)?;
     finite(&field("y"), obstacle.y)?;
+    within_reach(at, obstacle.x, obstacle.y, world)?;
     finite(&field("theta"), obstacle.theta)?;
     non_negative(&field("speed"), obstacle.speed)?;
     non_negative(&field("t0"), obstacle.t0)?;
@@ -228,7 +234,7 @@ fn check_moving_obstacle(at: &str, obstacle: &MovingObstacle, robot: &Robot) -> 
 }
 
 /// A recorded trajectory: at least 2 points, finite poses, times from 0 on, increasing.
-fn check_trajectory(at: &str, points: &[TrajectoryPoint]) -> Result<()> {
+fn check_trajectory(at: &str, points: &[TrajectoryPoint], world: &WorldBounds) -> Result<()> {
     require(
         points.len() >= 2,
         at,
@@ -244,17 +250,50 @@ fn check_trajectory(at: &str, points: &[TrajectoryPoint]) -> Result<()> {
         if let Some(speed) = p.speed {
             non_negative(&field("speed"), speed)?;
         }
+        within_reach(&format!("{at}[{i}]"), p.x, p.y, world)?;
         if i > 0 {
-            let before = points[i - 1].t;
+            let before = &points[i - 1];
             require(
-                p.t > before,
+                p.t > before.t,
                 &field("t"),
-                format!("> the time before it = {before}"),
+                format!("> the time before it = {}", before.t),
+                p.t,
+            )?;
+            // a leg crossed in no time has no velocity to estimate or interpolate
+            let speed = (p.x - before.x).hypot(p.y - before.y) / (p.t - before.t);
+            require(
+                speed.is_finite(),
+                &field("t"),
+                format!(
+                    "far enough after the time before it = {} for a finite speed on the leg",
+                    before.t
+                ),
                 p.t,
             )?;
         }
     }
     Ok(())
+}
+
+/// A mover's position must be at a finite distance from the world, with room to spare:
+/// four times its distance from the world's centre finite, so that every difference of
+/// two positions the simulation forms (mover to robot, one point to the next, a point
+/// interpolated between two) stays finite. Scale-free, as the format's other rules:
+/// `(x, y)` may be as far as the world's own size allows.
+fn within_reach(path: &str, x: f64, y: f64, world: &WorldBounds) -> Result<()> {
+    let (cx, cy) = (
+        0.5 * world.xmin + 0.5 * world.xmax,
+        0.5 * world.ymin + 0.5 * world.ymax,
+    );
+    let reach =
+        4.0 * (x - cx).hypot(y - cy) + (world.xmax - world.xmin) + (world.ymax - world.ymin);
+    require(
+        reach.is_finite(),
+        path,
+        "at a finite distance from the world (four times its distance from the world's \
+         centre, plus the world's size, finite)",
+        format!("({x:e}, {y:e})"),
+    )
 }
 
 fn check_planner(planner: &PlannerConfig) -> Result<()> {
@@ -1102,5 +1141,32 @@ mod tests {
         set(&mut value, "/robot/width", json!(-1));
         let error = Scenario::from_value(value).unwrap_err().to_string();
         assert_eq!(error, "robot.width: must be > 0, got -1");
+    }
+
+    #[test]
+    fn a_recorded_point_near_the_largest_float_is_refused_by_its_distance() {
+        let point = |t: f64, x: f64| json!({"t": t, "x": x, "y": 1.0, "theta": 0.0});
+        let far = f64::MAX / 2.0;
+        let error = error_with(
+            "/moving_obstacles/0",
+            json!({"trajectory": [point(0.0, 1.0), point(1.0, far)]}),
+        );
+        assert!(
+            error.starts_with(
+                "moving_obstacles[0].trajectory[1]: must be at a finite distance from the world"
+            ),
+            "{error}"
+        );
+        // a leg crossed in (almost) no time has no finite speed
+        let error = error_with(
+            "/moving_obstacles/0",
+            json!({"trajectory": [point(0.0, 1.0), point(1e-320, 1e10)]}),
+        );
+        assert!(
+            error.starts_with("moving_obstacles[0].trajectory[1].t: must be far enough after"),
+            "{error}"
+        );
+        let error = error_with("/moving_obstacles/0/x", json!(-far));
+        assert!(error.starts_with("moving_obstacles[0]: must be at a finite distance"));
     }
 }
