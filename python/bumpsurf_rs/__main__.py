@@ -17,13 +17,13 @@ other importers run in the core.
 
 from __future__ import annotations
 
-import argparse
 import signal
 import sys
 from pathlib import Path
 
 import bumpsurf_rs as bs
 from bumpsurf_rs._bumpsurf_rs import cli_main
+from bumpsurf_rs._usage import OneLineParser
 from bumpsurf_rs.study.command import HELP as STUDY_HELP
 from bumpsurf_rs.study.command import main as study_command
 
@@ -90,7 +90,7 @@ def _demo_pictures(
 def plot_command(argv: list[str]) -> int:
     """``plot FILE [--out DIR]``: the run's report (as ``simulate`` prints it, with the plan
     line first) and its pictures."""
-    parser = argparse.ArgumentParser(prog=f"{PROG} plot", description=PYTHON_COMMANDS["plot"])
+    parser = OneLineParser(prog=f"{PROG} plot", description=PYTHON_COMMANDS["plot"])
     parser.add_argument("file", type=Path, help="The scenario file (JSON).")
     parser.add_argument("--out", type=Path, default=Path("."), help="Folder for the pictures.")
     args = parser.parse_args(argv)
@@ -106,8 +106,12 @@ def plot_command(argv: list[str]) -> int:
         print(f"bumpsurf: {e}", file=sys.stderr)
         return 2
     print(sim.report())
-    args.out.mkdir(parents=True, exist_ok=True)
-    written = draw(scenario, sim.global_plan, sim, args.out, animate=False)
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+        written = draw(scenario, sim.global_plan, sim, args.out, animate=False)
+    except OSError as e:
+        print(f"bumpsurf: {args.out}: {e.strerror or e}", file=sys.stderr)
+        return 2
     print(f"wrote {', '.join(written)} to {args.out}")
     return 0 if sim.reached_goal and not sim.collided else 1
 
@@ -116,7 +120,7 @@ def import_commonroad(argv: list[str], prog: str = PROG) -> int:
     """``import commonroad FILE -o OUT [--planning-problem ID]``: a CommonRoad scenario as
     a scenario file (``bumpsurf_rs.io.from_commonroad``); ``prog`` names the command in
     its usage text."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog=f"{prog} import commonroad",
         description="A CommonRoad scenario (XML) as a scenario file: the road, the "
         "obstacles with their recorded trajectories, the planning problem (commonroad-io).",

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from bumpsurf_rs._bumpsurf_rs import (
+    FileError,
     FormatError,
     Scenario,
     import_ethucy,
@@ -288,10 +289,12 @@ def from_commonroad(
         raise ImportError(
             'CommonRoad needs commonroad-io: pip install "bumpsurf_rs[commonroad]"'
         ) from e
-    from shapely.geometry import box
-    from shapely.ops import unary_union  # type: ignore[import-untyped, unused-ignore]
-
     path = Path(xml_file)
+    try:
+        with open(path, "rb") as f:  # missing or unreadable: a FileError, as every importer's
+            f.read(1)
+    except OSError as e:
+        raise FileError(f"{path}: {e.strerror or e}") from e
     try:
         scenario, problems = CommonRoadFileReader(str(path)).open()
     except FormatError:
@@ -299,10 +302,90 @@ def from_commonroad(
     except Exception as e:  # the reader raises many kinds; all mean a bad file here
         why = " ".join(str(e).split()) or type(e).__name__
         raise FormatError(f"{path}: <commonRoad>: commonroad-io cannot read it: {why}") from e
+    try:
+        return _from_commonroad(path, scenario, problems, robot, planning_problem)
+    except FormatError:
+        raise
+    except Exception as e:
+        # shapely's GEOSException and the like from geometry the checks above let by
+        from shapely.errors import GEOSException  # type: ignore[import-untyped, unused-ignore]
+
+        if not isinstance(e, GEOSException):
+            raise
+        why = " ".join(str(e).split()) or type(e).__name__
+        raise FormatError(f"{path}: <commonRoad>: its geometry cannot be measured: {why}") from e
+
+
+def _finite_points(values: Any, where: str) -> None:
+    """Every coordinate of ``values`` (an array of points, or one point) is a finite
+    number, or :class:`FormatError` naming ``where`` and the first bad value."""
+    import numpy as np
+
+    try:
+        a = np.asarray(values, dtype=float)
+    except (TypeError, ValueError) as e:
+        raise FormatError(f"{where}: coordinates must be numbers, got {values!r}") from e
+    bad = ~np.isfinite(a)
+    if bad.any():
+        index = tuple(int(i) for i in np.argwhere(bad)[0])
+        raise FormatError(f"{where}: coordinates must be finite, got {a[index]} at {index}")
+
+
+def _check_geometry(path: Path, scenario: Any, problems: Any) -> None:
+    """The coordinates commonroad-io read are finite: lanelet bounds, obstacle positions and
+    orientations, the planning problems' states (the XML may say NaN or inf)."""
+    for lanelet in scenario.lanelet_network.lanelets:
+        where = f'{path}: <lanelet id="{lanelet.lanelet_id}">'
+        for name in ("left_vertices", "right_vertices", "center_vertices"):
+            _finite_points(getattr(lanelet, name), f"{where}: {name}")
+    tagged = [("staticObstacle", o) for o in scenario.static_obstacles]
+    tagged += [("dynamicObstacle", o) for o in scenario.dynamic_obstacles]
+    for tag, obstacle in tagged:
+        where = f'{path}: <{tag} id="{obstacle.obstacle_id}">'
+        states = [obstacle.initial_state]
+        prediction = getattr(obstacle, "prediction", None)
+        if prediction is not None and hasattr(prediction, "trajectory"):
+            states += list(prediction.trajectory.state_list)
+        for st in states:
+            step = getattr(st, "time_step", "?")
+            _finite_points(st.position, f"{where}: time step {step}: position")
+            _finite_points([getattr(st, "orientation", 0.0)], f"{where}: time step {step}")
+        shape = obstacle.obstacle_shape
+        for name in ("length", "width", "radius"):
+            if hasattr(shape, name):
+                _finite_points([getattr(shape, name)], f"{where}: shape {name}")
+        if hasattr(shape, "vertices"):
+            _finite_points(shape.vertices, f"{where}: shape vertices")
+    for problem in problems.planning_problem_dict.values():
+        where = f'{path}: <planningProblem id="{problem.planning_problem_id}">'
+        init = problem.initial_state
+        _finite_points(init.position, f"{where}: initial state position")
+        _finite_points(
+            [getattr(init, "orientation", 0.0), getattr(init, "velocity", 0.0) or 0.0],
+            f"{where}: initial state",
+        )
+
+
+def _from_commonroad(
+    path: Path,
+    scenario: Any,
+    problems: Any,
+    robot: Mapping[str, Any] | None,
+    planning_problem: int | None,
+) -> Scenario:
+    """:func:`from_commonroad` once the file is read."""
+    from shapely.geometry import box
+    from shapely.ops import unary_union  # type: ignore[import-untyped, unused-ignore]
+
     dt = float(scenario.dt)
+    if not (math.isfinite(dt) and dt > 0):
+        raise FormatError(f"{path}: <commonRoad>: timeStepSize must be a number > 0, got {dt}")
     network = scenario.lanelet_network
     if not network.lanelets:
         raise FormatError(f"{path}: <laneletNetwork>: no lanelets")
+    if not problems.planning_problem_dict:
+        raise FormatError(f"{path}: <planningProblem>: the file has no planning problem")
+    _check_geometry(path, scenario, problems)
     # the problem
     if planning_problem is None:
         problem = next(iter(problems.planning_problem_dict.values()))

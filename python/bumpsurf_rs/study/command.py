@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 import bumpsurf_rs as bs
+from bumpsurf_rs._usage import OneLineParser
 
 __all__ = ["HELP", "main"]
 
@@ -18,7 +18,7 @@ HELP = (
 
 def main(argv: list[str], prog: str = "python -m bumpsurf_rs") -> int:
     """Runs ``study ARGS...``; returns the exit code (0 done, 2 bad input)."""
-    parser = argparse.ArgumentParser(prog=f"{prog} study", description=HELP)
+    parser = OneLineParser(prog=f"{prog} study", description=HELP)
     parser.add_argument("spec", type=Path, help="The study spec (TOML, or JSON by its suffix).")
     parser.add_argument("--out", type=Path, required=True, help="The study's folder.")
     parser.add_argument("--limit", type=int, help="Run only the first N trials.")

@@ -30,6 +30,7 @@ from bumpsurf_rs.study.contacts import shapely_collisions, simulation_contacts
 __all__ = [
     "MOVER_KINDS",
     "MoverKind",
+    "PlacementFailed",
     "STANDING",
     "STUDY_SETTINGS",
     "WORLD_KINDS",
@@ -37,6 +38,7 @@ __all__ = [
     "add_movers",
     "base_world",
     "judge",
+    "placement_seed",
     "random_world",
 ]
 
@@ -81,6 +83,22 @@ def base_world(kind: str, seed: int) -> tuple[bs.Scenario, bs.PlanResult]:
     return base, bs.plan(base)
 
 
+class PlacementFailed(bs.ArgumentError):
+    """A trial's movers could not all be placed: the generator refused every kind drawn
+    for one of them (a head-on mover where the path has no straight stretch, say).
+    ``placed`` are the kinds placed before, ``asked`` how many were drawn."""
+
+    def __init__(self, message: str, placed: list[str], asked: int) -> None:
+        super().__init__(message)
+        self.placed = placed
+        self.asked = asked
+
+
+def placement_seed(trial_seed: int, mover: int, attempt: int) -> int:
+    """The seed of the ``attempt``-th try at placing mover ``mover`` of a trial."""
+    return 1000 * trial_seed + 10 * mover + attempt
+
+
 def add_movers(
     base: bs.Scenario,
     plan: bs.PlanResult,
@@ -89,10 +107,23 @@ def add_movers(
     kinds: Sequence[MoverKind] = MOVER_KINDS,
 ) -> tuple[bs.Scenario, list[str]]:
     """`base` with `count` (a uniform draw from the closed range) movers of `kinds` drawn
-    from `seed`, and the kinds placed."""
+    from `seed`, and the kinds placed. A mover whose placement the generator refuses is
+    drawn again as another kind, up to ``len(kinds)`` times; when every try is refused,
+    :class:`PlacementFailed` is raised: a mover asked for is never dropped silently."""
+    if not count[0] <= count[1] or count[0] < 0:
+        raise bs.ArgumentError(f"count: must be [least, most] with 0 <= least <= most, got {count}")
+    if not kinds:
+        raise bs.ArgumentError("kinds: must name a mover kind at least")
+    largest = placement_seed(seed, max(count[1] - 1, 0), len(kinds) - 1)
+    if seed < 0 or largest > 2**64 - 1:
+        raise bs.ArgumentError(
+            f"seed: must be >= 0 with placement seeds (1000 * seed + ...) below 2^64, got {seed}"
+        )
     rng = random.Random(seed)
     scenario, placed = base, list[str]()
-    for k in range(rng.randint(*count)):
+    asked = rng.randint(*count)
+    for k in range(asked):
+        refused: list[str] = []
         for attempt in range(len(kinds)):
             kind = rng.choice(kinds)
             try:
@@ -100,14 +131,22 @@ def add_movers(
                     scenario,
                     plan,
                     kind,
-                    seed=1000 * seed + 10 * k + attempt,
+                    seed=placement_seed(seed, k, attempt),
                     min_room=0.0,
                     max_turn=1.0,
                 )
-            except bs.ArgumentError:
+            except bs.ArgumentError as e:
+                refused.append(f"{kind}: {e}")
                 continue
             placed.append(kind)
             break
+        else:
+            raise PlacementFailed(
+                f"mover {k} of {asked} (seed {seed}): every kind drawn was refused "
+                f"({'; '.join(dict.fromkeys(refused))})",
+                placed,
+                asked,
+            )
     return scenario, placed
 
 

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any, cast
 
 import bumpsurf_rs as bs
-from bumpsurf_rs.study.encounters import MOVER_KINDS, MoverKind
+from bumpsurf_rs.study.encounters import MOVER_KINDS, MoverKind, placement_seed
 
 __all__ = ["Movers", "SpecError", "StudySpec", "Trial", "Worlds", "load_spec"]
 
@@ -30,8 +30,13 @@ __all__ = ["Movers", "SpecError", "StudySpec", "Trial", "Worlds", "load_spec"]
 MAX_TRIALS_PER_WORLD = 1000
 #: the most movers one trial may ask for
 MAX_MOVERS = 20
-#: grids larger than this are not checked point by point when the spec is read
-MAX_CHECKED_POINTS = 4096
+#: the most parameter sets a grid may hold: every one is merged into a world and checked
+#: when the spec is read (a fraction of a millisecond each), so that no combination of
+#: values is refused in the middle of a run
+MAX_GRID_POINTS = 100_000
+#: the largest seed the study derives (world, trial and placement seeds): they are stored
+#: in int64 columns and given to the core as unsigned 64-bit seeds
+MAX_SEED = 2**63 - 1
 
 
 class SpecError(bs.ScenarioError):
@@ -309,6 +314,7 @@ def _parse(data: Mapping[str, Any]) -> StudySpec:
     hi = _int("movers.count[1]", raw_count[1], lo, MAX_MOVERS)
     mover_kinds = _names("movers.kinds", m.get("kinds", list(MOVER_KINDS)), MOVER_KINDS)
     movers = Movers((lo, hi), cast(tuple[MoverKind, ...], mover_kinds))
+    _check_seeds(worlds, trials, movers)
 
     raw_scenario = top.get("scenario", {})
     if not isinstance(raw_scenario, Mapping):
@@ -325,6 +331,13 @@ def _parse(data: Mapping[str, Any]) -> StudySpec:
         if path in scenario_fields:
             raise SpecError(f"grid.{path}: is also set in [scenario]; set it in one place")
         grid.append((path, tuple(values)))
+    points = math.prod(len(values) for _, values in grid)
+    if points > MAX_GRID_POINTS:
+        sizes = " x ".join(str(len(values)) for _, values in grid)
+        raise SpecError(
+            f"grid: must hold at most {MAX_GRID_POINTS} parameter sets (each is checked when "
+            f"the spec is read), got {sizes} = {points}"
+        )
     spec = StudySpec(
         name=name,
         description=description,
@@ -336,6 +349,34 @@ def _parse(data: Mapping[str, Any]) -> StudySpec:
     )
     _check_fields(spec, scenario_fields)
     return spec
+
+
+def _check_seeds(worlds: Worlds, trials: int, movers: Movers) -> None:
+    """Every seed the study derives fits :data:`MAX_SEED`: the largest world seed
+    (``seed + kind_stride * (kinds - 1) + count - 1``), its largest trial seed and the
+    largest placement seed of that trial (:func:`bumpsurf_rs.study.encounters.placement_seed`).
+    Each field may be in range while their combination is not; the spec is refused here,
+    naming ``worlds.seed`` (or ``worlds.kind_stride`` when no seed would do)."""
+
+    def largest(seed: int) -> int:
+        world = seed + worlds.kind_stride * (len(worlds.kinds) - 1) + worlds.count - 1
+        trial = MAX_TRIALS_PER_WORLD * world + trials - 1
+        return placement_seed(trial, max(movers.count[1] - 1, 0), len(movers.kinds) - 1)
+
+    if largest(worlds.seed) <= MAX_SEED:
+        return
+    # placement seeds grow by 10^6 per world seed: the largest seed that keeps them in range
+    room = (MAX_SEED - largest(0)) // (MAX_TRIALS_PER_WORLD * MAX_TRIALS_PER_WORLD)
+    if room < 0:
+        raise SpecError(
+            f"worlds.kind_stride: {worlds.kind_stride} with {len(worlds.kinds)} kinds makes "
+            f"world seeds whose trial and placement seeds exceed {MAX_SEED} (2^63 - 1)"
+        )
+    raise SpecError(
+        f"worlds.seed: must be at most {room} with this kind_stride, kinds, count, "
+        f"trials_per_world and movers (every derived trial and placement seed fits in a "
+        f"signed 64-bit integer), got {worlds.seed}"
+    )
 
 
 def _message(e: Exception, path: str) -> str:
@@ -364,9 +405,10 @@ def _check_fields(spec: StudySpec, scenario_fields: Mapping[str, Any]) -> None:
                 template.replace(nest({path: value}))
             except bs.BumpsurfError as e:
                 raise SpecError(f"grid.{path}[{i}] = {value!r}: {_message(e, path)}") from e
-    if spec.grid_points <= MAX_CHECKED_POINTS:
-        for g in range(spec.grid_points):
-            try:
-                template.replace(nest(spec.params(g)))
-            except bs.BumpsurfError as e:
-                raise SpecError(f"grid: the parameter set {spec.params(g)}: {e}") from e
+    # rules that involve several fields (elitism < population, speed <= max_speed, ...):
+    # every parameter set, with the [scenario] fields merged in
+    for g in range(spec.grid_points):
+        try:
+            template.replace(nest(spec.params(g)))
+        except bs.BumpsurfError as e:
+            raise SpecError(f"grid: the parameter set {spec.params(g)}: {e}") from e

@@ -26,17 +26,21 @@ __all__ = ["StudyFolder"]
 
 
 def _write_atomically(path: Path, write: Any) -> None:
-    """Calls ``write(tmp_path)``, flushes the file to disk and renames it to ``path``."""
+    """Calls ``write(tmp_path)``, flushes the file to disk and renames it to ``path``; a
+    write the system refuses (a full disk, no permission) is a :class:`bumpsurf_rs.FileError`."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    write(tmp)
-    with open(tmp, "rb+") as f:
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-    directory = os.open(path.parent, os.O_RDONLY)
     try:
-        os.fsync(directory)
-    finally:
-        os.close(directory)
+        write(tmp)
+        with open(tmp, "rb+") as f:
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+        directory = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(directory)
+        finally:
+            os.close(directory)
+    except OSError as e:
+        raise bs.FileError(f"{path}: cannot write it: {e.strerror or e}") from e
 
 
 class StudyFolder:
@@ -52,8 +56,14 @@ class StudyFolder:
 
     def claim(self) -> None:
         """Makes the folder, or checks that it holds this study (its ``spec.json``), and
-        removes the temporary files of a write that was cut off."""
-        self.parts.mkdir(parents=True, exist_ok=True)
+        removes the temporary files of a write that was cut off. A folder that cannot be
+        made (a file in its place, no permission) is a :class:`bumpsurf_rs.FileError`."""
+        try:
+            self.parts.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise bs.FileError(
+                f"{self.out}: cannot make the study's folder: {e.strerror or e}"
+            ) from e
         spec_file = self.out / "spec.json"
         mine = self.spec.to_dict()
         if spec_file.exists():
@@ -69,20 +79,37 @@ class StudyFolder:
         else:
             text = json.dumps(mine, indent=2) + "\n"
             _write_atomically(spec_file, lambda p: p.write_text(text))
-        for stale in self.parts.glob(".*.tmp"):
-            stale.unlink()
+        try:
+            for stale in self.parts.glob(".*.tmp"):
+                stale.unlink()
+        except OSError as e:
+            raise bs.FileError(f"{self.parts}: cannot tidy the folder: {e.strerror or e}") from e
 
     def part_files(self) -> list[Path]:
         return sorted(self.parts.glob("part-*.parquet"))
 
     def done_ids(self) -> set[int]:
         """The ids of every trial in a part."""
-        import pyarrow.parquet as pq
 
         done: set[int] = set()
         for part in self.part_files():
-            done.update(pq.read_table(part, columns=["trial_id"]).column(0).to_pylist())
+            done.update(self._read(part, columns=["trial_id"]).column(0).to_pylist())
         return done
+
+    def _read(self, part: Path, **options: Any) -> Any:
+        """A part's table; a part that is not a whole Parquet file of this study's rows
+        (cut off by a disk that filled, edited by hand) is a :class:`bumpsurf_rs.FileError`
+        naming it: its trials are run again once it is removed."""
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        try:
+            return pq.read_table(part, **options)
+        except (OSError, pa.ArrowException, ValueError) as e:
+            why = " ".join(str(e).split())
+            raise bs.FileError(
+                f"{part}: unreadable part ({why}); remove it to run its trials again"
+            ) from e
 
     def write_part(self, rows: Sequence[dict[str, Any]]) -> Path:
         """Writes one finished chunk's rows as a part, atomically."""
@@ -105,7 +132,7 @@ class StudyFolder:
         import pyarrow.parquet as pq
 
         wanted = sorted(set(ids))
-        parts = [pq.read_table(p, schema=self.schema) for p in self.part_files()]
+        parts = [self._read(p, schema=self.schema) for p in self.part_files()]
         table = pa.concat_tables(parts) if parts else self.schema.empty_table()
         table = table.filter(pc.is_in(table["trial_id"], pa.array(wanted, pa.int64())))
         table = table.sort_by("trial_id")

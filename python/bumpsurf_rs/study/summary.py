@@ -2,7 +2,10 @@
 
 One table by world kind (with every trial as ``all``), one by mover kind (a run counts for
 every kind it holds) and one per swept parameter. Rates are over the runs that were
-simulated (a world without a feasible global path has its trials counted as *no path*).
+simulated; the trials that were not are counted apart, each by its reason
+(:data:`bumpsurf_rs.study.trials.NOT_RUN`): a world without a feasible global path (*no
+path*), a world the parameter set makes invalid (*world refused*), movers that could not
+all be placed (*movers not placed*: never a run with fewer movers than drawn).
 The text depends on the rows' deterministic columns only.
 """
 
@@ -15,6 +18,7 @@ from typing import Any
 from bumpsurf_rs.study.encounters import MOVER_KINDS
 from bumpsurf_rs.study.spec import StudySpec
 from bumpsurf_rs.study.stats import wilson
+from bumpsurf_rs.study.trials import NOT_RUN
 
 __all__ = ["RATES", "summarize"]
 
@@ -49,15 +53,25 @@ def _rate(k: int, n: int) -> str:
 
 
 def _table(title: str, groups: Sequence[tuple[str, Sequence[Row]]]) -> str:
-    head = ["trials", "no path", "runs", *(name for name, _ in RATES), "time lost, median s"]
+    not_run = {"no_path": "no path", "world_refused": "world refused"}
+    not_run["placement_failed"] = "movers not placed"
+    head = [
+        "trials",
+        *(not_run[o] for o in NOT_RUN),
+        "runs",
+        *(name for name, _ in RATES),
+        "time lost, median s",
+    ]
     lines = [
         f"| {title} | " + " | ".join(head) + " |",
         "|---" * (len(head) + 1) + "|",
     ]
     for name, rows in groups:
-        runs = [r for r in rows if r["outcome"] != "no_path"]
+        runs = [r for r in rows if r["outcome"] not in NOT_RUN]
         lost = [r["time_lost"] for r in runs if r["time_lost"] is not None]
-        cells = [str(len(rows)), str(len(rows) - len(runs)), str(len(runs))]
+        cells = [str(len(rows))]
+        cells += [str(sum(r["outcome"] == o for r in rows)) for o in NOT_RUN]
+        cells.append(str(len(runs)))
         cells += [_rate(sum(map(counts, runs)), len(runs)) for _, counts in RATES]
         cells.append(f"{statistics.median(lost):.2f}" if lost else "—")
         lines.append(f"| {name} | " + " | ".join(cells) + " |")
@@ -87,10 +101,16 @@ def summarize(spec: StudySpec, rows: Sequence[Row]) -> str:
     parts = [f"# Study `{spec.name}`"]
     if spec.description:
         parts.append(spec.description.strip())
-    runs = sum(r["outcome"] != "no_path" for r in rows)
+    runs = sum(r["outcome"] not in NOT_RUN for r in rows)
+    no_path = sum(r["outcome"] == "no_path" for r in rows)
+    refused = sum(r["outcome"] == "world_refused" for r in rows)
+    unplaced = sum(r["outcome"] == "placement_failed" for r in rows)
     parts.append(
         f"{len(rows)} of the spec's {spec.total} trials; {runs} simulated, "
-        f"{len(rows) - runs} in worlds without a feasible global path. "
+        f"{no_path} in worlds without a feasible global path"
+        + (f", {refused} in worlds the parameter set makes invalid" if refused else "")
+        + (f", {unplaced} whose movers could not all be placed" if unplaced else "")
+        + ". "
         "Each rate is the count, its share of the simulated runs and its 95% Wilson score "
         "interval. " + (_judges(rows) if rows else "")
     )

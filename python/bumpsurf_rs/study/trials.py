@@ -17,11 +17,16 @@ from typing import Any, Literal
 
 import bumpsurf_rs as bs
 from bumpsurf_rs.study.contacts import have_shapely
-from bumpsurf_rs.study.encounters import add_movers, judge, random_world
+from bumpsurf_rs.study.encounters import PlacementFailed, add_movers, judge, random_world
 from bumpsurf_rs.study.escapes import escape_existed, flagged_before
 from bumpsurf_rs.study.spec import StudySpec, Trial
 
-__all__ = ["chunks", "run_trials"]
+__all__ = ["NOT_RUN", "chunks", "run_trials"]
+
+#: the outcomes of trials that were not simulated, each counted apart in the summary: a
+#: world without a feasible global path, a world the trial's parameters make invalid
+#: (a robot too large for its start, say), movers that could not all be placed
+NOT_RUN = ("no_path", "world_refused", "placement_failed")
 
 
 def chunks(ids: Sequence[int], size: int) -> list[list[int]]:
@@ -88,17 +93,45 @@ def _escapes(
     }
 
 
+def _not_run(
+    trial: Trial,
+    outcome: str,
+    path: dict[str, Any],
+    judged_by: str,
+    kinds: list[str] | None = None,
+) -> dict[str, Any]:
+    """The row of a trial that was not simulated (an outcome of :data:`NOT_RUN`)."""
+    return {
+        **_identity(trial),
+        **path,
+        "mover_kinds": kinds or [],
+        "movers": len(kinds or []),
+        "outcome": outcome,
+        "reached_goal": False,
+        "collided": False,
+        "contacts_moving": 0,
+        "contacts_standing": 0,
+        "judged_by": judged_by,
+        "wall_time_s": 0.0,
+    }
+
+
 def _run_world(
     spec: StudySpec, trials: list[Trial], judged_by: Literal["shapely", "simulation"]
 ) -> list[dict[str, Any]]:
     """The trials of one world and parameter set."""
     first = trials[0]
-    base = random_world(
-        first.world_kind,
-        first.world_seed,
-        spec.worlds.static_count,
-        spec.changes(first.grid_index),
-    )
+    try:
+        base = random_world(
+            first.world_kind,
+            first.world_seed,
+            spec.worlds.static_count,
+            spec.changes(first.grid_index),
+        )
+    except bs.ScenarioError:
+        # the spec was checked on one world; this one refuses the parameter set
+        none = {"plan_status": None, "plan_feasible": None, "plan_length": None}
+        return [_not_run(t, "world_refused", none, judged_by) for t in trials]
     plan = bs.plan(base)
     path = {
         "plan_status": plan.status,
@@ -107,30 +140,21 @@ def _run_world(
         "plan_time_s": plan.elapsed_s,
     }
     if not plan.feasible:
-        return [
-            {
-                **_identity(t),
-                **path,
-                "mover_kinds": [],
-                "movers": 0,
-                "outcome": "no_path",
-                "reached_goal": False,
-                "collided": False,
-                "contacts_moving": 0,
-                "contacts_standing": 0,
-                "judged_by": judged_by,
-                "wall_time_s": 0.0,
-            }
-            for t in trials
-        ]
-    placed, placing = [], []
+        return [_not_run(t, "no_path", path, judged_by) for t in trials]
+    placed, placing, failed = [], [], {}
     for t in trials:
         started = time.perf_counter()
-        placed.append(add_movers(base, plan, t.trial_seed, spec.movers.count, spec.movers.kinds))
+        try:
+            placed.append(
+                (t, add_movers(base, plan, t.trial_seed, spec.movers.count, spec.movers.kinds))
+            )
+        except PlacementFailed as e:
+            failed[t.trial_id] = _not_run(t, "placement_failed", path, judged_by, e.placed)
+            continue
         placing.append(time.perf_counter() - started)
-    free, *runs = bs.simulate_many([base, *(s for s, _ in placed)], [plan] * (len(trials) + 1))
-    rows = []
-    for t, (scenario, kinds), run, placing_s in zip(trials, placed, runs, placing, strict=True):
+    free, *runs = bs.simulate_many([base, *(s for _, (s, _) in placed)], [plan] * (len(placed) + 1))
+    rows = list(failed.values())
+    for (t, (scenario, kinds)), run, placing_s in zip(placed, runs, placing, strict=True):
         started = time.perf_counter()
         judged = judge(scenario, run, kinds, judged_by)
         contacts = sorted(
@@ -170,4 +194,4 @@ def _run_world(
                 "wall_time_s": run.elapsed_s + placing_s + time.perf_counter() - started,
             }
         )
-    return rows
+    return sorted(rows, key=lambda r: int(r["trial_id"]))
