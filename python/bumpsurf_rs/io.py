@@ -10,6 +10,7 @@ file and the line or element. docs/real_data.md describes every choice.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -50,6 +51,11 @@ COMMONROAD_EGO: dict[str, float] = {
 #: Cruise speed (m/s) when the ego starts (nearly) standing: the simulated robot drives
 #: at its cruise speed from the start.
 COMMONROAD_LEAST_SPEED = 1.0
+
+#: The largest coordinate (in size) read from a CommonRoad file: areas and distances of
+#: coordinates up to it stay finite (its square is 1e300), as the grid maps' rule
+#: (src/import/grid.rs)
+MAX_COORDINATE = 1e150
 
 #: How much the lanelets are grown (m) to close the seams between neighbours whose
 #: bounds do not meet exactly; outside them is obstacle.
@@ -302,16 +308,17 @@ def from_commonroad(
     except Exception as e:  # the reader raises many kinds; all mean a bad file here
         why = " ".join(str(e).split()) or type(e).__name__
         raise FormatError(f"{path}: <commonRoad>: commonroad-io cannot read it: {why}") from e
+    from shapely.errors import GEOSException  # type: ignore[import-untyped, unused-ignore]
+
     try:
-        return _from_commonroad(path, scenario, problems, robot, planning_problem)
+        # numpy's and shapely's overflow warnings are errors here: a geometry they cannot
+        # measure is the file's fault, reported as such, not a warning on stderr
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            return _from_commonroad(path, scenario, problems, robot, planning_problem)
     except FormatError:
         raise
-    except Exception as e:
-        # shapely's GEOSException and the like from geometry the checks above let by
-        from shapely.errors import GEOSException  # type: ignore[import-untyped, unused-ignore]
-
-        if not isinstance(e, GEOSException):
-            raise
+    except (GEOSException, RuntimeWarning, FloatingPointError, OverflowError) as e:
         why = " ".join(str(e).split()) or type(e).__name__
         raise FormatError(f"{path}: <commonRoad>: its geometry cannot be measured: {why}") from e
 
@@ -325,10 +332,14 @@ def _finite_points(values: Any, where: str) -> None:
         a = np.asarray(values, dtype=float)
     except (TypeError, ValueError) as e:
         raise FormatError(f"{where}: coordinates must be numbers, got {values!r}") from e
-    bad = ~np.isfinite(a)
+    with np.errstate(all="ignore"):
+        bad = ~(np.abs(a) <= MAX_COORDINATE)
     if bad.any():
         index = tuple(int(i) for i in np.argwhere(bad)[0])
-        raise FormatError(f"{where}: coordinates must be finite, got {a[index]} at {index}")
+        raise FormatError(
+            f"{where}: coordinates must be finite and at most {MAX_COORDINATE:g} in size, "
+            f"got {a[index]} at {index}"
+        )
 
 
 def _check_geometry(path: Path, scenario: Any, problems: Any) -> None:
