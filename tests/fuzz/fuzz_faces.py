@@ -11,9 +11,18 @@ Two fuzzers run side by side, each for the whole budget, with the strategies of
   (a signal, an abort) or one call runs 60 s, the parent reports that input and starts a new
   child for the rest of the budget. A foreign exception (anything but a ``BumpsurfError``) is
   a failure, reported with the shortest input that raised it.
+  The same child fuzzes the front doors through which users bring their own data
+  (``bumpsurf_rs.io`` and the study spec): each importer on random valid files of its
+  format (MovingAI, ROS, ETH/UCY; ``tests/python/import_strategies.py``), which must
+  import to the cells and rows they describe (a silently changed input is a failure), and
+  on corrupted and extreme ones (a hostile token, a line dropped, doubled, cut or blank, a
+  declared size at its cap); CommonRoad on a corrupted tutorial file; ``StudySpec.from_dict``
+  on mutated specs, whose accepted ones must derive only seeds within int64.
 * **cli**: ``python -m bumpsurf_rs validate|plan|simulate FILE`` on mutated scenario files,
-  each under a 6 GB limit and a 60 s timeout. A failure is an exit code not in 0, 1, 2, more
-  than one line on stderr with exit 2, a traceback or a panic on stderr, or a timeout.
+  ``import movingai|grid|ethucy|commonroad`` on corrupted files with hostile options, and
+  ``study`` on mutated specs (``--limit 1``), each under a 6 GB limit and a 60 s timeout.
+  A failure is an exit code not in 0, 1, 2, more than one line on stderr with exit 2, a
+  traceback or a panic on stderr, or a timeout.
 
 Prints the inputs run per face and every distinct failure; exits 1 if there was one.
 """
@@ -154,13 +163,151 @@ def python_child(deadline: float, current: Path, report: Path) -> None:
         text = f"poses={poses!r}, include_virtual={virtual!r}"
         call("clearance", text, lambda: world.clearance(poses, virtual))
 
-    faces = [from_dict, curve, evaluate_path, clearance]
+    doors = front_doors(call, failures)
+    faces = [from_dict, curve, evaluate_path, clearance, *doors]
     while time.monotonic() < deadline:
         for face in faces:
             face()
             report.write_text(json.dumps({"counts": counts, "failures": _dump(failures)}))
             if time.monotonic() >= deadline:
                 break
+
+
+def front_doors(
+    call: Callable[[str, str, Callable[[], Any]], Any], failures: Failures
+) -> list[Any]:
+    """The importers and the study spec as fuzzed faces of the child (see the module's
+    docstring); ``call`` runs one input, ``failures`` collects what is wrong."""
+    import math
+
+    import bumpsurf_rs as bs
+    from bumpsurf_rs import study
+    from import_strategies import (
+        corrupted,
+        corrupted_bytes,
+        corrupted_xml,
+        movingai_files,
+        ros_files,
+        track_files,
+    )
+    from strategies import any_int, mutated_scenario
+
+    folder = Path(tempfile.mkdtemp(prefix="fuzz-doors-"))
+    small = study.load_spec(ROOT / "tests" / "python" / "studies" / "small.toml").to_dict()
+    extreme_sizes = st.sampled_from(["16384", "16385", "4096", "2049", "0", "-1", "1e9"])
+
+    def put(name: str, content: str | bytes) -> Path:
+        path = folder / name
+        if isinstance(content, bytes):
+            path.write_bytes(content)
+        else:
+            path.write_text(content, errors="surrogateescape")
+        return path
+
+    def blocked_area(s: Any) -> float:
+        from shapely.geometry import Polygon
+        from shapely.ops import unary_union
+
+        return float(unary_union([Polygon(o["polygon"]) for o in s.static_obstacles]).area)
+
+    @ROUND
+    @given(st.data(), movingai_files(), st.sampled_from(["none", "map", "scen", "size"]))
+    def movingai(data: Any, m: Any, which: str) -> None:
+        map_text, scen_text = m.map_text, m.scen_text
+        if which == "map":
+            map_text = data.draw(corrupted(map_text))
+        elif which == "scen":
+            scen_text = data.draw(corrupted(scen_text))
+        elif which == "size":
+            lines = map_text.split("\n")
+            lines[data.draw(st.sampled_from([1, 2]))] = (
+                f"{data.draw(st.sampled_from(['height', 'width']))} {data.draw(extreme_sizes)}"
+            )
+            map_text = "\n".join(lines)
+        cell = data.draw(st.sampled_from([2.0, 2.0, 1e-300, 1e300, 1e-12, 5e153]))
+        text = f"cell={cell!r}\nmap={map_text!r}\nscen={scen_text!r}"
+        batch = call(
+            "movingai",
+            text,
+            lambda: bs.io.from_movingai_batch(
+                put("m.map", map_text), put("m.scen", scen_text), cell_size=cell
+            ),
+        )
+        if batch is not None and which == "none" and cell == 2.0:
+            accepted = [s for _, _, s, _ in batch if s is not None]
+            if accepted and not math.isclose(
+                blocked_area(accepted[0]), m.blocked * 4.0, rel_tol=1e-9
+            ):
+                failures.add("movingai", "the blocked area is not the file's cells", text)
+
+    @ROUND
+    @given(st.data(), ros_files(), st.sampled_from(["none", "yaml", "pgm"]))
+    def ros(data: Any, g: Any, which: str) -> None:
+        yaml, pgm = g.yaml, g.pgm
+        if which == "yaml":
+            yaml = data.draw(corrupted(yaml))
+        elif which == "pgm":
+            pgm = data.draw(corrupted_bytes(pgm))
+        text = f"yaml={yaml!r}\npgm={pgm!r}"
+        ox, oy = g.origin
+        put("m.pgm", pgm)
+        s = call(
+            "ros_grid",
+            text,
+            lambda: bs.io.from_grid(put("m.yaml", yaml), (ox, oy, 0.0), (ox, oy, 0.0)),
+        )
+        if s is not None and which == "none":
+            want = sum(g.blocked) * g.resolution**2
+            if not math.isclose(blocked_area(s), want, rel_tol=1e-9, abs_tol=1e-12):
+                failures.add("ros_grid", "the blocked area is not the image's pixels", text)
+
+    @ROUND
+    @given(st.data(), track_files(), st.booleans(), st.sampled_from([0.0, 0.4, 1e308, 5.0]))
+    def ethucy(data: Any, t: Any, corrupt: bool, offset: float) -> None:
+        content = data.draw(corrupted(t.text)) if corrupt else t.text
+        text = f"time_offset={offset!r}\ntracks={content!r}"
+        s = call(
+            "ethucy",
+            text,
+            lambda: bs.io.from_ethucy(
+                put("t.txt", content), (0, 0, 0), (1, 0, 0), time_offset=offset
+            ),
+        )
+        if s is not None and not corrupt and offset == 0.0:
+            seen: dict[int, int] = {}
+            for _, pid, _, _ in t.rows:
+                seen[pid] = seen.get(pid, 0) + 1
+            points = sorted(len(m["trajectory"]) for m in s.moving_obstacles)
+            if points != sorted(n for n in seen.values() if n >= 2):
+                failures.add("ethucy", "the movers are not the file's pedestrians", text)
+
+    @ROUND
+    @given(corrupted_xml())
+    def commonroad(content: str) -> None:
+        try:
+            import commonroad  # type: ignore[import-untyped]  # noqa: F401
+        except ImportError:
+            return
+        call("commonroad", content, lambda: bs.io.from_commonroad(put("c.xml", content)))
+
+    @ROUND
+    @given(
+        mutated_scenario(small)
+        | st.fixed_dictionaries({"seed": any_int, "kind_stride": any_int, "count": any_int}).map(
+            lambda w: {**small, "worlds": {**small["worlds"], **w}}
+        )
+    )
+    def study_spec(data: dict[str, Any]) -> None:
+        spec = call("study_spec", repr(data), lambda: study.StudySpec.from_dict(data))
+        if spec is not None:
+            last = spec.trial(spec.total - 1)
+            most = study.encounters.placement_seed(
+                last.trial_seed, max(spec.movers.count[1] - 1, 0), len(spec.movers.kinds) - 1
+            )
+            if most > 2**63 - 1:
+                failures.add("study_spec", "accepted with a seed beyond int64", repr(data))
+
+    return [movingai, ros, ethucy, commonroad, study_spec]
 
 
 def _dump(failures: Failures) -> list[list[Any]]:
@@ -265,8 +412,129 @@ def fuzz_cli(seconds: float, failures: Failures, counts: dict[str, int]) -> None
         elif any(w in done.stderr for w in ("Traceback", "panicked", "PanicException")):
             failures.add(command, f"foreign error: {' | '.join(lines[-2:])}", repro)
 
+    def doors() -> None:
+        fuzz_cli_doors(deadline, failures, counts, Path(tmp.name))
+
+    threads = [threading.Thread(target=doors)]
+    for t in threads:
+        t.start()
     run_rounds(cli, deadline)
+    for t in threads:
+        t.join()
     tmp.cleanup()
+
+
+def check_run(
+    command: str, args: list[str], repro: str, failures: Failures, cwd: Path
+) -> subprocess.CompletedProcess[str] | None:
+    """Runs ``args`` under the limits; a crash, a hang, an exit code but 0, 1, 2, a
+    multi-line refusal or a traceback is a failure."""
+    try:
+        done = subprocess.run(
+            args,
+            capture_output=True,
+            text=True,
+            timeout=SECONDS,
+            cwd=cwd,
+            preexec_fn=limit_memory,
+            check=False,
+        )
+    except subprocess.TimeoutExpired:
+        failures.add(command, "timeout (60 s)", repro)
+        return None
+    lines = done.stderr.strip().splitlines()
+    if done.returncode not in (0, 1, 2):
+        failures.add(command, f"exit {done.returncode}: {' | '.join(lines[-3:])}", repro)
+    elif done.returncode == 2 and len(lines) != 1:
+        failures.add(command, f"exit 2 with {len(lines)} stderr lines", f"{repro}\n    {lines}")
+    elif any(w in done.stderr for w in ("Traceback", "panicked", "PanicException")):
+        failures.add(command, f"foreign error: {' | '.join(lines[-2:])}", repro)
+    return done
+
+
+def fuzz_cli_doors(deadline: float, failures: Failures, counts: dict[str, int], tmp: Path) -> None:
+    """``import ...`` and ``study`` on corrupted files and hostile options."""
+    from bumpsurf_rs import study
+    from import_strategies import (
+        HOSTILE,
+        corrupted,
+        corrupted_bytes,
+        corrupted_xml,
+        movingai_files,
+        ros_files,
+        track_files,
+    )
+    from strategies import mutated_scenario
+
+    folder = tmp / "doors"
+    folder.mkdir(exist_ok=True)
+    small = study.load_spec(ROOT / "tests" / "python" / "studies" / "small.toml").to_dict()
+    small["trials_per_world"] = 1
+    option = st.sampled_from(["1", "2.0", *HOSTILE])
+    python = [sys.executable, "-m", "bumpsurf_rs"]
+
+    def put(name: str, content: str | bytes) -> str:
+        path = folder / name
+        if isinstance(content, bytes):
+            path.write_bytes(content)
+        else:
+            path.write_text(content, errors="surrogateescape")
+        return str(path)
+
+    # a short round: the draws happen in the body, so a round is not cut off at the deadline
+    @settings(ROUND, max_examples=10)
+    @given(
+        st.data(),
+        st.sampled_from(["movingai", "grid", "ethucy", "commonroad", "study"]),
+        option,
+    )
+    def door(data: Any, which: str, value: str) -> None:
+        out = str(folder / "out.json")
+        if which == "movingai":
+            m = data.draw(movingai_files())
+            map_text = data.draw(corrupted(m.map_text) | st.just(m.map_text))
+            scen_text = data.draw(corrupted(m.scen_text) | st.just(m.scen_text))
+            extra = data.draw(
+                st.sampled_from(
+                    [[], ["--problem", value], ["--cell-size", value], ["--problem", "0"]]
+                )
+            )
+            args = [*python, "import", "movingai", put("m.map", map_text), "--scen",
+                    put("m.scen", scen_text), *extra, "-o", out if "--problem" in extra
+                    else str(folder / "all")]  # fmt: skip
+            repro = f"{' '.join(args[2:])}\n    map={map_text!r}\n    scen={scen_text!r}"
+        elif which == "grid":
+            g = data.draw(ros_files())
+            yaml = data.draw(corrupted(g.yaml) | st.just(g.yaml))
+            pgm = data.draw(corrupted_bytes(g.pgm) | st.just(g.pgm))
+            put("m.pgm", pgm)
+            start = data.draw(st.sampled_from(["0,0,0", f"{value},0,0", "0,0"]))
+            args = [*python, "import", "grid", put("m.yaml", yaml), "--start", start, "--goal",
+                    "0,0,0", "-o", out]  # fmt: skip
+            repro = f"{' '.join(args[2:])}\n    yaml={yaml!r}\n    pgm={pgm!r}"
+        elif which == "ethucy":
+            t = data.draw(track_files())
+            text = data.draw(corrupted(t.text) | st.just(t.text))
+            args = [*python, "import", "ethucy", put("t.txt", text), "--start", "0,0,0",
+                    "--goal", "1,0,0", "--time-offset", value, "-o", out]  # fmt: skip
+            repro = f"{' '.join(args[2:])}\n    tracks={text!r}"
+        elif which == "commonroad":
+            text = data.draw(corrupted_xml())
+            args = [*python, "import", "commonroad", put("c.xml", text), "-o", out]
+            repro = f"{' '.join(args[2:])}\n    xml={text[:3000]!r}"
+        else:
+            spec = data.draw(mutated_scenario(small))
+            target = data.draw(st.sampled_from([str(folder / "run"), put("afile", ""), "/proc/x"]))
+            args = [*python, "study", put("s.json", json.dumps(spec)), "--out", target,
+                    "--limit", data.draw(st.sampled_from(["1", value])), "--quiet",
+                    "--workers", "1"]  # fmt: skip
+            repro = f"{' '.join(args[2:])}\n    spec={json.dumps(spec)}"
+        counts[f"import {which}" if which != "study" else "study"] = (
+            counts.get(f"import {which}" if which != "study" else "study", 0) + 1
+        )
+        check_run(which, args, repro, failures, folder)
+
+    run_rounds(door, deadline)
 
 
 def main() -> int:
