@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import signal
 import sys
+import warnings
 from pathlib import Path
 
 import bumpsurf_rs as bs
@@ -132,7 +133,11 @@ def import_commonroad(argv: list[str], prog: str = PROG) -> int:
     )
     args = parser.parse_args(argv)
     try:
-        scenario = bs.io.from_commonroad(args.file, planning_problem=args.planning_problem)
+        # the reader's own warnings are not the command's output: what is wrong with the
+        # file is the one line of the error below
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            scenario = bs.io.from_commonroad(args.file, planning_problem=args.planning_problem)
     except (ImportError, bs.BumpsurfError) as e:
         print(f"bumpsurf: {' '.join(str(e).split())}", file=sys.stderr)
         return 2

@@ -302,7 +302,11 @@ def from_commonroad(
     except OSError as e:
         raise FileError(f"{path}: {e.strerror or e}") from e
     try:
-        scenario, problems = CommonRoadFileReader(str(path)).open()
+        # commonroad-io builds shapely geometry from whatever the file says: a NaN vertex
+        # warns there, and is refused by name below (_check_geometry), not as a warning
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            scenario, problems = CommonRoadFileReader(str(path)).open()
     except FormatError:
         raise
     except Exception as e:  # the reader raises many kinds; all mean a bad file here

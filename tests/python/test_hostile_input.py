@@ -209,6 +209,8 @@ def test_commonroad_failures_are_the_projects_errors(tmp_path: Path) -> None:
     ):
         bs.io.from_commonroad(write(tmp_path, "n.xml", nan))
     refused(cli("import", "commonroad", str(tmp_path / "none.xml"), "-o", "x"), r"none\.xml")
+    # commonroad-io's own warnings about the NaN are not printed: one line, the error
+    refused(cli("import", "commonroad", str(tmp_path / "n.xml"), "-o", "x"), r"left_vertices")
 
 
 # --- 5. input repaired silently ------------------------------------------------------------
