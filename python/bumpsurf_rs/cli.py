@@ -19,13 +19,14 @@ Python's own, since what they need is Python: ``plot`` and the demo's pictures
 
 from __future__ import annotations
 
-import argparse
 import signal
 import sys
+import warnings
 from pathlib import Path
 
 import bumpsurf_rs as bs
 from bumpsurf_rs._bumpsurf_rs import cli_main
+from bumpsurf_rs._usage import OneLineParser
 from bumpsurf_rs.study.command import HELP as STUDY_HELP
 from bumpsurf_rs.study.command import main as study_command
 
@@ -92,7 +93,7 @@ def _demo_pictures(
 def plot_command(argv: list[str], prog: str) -> int:
     """``plot FILE [--out DIR]``: the run's report (as ``simulate`` prints it, with the plan
     line first) and its pictures."""
-    parser = argparse.ArgumentParser(prog=f"{prog} plot", description=PYTHON_COMMANDS["plot"])
+    parser = OneLineParser(prog=f"{prog} plot", description=PYTHON_COMMANDS["plot"])
     parser.add_argument("file", type=Path, help="The scenario file (JSON).")
     parser.add_argument("--out", type=Path, default=Path("."), help="Folder for the pictures.")
     args = parser.parse_args(argv)
@@ -108,8 +109,12 @@ def plot_command(argv: list[str], prog: str) -> int:
         print(f"{prog}: {e}", file=sys.stderr)
         return 2
     print(sim.report())
-    args.out.mkdir(parents=True, exist_ok=True)
-    written = draw(scenario, sim.global_plan, sim, args.out, animate=False)
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+        written = draw(scenario, sim.global_plan, sim, args.out, animate=False)
+    except OSError as e:
+        print(f"{prog}: {args.out}: {e.strerror or e}", file=sys.stderr)
+        return 2
     print(f"wrote {', '.join(written)} to {args.out}")
     return 0 if sim.reached_goal and not sim.collided else 1
 
@@ -117,7 +122,7 @@ def plot_command(argv: list[str], prog: str) -> int:
 def import_commonroad(argv: list[str], prog: str) -> int:
     """``import commonroad FILE -o OUT [--planning-problem ID]``: a CommonRoad scenario as
     a scenario file (``bumpsurf_rs.io.from_commonroad``)."""
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog=f"{prog} import commonroad",
         description="A CommonRoad scenario (XML) as a scenario file: the road, the "
         "obstacles with their recorded trajectories, the planning problem (commonroad-io).",
@@ -129,7 +134,11 @@ def import_commonroad(argv: list[str], prog: str) -> int:
     )
     args = parser.parse_args(argv)
     try:
-        scenario = bs.io.from_commonroad(args.file, planning_problem=args.planning_problem)
+        # the reader's own warnings are not the command's output: what is wrong with the
+        # file is the one line of the error below
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            scenario = bs.io.from_commonroad(args.file, planning_problem=args.planning_problem)
     except (ImportError, bs.BumpsurfError) as e:
         print(f"{prog}: {' '.join(str(e).split())}", file=sys.stderr)
         return 2
