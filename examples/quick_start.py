@@ -76,7 +76,7 @@ def print_sim(sim: bs.SimResult) -> None:
         f"min separation {sim.min_separation:.3f}, {len(sim.local_paths)} detour(s)"
     )
     if sim.unavoidable:
-        print(f"unavoidable   {sim.unavoidable}")
+        print(f"unavoidable   {sim.unavoidable['detail']}")
 
 
 def save_pictures(

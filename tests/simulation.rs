@@ -9,20 +9,20 @@ use common::example;
 #[test]
 fn crossing_robot_first_accelerates() {
     let r = simulate(&example("crossing")).unwrap();
-    assert!(r.events.iter().any(|e| e.kind == EventKind::Accelerate));
-    assert!(r.reached_goal && !r.collided);
+    assert!(r.events.iter().any(|e| e.kind() == EventKind::Accelerate));
+    assert!(r.reached_goal() && !r.collided());
     assert!(r.speed.iter().cloned().fold(0.0, f64::max) > 1.1);
 }
 
 #[test]
 fn head_on_replans_a_five_point_detour() {
     let r = simulate(&example("head_on")).unwrap();
-    assert!(r.events.iter().any(|e| e.kind == EventKind::Replan));
+    assert!(r.events.iter().any(|e| e.kind() == EventKind::Replan));
     assert_eq!(r.local_paths.len(), 1);
     let detour = r.local_paths[0].plan.path.as_ref().unwrap();
     assert_eq!(detour.control_points.len(), 5);
     assert!(detour.evaluation.feasible);
-    assert!(r.reached_goal && !r.collided);
+    assert!(r.reached_goal() && !r.collided());
     assert!(r.min_separation > 0.0);
 }
 

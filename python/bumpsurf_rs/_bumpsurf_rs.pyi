@@ -25,6 +25,7 @@ from bumpsurf_rs.types import (
     StaticObstacleDict,
     TrackColumns,
     TrajectoryColumns,
+    UnavoidableDict,
     WorldDict,
 )
 
@@ -241,7 +242,7 @@ class SimResult:
     @property
     def outcome(self) -> Literal["reached_goal", "collision", "timeout", "no_path"]: ...
     @property
-    def unavoidable(self) -> str | None: ...
+    def unavoidable(self) -> UnavoidableDict | None: ...
     @property
     def time_to_goal(self) -> float | None: ...
     @property

@@ -10,23 +10,40 @@ import numpy.typing as npt
 
 __all__ = [
     "Action",
+    "AssessedEvent",
     "AssessmentArrays",
     "AssessmentColumns",
     "AttemptDict",
+    "ClearedEvent",
+    "CollisionEvent",
     "DecisionDict",
+    "DetectedEvent",
+    "DetourFailure",
     "Encounter",
+    "EscapeEvent",
     "EventDict",
+    "EventKind",
     "FloatArray",
+    "GoalEvent",
     "MovingObstacleDict",
     "PlannerDict",
     "PoseDict",
+    "ReplanEvent",
+    "ResumeEvent",
+    "ResumeWhy",
     "RobotDict",
+    "SafetyBrakeEvent",
     "ScenarioDict",
     "SimDict",
+    "SpeedEvent",
+    "SpeedWhy",
     "StaticObstacleDict",
+    "TimeoutEvent",
     "TrackColumns",
-    "TrajectoryPointDict",
     "TrajectoryColumns",
+    "TrajectoryPointDict",
+    "UnavoidableDict",
+    "UnavoidableEvent",
     "WorldDict",
 ]
 
@@ -186,10 +203,179 @@ class AssessmentColumns(TypedDict):
     action: list[Action]
 
 
-class EventDict(TypedDict):
+EventKind: TypeAlias = Literal[
+    "detected",
+    "assessed",
+    "accelerate",
+    "decelerate",
+    "hold",
+    "emergency_brake",
+    "safety_brake",
+    "unavoidable",
+    "escape",
+    "replan",
+    "resume",
+    "cleared",
+    "collision",
+    "goal",
+    "timeout",
+]
+"""The kinds of events (``SimResult.events``); each kind's fields are its ``TypedDict``."""
+
+DetourFailure: TypeAlias = Literal[
+    "vanished", "too_close", "no_rejoin", "infeasible", "no_way_out", "meets_mover"
+]
+"""Why a detour asked for was not driven."""
+
+SpeedWhy: TypeAlias = Literal["decision", "no_detour", "route_suffices"]
+"""Why a speed command was taken: the decision's command changed, a detour asked for could
+not be driven, or driving on along the route keeps the margin."""
+
+ResumeWhy: TypeAlias = Literal[
+    "decision",
+    "no_detour",
+    "route_suffices",
+    "rejoined_global_path",
+    "safety_brake_released",
+    "escape_released",
+    "way_out_again",
+    "escape_exists",
+]
+"""Why the robot resumed: back to cruise speed (for a ``SpeedWhy``), or a guard let go."""
+
+
+class _EventBase(TypedDict):
     t: float
     obstacle: int | None
-    kind: str
     ttc: float | None
     probability: float | None
+    detail: str
+    """The line a reader sees, made from the event's fields."""
+
+
+class DetectedEvent(_EventBase):
+    kind: Literal["detected"]
+    distance: float
+
+
+class AssessedEvent(_EventBase):
+    kind: Literal["assessed"]
+    encounter: Encounter
+    action: Action
+    planned_around: bool
+    detour_checked: bool
+    detour_broken: bool
+
+
+class _SpeedFields(_EventBase):
+    command: Literal["accelerate", "decelerate", "emergency_brake", "hold", "cruise"] | None
+    a: float | None
+    formula: float | None
+    speed: float | None
+    failure: DetourFailure | None
+    meets: int | None
+    reason: str | None
+
+
+class SpeedEvent(_SpeedFields):
+    kind: Literal["accelerate", "decelerate", "hold", "emergency_brake"]
+    why: SpeedWhy
+
+
+class ResumeEvent(_SpeedFields):
+    kind: Literal["resume"]
+    why: ResumeWhy
+
+
+class SafetyBrakeEvent(_EventBase):
+    kind: Literal["safety_brake"]
+    overridden: float
+    within: float
+    brake: float
+
+
+class UnavoidableEvent(_EventBase):
+    kind: Literal["unavoidable"]
+    within: float
+    cause: Literal["braking_hit_while_moving", "no_escape"]
+    widest_shift: float | None
+    max_speed: float | None
+
+
+class EscapeEvent(_EventBase):
+    kind: Literal["escape"]
+    policy: Literal["go", "stop_then_go", "pull_over"]
+    speed: float
+    resume_at: float | None
+    stop_at: float | None
+    manoeuvre: Literal["on_route", "race", "shift", "turn_out"]
+    offset: float | None
+    hold: float | None
+    sharp: bool | None
+    side: Literal["left", "right"] | None
+    over: float | None
+    why: Literal["threat", "unblock"]
+    stood: float | None
+
+
+class ReplanEvent(_EventBase):
+    kind: Literal["replan"]
+    what: Literal["detour", "global_path", "no_global_path"]
+    control_points: int | None
+    length: float | None
+    planning_ms: float | None
+    around: list[int] | None
+    kept: float | None
+    d_safe: float | None
+    failure: Literal["too_close", "not_found"] | None
+    room: float | None
+    reason: str | None
+
+
+class ClearedEvent(_EventBase):
+    kind: Literal["cleared"]
+    why: Literal["clear", "left_range"]
+    encounter: Encounter | None
+
+
+class CollisionEvent(_EventBase):
+    kind: Literal["collision"]
+    touched: Literal["static", "mover"]
+
+
+class GoalEvent(_EventBase):
+    kind: Literal["goal"]
+
+
+class TimeoutEvent(_EventBase):
+    kind: Literal["timeout"]
+    t_max: float
+
+
+EventDict: TypeAlias = (
+    DetectedEvent
+    | AssessedEvent
+    | SpeedEvent
+    | ResumeEvent
+    | SafetyBrakeEvent
+    | UnavoidableEvent
+    | EscapeEvent
+    | ReplanEvent
+    | ClearedEvent
+    | CollisionEvent
+    | GoalEvent
+    | TimeoutEvent
+)
+"""One event of ``SimResult.events``: its kind tells which fields it has."""
+
+
+class UnavoidableDict(TypedDict):
+    """``SimResult.unavoidable``: the contact the method found it could not avoid."""
+
+    t: float
+    obstacle: int
+    within: float
+    cause: Literal["braking_hit_while_moving", "no_escape"]
+    widest_shift: float | None
+    max_speed: float | None
     detail: str

@@ -155,7 +155,7 @@ pub fn plan(args: PlanArgs, face: &mut Face<'_>) -> Result<(), Failure> {
 
 /// Success of a run: the goal reached without a collision.
 fn succeeded(result: &SimResult) -> Result<(), Failure> {
-    if result.reached_goal && !result.collided {
+    if result.reached_goal() && !result.collided() {
         Ok(())
     } else {
         Err(Failure::Unsuccessful)

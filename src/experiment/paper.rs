@@ -160,7 +160,7 @@ pub fn paper_experiment(seed: u64, cancel: &Cancel) -> Result<(Scenario, PlanRes
                     }
                 };
             let run = simulate_cancellable(&candidate, Some(global.clone()), cancel)?;
-            if run.reached_goal && !run.collided && !run.local_paths.is_empty() {
+            if run.reached_goal() && !run.collided() && !run.local_paths.is_empty() {
                 return Ok((candidate, global));
             }
             fallback.get_or_insert(candidate);

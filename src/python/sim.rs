@@ -213,13 +213,13 @@ impl PySimResult {
     /// Whether the robot reached the goal.
     #[getter]
     fn reached_goal(&self) -> bool {
-        self.inner.reached_goal
+        self.inner.reached_goal()
     }
 
     /// Whether the robot's rectangle touched any obstacle.
     #[getter]
     fn collided(&self) -> bool {
-        self.inner.collided
+        self.inner.collided()
     }
 
     /// `"reached_goal"`, `"collision"`, `"timeout"` or `"no_path"`.
@@ -228,10 +228,12 @@ impl PySimResult {
         self.inner.outcome.as_str()
     }
 
-    /// Why the encounter could not be avoided by the method, when that was found out.
+    /// Why the encounter could not be avoided by the method, when that was found out and
+    /// still held at the end: a dict `t, obstacle, within, cause, widest_shift, max_speed,
+    /// detail`, or None.
     #[getter]
-    fn unavoidable(&self) -> Option<String> {
-        self.inner.unavoidable.clone()
+    fn unavoidable<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        from_json(py, &self.value["unavoidable"])
     }
 
     /// Time of arrival, or None.
@@ -305,7 +307,8 @@ impl PySimResult {
             .collect()
     }
 
-    /// What happened: dicts with `t, obstacle, kind, ttc, probability, detail`.
+    /// What happened: dicts with `t, obstacle, kind, ttc, probability, detail` and the
+    /// fields of their kind.
     #[getter]
     fn events<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         from_json(py, &self.value["events"])
@@ -348,7 +351,7 @@ impl PySimResult {
         format!(
             "SimResult(outcome={:?}, collided={}, time_to_goal={:?}, events={})",
             self.inner.outcome.as_str(),
-            self.inner.collided,
+            self.inner.collided(),
             self.inner.time_to_goal,
             self.inner.events.len()
         )

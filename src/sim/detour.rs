@@ -3,9 +3,12 @@
 //! path from the robot to a rejoin point of the global path beyond it, retried with more
 //! search and wider lanes before the robot gives up and keeps its speed command.
 
+use super::event_data::{DetourFailure, Replanned};
+use super::result::LocalPath;
 use super::safety::first_contact_while_moving;
-use super::stepper::Stepper;
-use super::LocalPath;
+use super::sensing::Perception;
+use super::settings::{CLEAR_AHEAD_LENGTHS, DETOUR_ATTEMPTS};
+use super::state::Stepper;
 use crate::decision::Mover;
 use crate::ga::GaConfig;
 use crate::geometry::Pose2;
@@ -17,21 +20,6 @@ use crate::path::Route;
 use crate::planner::PlanRequest;
 use crate::Result;
 
-/// How far ahead of the robot's front the obstacle's lane stops, in robot lengths, so the
-/// detour has room to leave the lane.
-const CLEAR_AHEAD_LENGTHS: f64 = 5.0;
-
-/// The detour attempts, in order: (passing buffer in robot lengths, multiples of the
-/// configured generations, multiples of the configured population).
-const DETOUR_ATTEMPTS: [(f64, usize, usize); 6] = [
-    (2.0, 1, 1),
-    (2.0, 3, 1),
-    (2.0, 2, 2),
-    (4.0, 2, 2),
-    (2.0, 4, 2),
-    (6.0, 3, 1),
-];
-
 impl Stepper<'_> {
     /// Plans and splices a detour around `obstacle`'s lane; `Err(why)` when none is found.
     #[allow(clippy::too_many_arguments)]
@@ -40,13 +28,13 @@ impl Stepper<'_> {
         t: f64,
         s: f64,
         pose: &Pose2,
-        movers: &[Option<Mover>],
+        seen: &Perception,
         obstacle: usize,
         route: &mut Route,
         global: &Route,
-    ) -> Result<std::result::Result<String, String>> {
-        let Some(m) = movers[obstacle] else {
-            return Ok(Err("obstacle vanished".into()));
+    ) -> Result<std::result::Result<Replanned, DetourFailure>> {
+        let Some(m) = seen.movers[obstacle] else {
+            return Ok(Err(DetourFailure::Vanished));
         };
         let robot = Mover::new(*pose, self.limits.cruise, self.footprint);
         let margin = self.params.safety_margin;
@@ -68,8 +56,8 @@ impl Stepper<'_> {
                 ..request.ga
             },
         };
-        let mut why = String::from("too close to leave the obstacle's line");
-        let sensed = self.sensed(t, pose, movers);
+        let mut why = DetourFailure::TooClose;
+        let sensed = &seen.known[..];
         // whether the route keeps a way out or an escape: asked once, if at all
         let mut route_is_better: Option<bool> = None;
         // more generations, a larger population, a wider passing buffer, before giving up
@@ -88,7 +76,7 @@ impl Stepper<'_> {
             };
             let (rejoin_s, _) = global.project(&pass.rejoin);
             if rejoin_s <= here_s + clear_ahead {
-                why = "no point of the global path to rejoin beyond the obstacle".into();
+                why = DetourFailure::NoRejoin;
                 continue;
             }
             let mut attempt = config.clone();
@@ -105,10 +93,9 @@ impl Stepper<'_> {
                 self.cancel,
             )?;
             let Some(path) = planned.path.as_ref().filter(|p| p.evaluation.feasible) else {
-                why = format!(
-                    "no feasible detour: {}",
-                    planned.reason.clone().unwrap_or_default()
-                );
+                why = DetourFailure::Infeasible {
+                    reason: planned.reason.clone().unwrap_or_default(),
+                };
                 continue;
             };
             let detour = Route::from_control_points(&path.control_points, self.route_spacing())?;
@@ -136,35 +123,33 @@ impl Stepper<'_> {
             // mover while moving (the fallback the next step relies on)
             let brake = self.profile(s, self.last_speed, -l.max_decel);
             let meets = meets.or_else(|| {
-                first_contact_while_moving(&candidate, &brake, &self.footprint, &sensed)
+                first_contact_while_moving(&candidate, &brake, &self.footprint, sensed)
                     .map(|(j, _)| j)
             });
             // nor may it take away the way out, or the escape, the robot has on its route
             let v = self.last_speed;
-            if meets.is_none() && !self.keeps_way_out(&candidate, s, v, &sensed) {
+            if meets.is_none() && !self.keeps_way_out(&candidate, s, v, sensed) {
                 let better = *route_is_better.get_or_insert_with(|| {
-                    self.keeps_way_out(route, s, v, &sensed)
-                        || self.has_escape(t, route, s, v, &sensed, obstacle)
+                    self.keeps_way_out(route, s, v, sensed)
+                        || self.has_escape(t, route, s, v, sensed, obstacle)
                 });
                 if better {
-                    why = "the detour would leave the robot no way out".into();
+                    why = DetourFailure::NoWayOut;
                     continue;
                 }
             }
             if let Some(j) = meets {
-                why = if j == obstacle {
-                    "the detour would meet the obstacle on its way".into()
-                } else {
-                    format!("the detour would meet obstacle {j} on its way")
+                why = DetourFailure::Meets {
+                    obstacle: j,
+                    own: j == obstacle,
                 };
                 continue;
             }
-            let detail = format!(
-                "detour of {} control points, length {:.2}, planned in {:.1} ms",
-                path.control_points.len(),
-                path.evaluation.length,
-                planned.elapsed_s * 1e3
-            );
+            let detail = Replanned::Detour {
+                control_points: path.control_points.len(),
+                length: path.evaluation.length,
+                planning_ms: planned.elapsed_s * 1e3,
+            };
             *route = candidate;
             self.detour_for = Some((obstacle, s + detour.length()));
             self.result.local_paths.push(LocalPath {

@@ -13,25 +13,47 @@
 //! obstacle, moving (oriented boxes through parry) and static, and a collision is reported
 //! as it happened: the simulation stops there.
 
+mod carry_out;
+mod decide;
 mod detour;
 mod escape;
+mod event;
+mod event_data;
+mod event_json;
+mod event_text;
+#[cfg(test)]
+mod guard_tests;
 mod manoeuvre;
+mod memory;
+mod motion;
+mod passive;
 mod replan;
 mod result;
 pub mod safety;
+mod search;
 pub mod sensing;
-mod stepper;
+mod settings;
+mod state;
+mod step;
+mod unblock;
+mod way_out;
 
 pub use crate::path::Route;
-pub use result::{AssessmentTrack, Event, EventKind, LocalPath, Outcome, SimResult, Track};
+pub use event::{Event, What};
+pub use event_data::{
+    DetourFailure, EscapeWhy, EventKind, GlobalPathFailure, Manoeuvre, Replanned, ResumeWhy,
+    SpeedCause, SpeedCommand, Unavoidable, UnavoidableCause,
+};
+pub use manoeuvre::Policy;
+pub use motion::mover_pose;
+pub use result::{AssessmentTrack, LocalPath, Outcome, SimResult, Track};
 
 use crate::cancel::Cancel;
-use crate::geometry::Pose2;
 use crate::planner::PlanResult;
-use crate::scenario::{MovingObstacle, Scenario, TrajectoryPoint};
+use crate::scenario::Scenario;
 use crate::world::World;
 use crate::{Error, Result};
-use stepper::Stepper;
+use state::Stepper;
 
 /// Plans the global path of a scenario, then simulates it.
 ///
@@ -45,8 +67,8 @@ use stepper::Stepper;
 /// let mut scenario = bumpsurf::scenario::Scenario::load(file)?;
 /// scenario.planner.generations = 30; // a straight path needs few
 /// let run = bumpsurf::sim::simulate(&scenario)?;
-/// assert!(run.reached_goal && !run.collided);
-/// assert!(run.events.iter().any(|e| e.kind == bumpsurf::sim::EventKind::Accelerate));
+/// assert!(run.reached_goal() && !run.collided());
+/// assert!(run.events.iter().any(|e| e.kind() == bumpsurf::sim::EventKind::Accelerate));
 /// println!("{}", run.report()); // what `bumpsurf simulate` prints
 /// # Ok::<(), bumpsurf::Error>(())
 /// ```
@@ -77,41 +99,6 @@ pub fn simulate_cancellable(
     Ok(result)
 }
 
-/// The obstacle's pose at time `t`, `None` before it appears (and, for a recorded one,
-/// after its last point).
-pub fn mover_pose(m: &MovingObstacle, t: f64) -> Option<Pose2> {
-    if let Some(points) = &m.trajectory {
-        return trajectory_pose(points, t);
-    }
-    (t >= m.t0).then(|| {
-        let d = m.speed * (t - m.t0);
-        Pose2::new(m.x + d * m.theta.cos(), m.y + d * m.theta.sin(), m.theta)
-    })
-}
-
-/// A recorded trajectory's pose at `t`: linear in position between its points, the
-/// heading along the shorter arc; `None` outside its first and last times.
-fn trajectory_pose(points: &[TrajectoryPoint], t: f64) -> Option<Pose2> {
-    let (first, last) = (points.first()?, points.last()?);
-    if !(t >= first.t && t <= last.t) {
-        return None;
-    }
-    // the last point with p.t <= t
-    let i = points.partition_point(|p| p.t <= t).saturating_sub(1);
-    let a = &points[i];
-    let Some(b) = points.get(i + 1) else {
-        return Some(Pose2::new(a.x, a.y, a.theta));
-    };
-    let f = (t - a.t) / (b.t - a.t);
-    let turn = (b.theta - a.theta + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
-        - std::f64::consts::PI;
-    Some(Pose2::new(
-        a.x + f * (b.x - a.x),
-        a.y + f * (b.y - a.y),
-        a.theta + f * turn,
-    ))
-}
-
 /// Simulates a scenario along an already planned global path.
 pub fn simulate_with_plan(scenario: &Scenario, global: PlanResult) -> Result<SimResult> {
     drive(scenario, global, &Cancel::new())
@@ -136,36 +123,4 @@ fn drive(scenario: &Scenario, global: PlanResult, cancel: &Cancel) -> Result<Sim
     sim.run(global_route)?;
     sim.result.elapsed_s = started.elapsed().as_secs_f64();
     Ok(sim.result)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_recorded_mover_is_interpolated_and_absent_outside_its_times() {
-        let point = |t: f64, x: f64, theta: f64| TrajectoryPoint {
-            t,
-            x,
-            y: 0.0,
-            theta,
-            speed: None,
-        };
-        // the heading crosses ±π: the shorter way round, not through 0
-        let m = MovingObstacle::recorded(
-            vec![point(1.0, 0.0, 3.0), point(3.0, 4.0, -3.0)],
-            (None, None, None),
-        );
-        assert_eq!(m.speed, 2.0);
-        assert!(mover_pose(&m, 0.99).is_none() && mover_pose(&m, 3.01).is_none());
-        let mid = mover_pose(&m, 2.0).unwrap();
-        assert!((mid.x - 2.0).abs() < 1e-12);
-        let turned = mid.theta.rem_euclid(std::f64::consts::TAU);
-        assert!(
-            (turned - std::f64::consts::PI).abs() < 1e-12,
-            "{}",
-            mid.theta
-        );
-        assert_eq!(mover_pose(&m, 3.0).unwrap().x, 4.0);
-    }
 }

@@ -8,8 +8,14 @@
 
 use std::ops::ControlFlow;
 
-use super::stepper::Stepper;
-use super::{EventKind, LocalPath};
+use super::event::What;
+
+use super::event_data::{GlobalPathFailure, Replanned};
+use super::result::LocalPath;
+use super::settings::{
+    LEAST_ROOM, LONGER_BEFORE_STUCK, REPLAN_EFFORT, ROOM_KEPT, SEED_STRIDE, STATIONARY,
+};
+use super::state::{Replan, Stepper};
 use crate::decision::Mover;
 use crate::geometry::Pose2;
 use crate::path::Route;
@@ -17,34 +23,6 @@ use crate::planner::plan_with_observer;
 use crate::scenario::{Pose, StaticObstacle};
 use crate::world::World;
 use crate::Result;
-
-/// Movers slower than this fraction of cruise speed count as standing for the replan.
-const STATIONARY: f64 = 0.02;
-/// How much longer than the rest of its route a new path may be while the robot is
-/// still slowing down behind what blocks it (once it has stood a while, any length).
-const LONGER_BEFORE_STUCK: f64 = 1.25;
-/// The search of a replan, in multiples of the planner's generations and population:
-/// the scenario's first, then a larger one (a standing robot's start is a hard one: its
-/// heading is fixed, often towards what blocks it).
-const REPLAN_EFFORT: [(usize, usize); 2] = [(1, 1), (3, 2)];
-/// How much the seed of a replan's GA differs from the global plan's, per replan (each
-/// replan its own stream of random numbers, the same in every run of the scenario).
-const SEED_STRIDE: u64 = 7_919;
-/// A robot standing closer than `d_safe` to an obstacle plans with this fraction of the
-/// room it has as the margin,
-const ROOM_KEPT: f64 = 0.9;
-/// unless the room is below this fraction of `d_safe`: no path starts that close.
-const LEAST_ROOM: f64 = 0.2;
-
-/// A replan once tried: around which standing movers, from which arc of which route
-/// (known by its length: a detour since changes it), and whether the robot stood by then.
-#[derive(Debug, Clone, PartialEq)]
-pub(super) struct Replan {
-    around: Vec<usize>,
-    from: f64,
-    route_length: f64,
-    stuck: bool,
-}
 
 impl Stepper<'_> {
     /// Whether mover `m` stands, for the replan (see [`STATIONARY`]).
@@ -120,24 +98,15 @@ impl Stepper<'_> {
         // room it has (a path must keep its margin from its first pose on)
         let room = World::new(&scenario)?.clearance(pose, true);
         let d_safe = scenario.planner.d_safe;
-        let names = around
-            .iter()
-            .map(|i| i.to_string())
-            .collect::<Vec<_>>()
-            .join(", ");
         if room < d_safe {
             if room < LEAST_ROOM * d_safe {
-                self.event(
-                    t,
-                    Some(around[0]),
-                    EventKind::Replan,
-                    None,
-                    format!(
-                        "no new global path around the standing obstacle(s) {names}: the robot \
-                         stands {room:.3} from an obstacle or a filled passage, too close to \
-                         start a path"
-                    ),
-                );
+                let what = What::Replan(Replanned::NoGlobalPath {
+                    around: around.clone(),
+                    failure: GlobalPathFailure::TooClose { room },
+                    kept: None,
+                    d_safe,
+                });
+                self.event(t, Some(around[0]), None, what);
                 return Ok(None);
             }
             scenario.planner.d_safe = ROOM_KEPT * room;
@@ -159,25 +128,16 @@ impl Stepper<'_> {
             }
         }
         let planned = planned.expect("at least one replan attempt");
-        let margin = if scenario.planner.d_safe < d_safe {
-            format!(
-                ", keeping {:.3} from obstacles (the robot stands that close; d_safe {d_safe})",
-                scenario.planner.d_safe
-            )
-        } else {
-            String::new()
-        };
+        let kept = (scenario.planner.d_safe < d_safe).then_some(scenario.planner.d_safe);
         let Some(path) = planned.path.as_ref().filter(|p| p.evaluation.feasible) else {
-            let why = planned.reason.clone().unwrap_or_default();
-            self.event(
-                t,
-                Some(around[0]),
-                EventKind::Replan,
-                None,
-                format!(
-                    "no new global path around the standing obstacle(s) {names}{margin}: {why}"
-                ),
-            );
+            let reason = planned.reason.clone().unwrap_or_default();
+            let what = What::Replan(Replanned::NoGlobalPath {
+                around: around.clone(),
+                failure: GlobalPathFailure::NotFound { reason },
+                kept,
+                d_safe,
+            });
+            self.event(t, Some(around[0]), None, what);
             return Ok(None);
         };
         let new = Route::from_control_points(&path.control_points, self.route_spacing())?;
@@ -191,19 +151,15 @@ impl Stepper<'_> {
             self.replans.pop();
             return Ok(None);
         }
-        self.event(
-            t,
-            Some(around[0]),
-            EventKind::Replan,
-            None,
-            format!(
-                "a new global path around the standing obstacle(s) {names}: {} control points, \
-                 length {:.2}, planned in {:.1} ms{margin}",
-                path.control_points.len(),
-                path.evaluation.length,
-                planned.elapsed_s * 1e3
-            ),
-        );
+        let what = What::Replan(Replanned::GlobalPath {
+            around: around.clone(),
+            control_points: path.control_points.len(),
+            length: path.evaluation.length,
+            planning_ms: planned.elapsed_s * 1e3,
+            kept,
+            d_safe,
+        });
+        self.event(t, Some(around[0]), None, what);
         // the first standing mover's rectangle stands for what the path avoids
         let (_, first) = still[0];
         let lane = first.footprint.corners(&first.pose).to_vec();
@@ -214,7 +170,7 @@ impl Stepper<'_> {
             plan: planned,
         });
         for &i in &around {
-            self.planned_around[i] = true;
+            self.memory[i].planned_around = true;
         }
         Ok(Some(candidate))
     }

@@ -4,8 +4,10 @@
 use parry2d_f64::na::Point2;
 use serde_json::{json, Value};
 
+use super::event::Event;
+
+use super::event_data::Unavoidable;
 use crate::geometry::Pose2;
-use crate::local::Command;
 use crate::planner::PlanResult;
 
 /// How a run ended.
@@ -30,119 +32,6 @@ impl Outcome {
             Outcome::Timeout => "timeout",
             Outcome::NoPath => "no_path",
         }
-    }
-}
-
-/// What an [`Event`] records.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum EventKind {
-    /// A moving obstacle came into sensor range.
-    Detected,
-    /// The decision algorithm's action for an obstacle changed.
-    Assessed,
-    /// The robot speeds up.
-    Accelerate,
-    /// The robot slows down.
-    Decelerate,
-    /// The robot keeps its speed until cruising is safe again.
-    Hold,
-    /// The robot brakes at its hardest.
-    EmergencyBrake,
-    /// The passive-safety check overrides the command: one more step of it would leave
-    /// the robot unable to stop before touching a sensed mover.
-    SafetyBrake,
-    /// Contact while moving cannot be avoided any more by braking: logged before it.
-    Unavoidable,
-    /// Neither braking to rest nor driving on keeps clear of a mover: the robot takes
-    /// an escape (a shift to one side, a speed) that does.
-    Escape,
-    /// A detour was planned and is driven, or a new global path around standing
-    /// obstacles was planned (or found to be missing).
-    Replan,
-    /// Back to cruise speed, or back on the global path after a detour.
-    Resume,
-    /// An obstacle no longer threatens the robot.
-    Cleared,
-    /// The robot touched an obstacle.
-    Collision,
-    /// The robot reached the goal.
-    Goal,
-    /// `t_max` passed.
-    Timeout,
-}
-
-impl EventKind {
-    /// The name used in JSON, Python and the CLI.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            EventKind::Detected => "detected",
-            EventKind::Assessed => "assessed",
-            EventKind::Accelerate => "accelerate",
-            EventKind::Decelerate => "decelerate",
-            EventKind::Hold => "hold",
-            EventKind::EmergencyBrake => "emergency_brake",
-            EventKind::SafetyBrake => "safety_brake",
-            EventKind::Unavoidable => "unavoidable",
-            EventKind::Escape => "escape",
-            EventKind::Replan => "replan",
-            EventKind::Resume => "resume",
-            EventKind::Cleared => "cleared",
-            EventKind::Collision => "collision",
-            EventKind::Goal => "goal",
-            EventKind::Timeout => "timeout",
-        }
-    }
-
-    /// The event a change to `command` is logged as.
-    pub fn of_command(command: &Command) -> Self {
-        match command {
-            Command::EmergencyBrake => EventKind::EmergencyBrake,
-            Command::Detour { .. } => EventKind::Replan,
-            Command::Decelerate(_) => EventKind::Decelerate,
-            Command::Accelerate(_) => EventKind::Accelerate,
-            Command::Hold => EventKind::Hold,
-            Command::Cruise => EventKind::Resume,
-        }
-    }
-}
-
-/// One thing that happened.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Event {
-    /// When (s).
-    pub t: f64,
-    /// Which moving obstacle (index in the scenario), if any.
-    pub obstacle: Option<usize>,
-    /// What kind of thing.
-    pub kind: EventKind,
-    /// The obstacle's TTC then, if assessed.
-    pub ttc: Option<f64>,
-    /// The obstacle's probability of collision then, if assessed.
-    pub probability: Option<f64>,
-    /// A short explanation.
-    pub detail: String,
-}
-
-impl Event {
-    /// The event as one line of a log: time, who, what, TTC and P when assessed, detail.
-    pub fn line(&self) -> String {
-        let who = self
-            .obstacle
-            .map_or("robot".to_string(), |i| format!("obstacle {i}"));
-        let ttc = self
-            .ttc
-            .filter(|x| x.is_finite())
-            .map_or(String::new(), |x| format!(" ttc {x:.2} s"));
-        let p = self
-            .probability
-            .map_or(String::new(), |x| format!(" P {x:.2}"));
-        format!(
-            "t {:6.2}  {:<11} {:<16}{ttc}{p}  {}",
-            self.t,
-            who,
-            self.kind.as_str(),
-            self.detail
-        )
     }
 }
 
@@ -199,15 +88,12 @@ pub struct LocalPath {
 /// The outcome of a simulation.
 #[derive(Debug, Clone)]
 pub struct SimResult {
-    /// Whether the robot reached the goal.
-    pub reached_goal: bool,
-    /// Whether the robot's rectangle touched an obstacle.
-    pub collided: bool,
-    /// How the run ended.
+    /// How the run ended (stored once: [`SimResult::reached_goal`] and
+    /// [`SimResult::collided`] derive from it).
     pub outcome: Outcome,
-    /// Why the encounter could not be avoided by the method, when that was found out (an
-    /// oncoming obstacle in the robot's lane and no feasible detour: braking cannot help).
-    pub unavoidable: Option<String>,
+    /// Why the encounter could not be avoided by the method, when that was found out and
+    /// still held at the end (braking at once is hit while moving, and no escape exists).
+    pub unavoidable: Option<Unavoidable>,
     /// Time of arrival at the goal.
     pub time_to_goal: Option<f64>,
     /// Smallest distance between the robot's rectangle and a moving obstacle's.
@@ -238,8 +124,6 @@ impl SimResult {
     /// The result of a run of `n` movers along `global` that has not started yet.
     pub(super) fn before_start(global: PlanResult, n: usize) -> Self {
         SimResult {
-            reached_goal: false,
-            collided: false,
             outcome: Outcome::Timeout,
             unavoidable: None,
             time_to_goal: None,
@@ -257,13 +141,23 @@ impl SimResult {
         }
     }
 
+    /// Whether the robot reached the goal.
+    pub fn reached_goal(&self) -> bool {
+        self.outcome == Outcome::ReachedGoal
+    }
+
+    /// Whether the robot's rectangle touched an obstacle.
+    pub fn collided(&self) -> bool {
+        self.outcome == Outcome::Collision
+    }
+
     /// The outcome in one line.
     pub fn outcome_line(&self) -> String {
         let mut line = format!(
             "{}: reached goal {}, collided {}, time to goal {}, min separation {:.3}, max path deviation {:.3}, {} detour(s), {:.2} s",
             self.outcome.as_str(),
-            self.reached_goal,
-            self.collided,
+            self.reached_goal(),
+            self.collided(),
             self.time_to_goal
                 .map_or("-".to_string(), |t| format!("{t:.2} s")),
             self.min_separation,
@@ -273,7 +167,7 @@ impl SimResult {
         );
         if let Some(why) = &self.unavoidable {
             line.push_str("\nunavoidable: ");
-            line.push_str(why);
+            line.push_str(&why.text());
         }
         line
     }
@@ -290,10 +184,10 @@ impl SimResult {
     pub fn to_value(&self) -> Value {
         let finite = |x: f64| if x.is_finite() { Some(x) } else { None };
         json!({
-            "reached_goal": self.reached_goal,
-            "collided": self.collided,
+            "reached_goal": self.reached_goal(),
+            "collided": self.collided(),
             "outcome": self.outcome.as_str(),
-            "unavoidable": self.unavoidable,
+            "unavoidable": self.unavoidable.as_ref().map(Unavoidable::to_value),
             "time_to_goal": self.time_to_goal,
             "min_separation": finite(self.min_separation),
             "max_path_deviation": self.max_path_deviation,
@@ -310,10 +204,7 @@ impl SimResult {
                 "probability": a.probability, "action": a.action,
                 "collision_area": a.collision_area.iter().map(|c| c.map(|c| c.map(|p| [p.x, p.y]))).collect::<Vec<_>>(),
             })).collect::<Vec<_>>(),
-            "events": self.events.iter().map(|e| json!({
-                "t": e.t, "obstacle": e.obstacle, "kind": e.kind.as_str(),
-                "ttc": e.ttc.and_then(finite), "probability": e.probability, "detail": e.detail,
-            })).collect::<Vec<_>>(),
+            "events": self.events.iter().map(Event::to_value).collect::<Vec<_>>(),
             "global_path": self.global_plan.to_value(),
             "local_paths": self.local_paths.iter().map(|l| {
                 let mut v = l.plan.to_value();

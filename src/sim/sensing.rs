@@ -26,6 +26,17 @@ pub const WINDOW: usize = 3;
 /// the mover keeps its sensed orientation.
 const STANDING: f64 = 1e-3;
 
+/// What the robot senses in one step, computed once and handed to every stage after it.
+#[derive(Debug, Clone)]
+pub(crate) struct Perception {
+    /// Every mover as sensed now (its present pose and estimated velocity), `None` while
+    /// it is absent.
+    pub(crate) movers: Vec<Option<Mover>>,
+    /// The movers the robot knows of, with their indices: those in sensor range as
+    /// sensed, and tracked ones out of range, predicted from their last sensing.
+    pub(crate) known: Vec<(usize, Mover)>,
+}
+
 /// The positions sensed of every mover in the last steps.
 #[derive(Debug, Clone)]
 pub struct Sensor {

@@ -100,3 +100,30 @@ def random_star(rng: np.random.Generator, center: np.ndarray, radius: float) -> 
 @pytest.fixture
 def rng() -> np.random.Generator:
     return np.random.default_rng(20211909844)
+
+
+@pytest.fixture(autouse=True)
+def every_run_is_driven(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Every run a test simulates in this process, through ``bs.simulate`` or
+    ``bs.simulate_many`` (studies with one worker included), is checked by the motion
+    oracle (no step faster than ``max_speed`` or sharper than the steering limit, from the
+    poses alone) and its events against their kinds' ``TypedDict``s
+    (``motion_oracle.py``)."""
+    from motion_oracle import assert_drivable_run
+
+    simulate, simulate_many = bs.simulate, bs.simulate_many
+
+    def checked_simulate(scenario: bs.Scenario, *args: Any, **kwargs: Any) -> bs.SimResult:
+        run = simulate(scenario, *args, **kwargs)
+        assert_drivable_run(dict(scenario.robot), run)
+        return run
+
+    def checked_many(scenarios: Any, *args: Any, **kwargs: Any) -> list[bs.SimResult]:
+        scenarios = list(scenarios)
+        runs = simulate_many(scenarios, *args, **kwargs)
+        for scenario, run in zip(scenarios, runs, strict=True):
+            assert_drivable_run(dict(scenario.robot), run)
+        return runs
+
+    monkeypatch.setattr(bs, "simulate", checked_simulate)
+    monkeypatch.setattr(bs, "simulate_many", checked_many)

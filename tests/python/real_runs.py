@@ -75,7 +75,7 @@ def simulate_checked(scenario: bs.Scenario, label: str, mode: str) -> Run:
         outcome=r.outcome,
         reached_goal=r.reached_goal,
         reported_collision=r.collided,
-        unavoidable=r.unavoidable,
+        unavoidable=r.unavoidable["detail"] if r.unavoidable else None,
         movers=len(s.moving_obstacles),
         elapsed_s=r.elapsed_s,
     )

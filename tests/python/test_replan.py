@@ -54,8 +54,9 @@ def _through_upper(poses: Any) -> bool:
     return sum(ys) / len(ys) > 2.5
 
 
-def _details(run: bs.SimResult, kind: str) -> list[str]:
-    return [e["detail"] for e in run.events if e["kind"] == kind]
+def _replans(run: bs.SimResult, what: str) -> list[dict[str, Any]]:
+    """The ``replan`` events of one sort: ``detour``, ``global_path`` or ``no_global_path``."""
+    return [dict(e) for e in run.events if e["kind"] == "replan" and e["what"] == what]
 
 
 def test_a_car_parked_across_the_planned_passage_is_passed_by_the_other() -> None:
@@ -67,8 +68,8 @@ def test_a_car_parked_across_the_planned_passage_is_passed_by_the_other() -> Non
         d["moving_obstacles"] = [_car_across(3.95 if upper else -0.1)]
         scenario = bs.Scenario.from_dict(d)
         run = bs.simulate(scenario, plan=plan)
-        replans = [x for x in _details(run, "replan") if "new global path" in x]
-        assert replans and replans[0].startswith("a new global path around"), run.events
+        replans = _replans(run, "global_path")
+        assert replans and replans[0]["around"] == [0], run.events
         assert run.reached_goal, (seed, run.outcome, replans)
         tr = run.trajectory
         driven = list(zip(tr["x"], tr["y"], strict=True))
@@ -92,10 +93,7 @@ def test_with_no_other_way_the_robot_waits_behind_the_car_and_says_why() -> None
     scenario = bs.Scenario.from_dict(d)
     run = bs.simulate(scenario, plan=plan)
     assert run.outcome == "timeout" and not run.reached_goal
-    assert any(
-        x.startswith("no new global path around the standing obstacle(s) 0")
-        for x in _details(run, "replan")
-    ), run.events
+    assert any(e["around"] == [0] for e in _replans(run, "no_global_path")), run.events
     assert shapely_collisions(scenario, run) == []
     # it stands short of the car, in the passage's mouth
     assert max(run.trajectory["x"]) < 6.0
@@ -117,15 +115,13 @@ def test_a_robot_that_pulled_over_short_of_a_parked_car_looks_again_and_arrives(
     assert "stationary" in kinds
     run = bs.simulate(scenario, plan=plan)
     escapes = [e for e in run.events if e["kind"] == "escape"]
-    pulled_over = [e["t"] for e in escapes if e["detail"].endswith("pulls over and stands")]
-    assert pulled_over, escapes
-    replanned_after = [
-        e
-        for e in run.events
-        if e["kind"] == "replan"
-        and e["detail"].startswith("a new global path")
-        and e["t"] > pulled_over[-1]
+    pulled_over = [
+        e["t"]
+        for e in escapes
+        if e["policy"] == "pull_over" and e["manoeuvre"] in ("on_route", "shift")
     ]
+    assert pulled_over, escapes
+    replanned_after = [e for e in _replans(run, "global_path") if e["t"] > pulled_over[-1]]
     assert replanned_after, run.events
     assert run.reached_goal, run.outcome
     assert shapely_collisions(scenario, run) == []

@@ -179,8 +179,8 @@ def test_paper_experiment_accelerates_for_the_crossing_then_detours_head_on() ->
     r = bs.simulate(s, global_plan)
     assessed = [e for e in r.events if e["kind"] == "assessed"]
     first_on = {i: next(e for e in assessed if e["obstacle"] == i) for i in (0, 1)}
-    assert first_on[0]["detail"] == "crossing: accelerate"
-    assert first_on[1]["detail"] == "head_on: replan"
+    assert (first_on[0]["encounter"], first_on[0]["action"]) == ("crossing", "accelerate")
+    assert (first_on[1]["encounter"], first_on[1]["action"]) == ("head_on", "replan")
     assert r.trajectory["v"].max() > 1.1  # it sped up
     assert [lp["obstacle"] for lp in r.local_paths] == [1]
     assert len(r.local_paths[0]["control_points"]) == 5
@@ -284,8 +284,9 @@ def test_a_head_on_mover_on_a_lane_beside_the_route_is_passed_on_the_route() -> 
     # 0.4 beside: the paper's rule calls it head-on and asks for a detour, but the route
     # at cruise speed keeps the safety margin (0.1) from it: no detour is planned
     scenario, run = _head_on_beside(0.4)
-    details = [e["detail"] for e in run.events]
-    assert any(x.startswith("no detour: driving on along the route at 1.00") for x in details)
+    assert any(e.get("why") == "route_suffices" and e.get("speed") == 1.0 for e in run.events), (
+        run.events
+    )
     assert "replan" not in kinds(run) and run.local_paths == []
     assert run.reached_goal and shapely_collisions(scenario, run) == []
     assert _closest_approach(scenario, run) >= scenario.decision["safety_margin"]
@@ -294,3 +295,21 @@ def test_a_head_on_mover_on_a_lane_beside_the_route_is_passed_on_the_route() -> 
     assert "replan" in kinds(run) and len(run.local_paths) == 1
     assert run.reached_goal and shapely_collisions(scenario, run) == []
     assert _closest_approach(scenario, run) >= scenario.decision["safety_margin"]
+
+
+def test_the_motion_oracle_finds_a_jump_and_a_turn_on_the_spot() -> None:
+    """The oracle every run is checked by (``motion_oracle.py``, from the poses alone):
+    a pose 0.43 away after 0.05 s at ``max_speed`` 2 is a jump, a heading turned by 0.1
+    over 0.01 a turn sharper than the steering allows, a straight drive at 1 neither."""
+    from motion_oracle import assert_drivable_motion
+
+    robot = dict(bs.Scenario.load(SCENARIOS / "crossing.json").robot)
+    t = np.arange(5) * 0.05
+    straight = {"t": t, "x": t * 1.0, "y": np.zeros(5), "theta": np.zeros(5)}
+    assert_drivable_motion(robot, straight)
+    jump = dict(straight, y=np.array([0.0, 0.0, 0.43, 0.43, 0.43]))
+    with pytest.raises(AssertionError, match="faster than max_speed"):
+        assert_drivable_motion(robot, jump)
+    turn = dict(straight, x=t * 0.2, theta=np.array([0.0, 0.0, 0.1, 0.1, 0.1]))
+    with pytest.raises(AssertionError, match="sharper than the steering limit"):
+        assert_drivable_motion(robot, turn)

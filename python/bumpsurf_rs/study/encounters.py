@@ -134,7 +134,8 @@ def judge(
     """The run's contacts (by shapely unless `judged_by` is ``"simulation"``), each told
     apart by the robot's speed then."""
     times, speeds = run.trajectory["t"], run.trajectory["v"]
-    judged = Judged(kinds, run.outcome, unavoidable=run.unavoidable, judged_by=judged_by)
+    why = run.unavoidable["detail"] if run.unavoidable else None
+    judged = Judged(kinds, run.outcome, unavoidable=why, judged_by=judged_by)
     judged.reached_goal = run.reached_goal
     contacts = (
         shapely_collisions(scenario, run) if judged_by == "shapely" else simulation_contacts(run)

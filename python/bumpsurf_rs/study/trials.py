@@ -158,7 +158,7 @@ def _run_world(
                 "first_contact_t": first_t,
                 "first_contact_obstacle": first_obstacle,
                 "first_contact_moving": first_moving,
-                "unavoidable": run.unavoidable,
+                "unavoidable": run.unavoidable["detail"] if run.unavoidable else None,
                 **escapes,
                 "time_to_goal": run.time_to_goal,
                 "free_time_to_goal": free.time_to_goal,

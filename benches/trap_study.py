@@ -1,0 +1,121 @@
+"""Encounters outside the safety study's mix: larger robots, more and faster movers.
+
+    python benches/trap_study.py [--runs N] [--workers W] [--out FILE]
+
+Each run is a random world of an open kind (``sparse``, ``cluttered``, ``nonconvex``,
+``nonsquare``, in turn), with the study's GA and sensor range (``studies/safety.toml``), a
+robot 1.0 or 1.3 times the standard size (every other world), its global path, and 4 to 7
+movers placed on it by the study's generator (``bumpsurf_rs.study.encounters``), each
+crossing, head-on, overtaking or from-behind mover then sped up by a factor drawn from 1
+to 2 (up to twice the study's speeds). The movers go where the placement put them, only
+faster: many of these encounters have no escape (a standing obstacle ahead, a faster
+mover behind), which is what they are for. Every contact is found by shapely
+(``bumpsurf_rs.study.contacts``) and told apart by the robot's speed then, as in the
+study; the last line counts the runs, the contacts while moving (which the trap rule,
+docs/method.md §4.4, is there to keep at none) and the runs whose motion the trajectory
+oracle of the tests (``tests/python/motion_oracle.py``) refuses. Fully determined by
+``--runs``: the same rows with any number of workers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import bumpsurf_rs as bs
+from bumpsurf_rs.study.encounters import STUDY_SETTINGS, add_movers, judge, random_world
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
+from motion_oracle import assert_drivable_run  # noqa: E402
+
+KINDS = ("sparse", "cluttered", "nonconvex", "nonsquare")
+MOVER_KINDS = ("crossing", "head_on", "overtaking", "from_behind", "slow_ahead", "stationary")
+SPED_UP = {"crossing", "head_on", "overtaking", "from_behind"}
+#: the standard robot's size (the random worlds' robot), scaled for the larger one
+SIZE_FIELDS = ("length", "width", "wheelbase", "rear_overhang")
+TRIALS_PER_WORLD = 10
+
+
+def scaled(robot: dict[str, Any], factor: float) -> dict[str, float]:
+    return {k: float(robot[k]) * factor for k in SIZE_FIELDS}
+
+
+def world_runs(world: int) -> list[dict[str, Any]]:
+    """The runs of world `world`: its kind, robot size and plan, then its trials."""
+    kind = KINDS[world % len(KINDS)]
+    seed = 50_000 + world
+    scale = 1.3 if world % 2 else 1.0
+    base = random_world(kind, seed, None, (STUDY_SETTINGS,))
+    base = base.replace({"robot": scaled(dict(base.robot), scale)})
+    plan = bs.plan(base)
+    rows = []
+    for trial in range(TRIALS_PER_WORLD):
+        trial_seed = 1000 * seed + trial
+        row: dict[str, Any] = {"world": world, "kind": kind, "scale": scale, "trial": trial}
+        if not plan.feasible:
+            rows.append({**row, "outcome": "no_path"})
+            continue
+        placed, kinds = add_movers(base, plan, trial_seed, (4, 7), MOVER_KINDS)
+        rng = random.Random(trial_seed)
+        d = placed.to_dict()
+        for m, mover_kind in zip(d["moving_obstacles"], kinds, strict=True):
+            if mover_kind in SPED_UP:
+                m["speed"] = float(m["speed"]) * rng.uniform(1.0, 2.0)
+        scenario = bs.Scenario.from_dict(d)
+        run = bs.simulate(scenario, plan=plan)
+        try:
+            assert_drivable_run(dict(scenario.robot), run)
+            motion = None
+        except AssertionError as e:
+            motion = str(e)
+        judged = judge(scenario, run, kinds)
+        rows.append(
+            {
+                **row,
+                "movers": kinds,
+                "outcome": run.outcome,
+                "contacts_moving": len(judged.contacts_moving),
+                "contacts_standing": len(judged.contacts_standing),
+                "unavoidable": run.unavoidable is not None,
+                "motion_oracle": motion,
+            }
+        )
+    return rows
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--runs", type=int, default=1000)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", type=Path)
+    args = parser.parse_args()
+    worlds = range(-(-args.runs // TRIALS_PER_WORLD))
+    with ProcessPoolExecutor(args.workers) as pool:
+        rows = [r for rs in pool.map(world_runs, worlds) for r in rs][: args.runs]
+    if args.out:
+        args.out.write_text("".join(json.dumps(r, sort_keys=True) + "\n" for r in rows))
+    simulated = [r for r in rows if r["outcome"] != "no_path"]
+    moving = [r for r in simulated if r["contacts_moving"]]
+    standing = [r for r in simulated if r["contacts_standing"] and not r["contacts_moving"]]
+    for r in moving:
+        print("contact while moving:", json.dumps(r, sort_keys=True))
+    undrivable = [r for r in simulated if r["motion_oracle"]]
+    for r in undrivable:
+        print("motion oracle:", json.dumps(r, sort_keys=True))
+    print(
+        f"{len(rows)} runs, {len(simulated)} simulated: {len(moving)} with a contact while "
+        f"moving, {len(standing)} only standing, "
+        f"{sum(r['outcome'] == 'reached_goal' for r in simulated)} reached the goal, "
+        f"{sum(r['unavoidable'] for r in simulated)} flagged unavoidable, "
+        f"{len(undrivable)} refused by the motion oracle"
+    )
+    return 1 if moving or undrivable else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

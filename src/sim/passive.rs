@@ -1,0 +1,129 @@
+//! Perception and the passive-safety guard (docs/method.md §4.3): what the robot senses,
+//! computed once a step, and the check that one more step of the command leaves it able
+//! to brake to rest touching no sensed mover.
+
+use super::event::What;
+
+use super::event_data::{ResumeWhy, Unavoidable, UnavoidableCause};
+use super::safety::{first_contact_while_moving, BrakingProfile};
+use super::sensing::Perception;
+use super::state::Stepper;
+use crate::decision::Mover;
+use crate::geometry::Pose2;
+use crate::path::Route;
+
+impl Stepper<'_> {
+    /// What the robot senses at time `t` from `pose` of the movers present (`truth`),
+    /// computed once a step: every later stage reads it, none senses again.
+    pub(super) fn perceive(&mut self, t: f64, pose: &Pose2, truth: &[Option<Mover>]) -> Perception {
+        let movers = self
+            .sensor
+            .sense(t, pose, &self.scenario.moving_obstacles, truth);
+        let known = self.known(t, pose, &movers);
+        Perception { movers, known }
+    }
+
+    /// What the robot knows of the movers at time `t`, with their indices: those in
+    /// sensor range of `pose` as sensed, and those sensed before and out of range since,
+    /// predicted from their last sensing at constant velocity (a track, as a vehicle's
+    /// tracker keeps one) while they may still come within twice the range. Updates the
+    /// tracks.
+    pub(super) fn known(
+        &mut self,
+        t: f64,
+        pose: &Pose2,
+        movers: &[Option<Mover>],
+    ) -> Vec<(usize, Mover)> {
+        let range = self.scenario.robot.sensor_range;
+        let here = pose.position();
+        let mut out = Vec::new();
+        for (i, m) in movers.iter().enumerate() {
+            if let Some(m) = m.filter(|m| (m.pose.position() - here).norm() <= range) {
+                self.memory[i].track = Some((t, m));
+                out.push((i, m));
+            } else if let Some((seen, last)) = self.memory[i].track {
+                let mut m = last;
+                let d = last.speed * (t - seen);
+                m.pose.x += d * last.pose.heading().x;
+                m.pose.y += d * last.pose.heading().y;
+                if (m.pose.position() - here).norm() <= 2.0 * range {
+                    out.push((i, m));
+                }
+            }
+        }
+        out
+    }
+
+    /// One control step at `a` from arc `s` at speed `v`, then braking to rest.
+    pub(super) fn profile(&self, s: f64, v: f64, a: f64) -> BrakingProfile {
+        let l = &self.limits;
+        BrakingProfile::new(s, v, a, self.scenario.sim.dt, l.max_speed, l.max_decel)
+    }
+
+    /// The passive-safety check (see [`super::safety`]): `a` when, after one step at it,
+    /// the robot can still brake to rest touching no sensed mover; the hardest braking
+    /// otherwise, logged, and flagged `unavoidable` when even that cannot stop in time.
+    /// Where even braking at once cannot keep a mover coming from behind off, and `a`
+    /// keeps a way out, `a` stands: passive safety is out of reach there, and the way out
+    /// is the safer motion.
+    pub(super) fn passively_safe(
+        &mut self,
+        a: f64,
+        t: f64,
+        (route, s): (&Route, f64),
+        pose: &Pose2,
+        v: f64,
+        sensed: &[(usize, Mover)],
+    ) -> f64 {
+        let brake = -self.limits.max_decel;
+        let (footprint, profile_of, seen) =
+            (self.footprint, |a: f64| self.profile(s, v, a), sensed);
+        let contact =
+            move |a: f64| first_contact_while_moving(route, &profile_of(a), &footprint, seen);
+        let threat = if a > brake { contact(a) } else { None };
+        // even braking at once: asked only when the command brakes or must be overridden
+        let when_braking = (a <= brake || threat.is_some())
+            .then(|| contact(brake))
+            .flatten();
+        // Braking cannot keep a mover coming from behind off while the robot moves: the
+        // brake only brings it sooner, so the command stands where it keeps a way out,
+        // and the active check takes over. (Ahead, braking at least slows the contact.)
+        let from_behind = |j: usize| {
+            sensed.iter().any(|(i, m)| {
+                *i == j && (m.pose.position() - pose.position()).dot(&pose.heading()) < 0.0
+            })
+        };
+        let active = when_braking.is_some_and(|(j, _)| from_behind(j))
+            && self.way_out_after(a, route, s, v, sensed);
+        if let Some((j, when)) = when_braking.filter(|_| !active) {
+            if self.result.unavoidable.is_none() {
+                let why = Unavoidable {
+                    t,
+                    obstacle: j,
+                    within: when,
+                    cause: UnavoidableCause::BrakingHitWhileMoving,
+                };
+                self.event(t, Some(j), None, What::Unavoidable(why.clone()));
+                self.result.unavoidable = Some(why);
+            }
+        }
+        let threat = threat.filter(|_| !active);
+        let Some((i, when)) = threat else {
+            if let Some(i) = self.safety_braking.take() {
+                let why = What::Resume(ResumeWhy::SafetyBrakeReleased);
+                self.event(t, Some(i), None, why);
+            }
+            return a;
+        };
+        if self.safety_braking.is_none() {
+            let what = What::SafetyBrake {
+                overridden: a,
+                within: when,
+                brake,
+            };
+            self.event(t, Some(i), None, what);
+        }
+        self.safety_braking = Some(i);
+        brake
+    }
+}

@@ -1,0 +1,157 @@
+//! The state of one run: the world it reads (scenario, static world, movers' shapes),
+//! the robot's own state (its speed, command, route memory, the escape or detour it
+//! drives, its memory of every mover) and what the run records. The stages of a step
+//! (docs/method.md §4) are methods on it, each in its own file; only this file and
+//! those stages' results change it.
+
+use super::event::What;
+
+use super::event_data::{EscapeWhy, Manoeuvre};
+use super::manoeuvre::{Policy, Shift};
+use super::memory::MoverMemory;
+use super::result::SimResult;
+use super::sensing::Sensor;
+use crate::cancel::Cancel;
+use crate::decision::DecisionParams;
+use crate::geometry::Footprint;
+use crate::local::{Command, SpeedLimits};
+use crate::path::Route;
+use crate::planner::{PlanRequest, PlanResult};
+use crate::scenario::Scenario;
+use crate::world::World;
+
+/// The state of one run.
+pub(super) struct Stepper<'a> {
+    pub(super) scenario: &'a Scenario,
+    pub(super) world: &'a World,
+    pub(super) cancel: &'a Cancel,
+    pub(super) footprint: Footprint,
+    pub(super) shapes: Vec<Footprint>,
+    pub(super) params: DecisionParams,
+    pub(super) limits: SpeedLimits,
+    pub(super) result: SimResult,
+    /// What the robot keeps of every mover, one record each (see [`MoverMemory`]).
+    pub(super) memory: Vec<MoverMemory>,
+    /// The obstacle a detour is being driven for, and the route arc where it ends.
+    pub(super) detour_for: Option<(usize, f64)>,
+    pub(super) last_command: Command,
+    /// The robot's speed at the current step.
+    pub(super) last_speed: f64,
+    /// The speed command to keep if the detour tried instead of it cannot be planned.
+    pub(super) fallback: Option<Command>,
+    /// The obstacle a detour was asked for and not needed, the route keeping clear of
+    /// every sensed mover (see [`Stepper::route_suffices`]): the robot drives on along it
+    /// while that holds and the obstacle is not clear.
+    pub(super) route_kept: Option<usize>,
+    /// The mover the passive-safety check brakes for, while it does.
+    pub(super) safety_braking: Option<usize>,
+    /// The escape being driven, if any (see [`super::escape`]).
+    pub(super) escape: Option<Escape>,
+    /// The time before which no new escape is searched after a failed search.
+    pub(super) escape_retry: f64,
+    /// Whether the last search for an escape from a threat found none: the robot stands
+    /// (the trap rule) until a way out or an escape exists again.
+    pub(super) trapped: bool,
+    /// The route's curvature bound, `tan(max_steer) / wheelbase`.
+    pub(super) max_curvature: f64,
+    /// Since when the robot has stood still, if it does.
+    pub(super) standing_since: Option<f64>,
+    /// The shifted lane an escape put the robot in, until it is back on its route.
+    pub(super) lane: Option<Lane>,
+    /// What the robot senses of the movers: the decisions read them through it.
+    pub(super) sensor: Sensor,
+    /// The new global paths tried so far (see [`super::replan`]).
+    pub(super) replans: Vec<Replan>,
+    /// A new global path from the last step's replan, for the loop to take up: the route
+    /// that detours rejoin from then on.
+    pub(super) new_global: Option<Route>,
+}
+
+impl<'a> Stepper<'a> {
+    /// A run of `scenario` in `world` along `global`, before its first step: every
+    /// setting read from the scenario in one place.
+    pub(super) fn new(
+        scenario: &'a Scenario,
+        world: &'a World,
+        cancel: &'a Cancel,
+        global: PlanResult,
+    ) -> Self {
+        let r = &scenario.robot;
+        let n = scenario.moving_obstacles.len();
+        Stepper {
+            scenario,
+            world,
+            cancel,
+            footprint: r.footprint(),
+            shapes: scenario
+                .moving_obstacles
+                .iter()
+                .map(|m| m.footprint(r))
+                .collect(),
+            params: DecisionParams::of_scenario(scenario),
+            limits: SpeedLimits::of_robot(r),
+            result: SimResult::before_start(global, n),
+            memory: vec![MoverMemory::default(); n],
+            detour_for: None,
+            last_command: Command::Cruise,
+            last_speed: r.speed,
+            fallback: None,
+            route_kept: None,
+            safety_braking: None,
+            escape: None,
+            escape_retry: 0.0,
+            trapped: false,
+            max_curvature: PlanRequest::from_scenario(scenario).limits.max_curvature,
+            standing_since: None,
+            lane: None,
+            sensor: Sensor::new(n, r.sensor_range),
+            replans: Vec::new(),
+            new_global: None,
+        }
+    }
+}
+
+/// The escape being driven: its speed policy along the route it put in place.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Escape {
+    /// The speed policy.
+    pub(super) policy: Policy,
+    /// The mover that made it necessary.
+    pub(super) obstacle: usize,
+    /// The arc where a shifted route is back on the route it left (where it started,
+    /// for an escape on the route itself).
+    pub(super) back: f64,
+    /// Whether it gets a robot that stood in its way going again (kept until `back`).
+    pub(super) unblocks: bool,
+    /// The shifted lane it drives, if it left its route.
+    pub(super) lane: Option<Lane>,
+}
+
+impl Escape {
+    /// The event of taking it on `manoeuvre`, for `why`.
+    pub(super) fn what(&self, manoeuvre: Manoeuvre, why: EscapeWhy) -> What {
+        What::Escape {
+            policy: self.policy,
+            manoeuvre,
+            why,
+        }
+    }
+}
+
+/// A route shifted sideways and back: the route it left, where, and how.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Lane {
+    pub(super) base: Route,
+    pub(super) s0: f64,
+    pub(super) shift: Shift,
+}
+
+/// A replan once tried: around which standing movers, from which arc of which route
+/// (known by its length: a detour since changes it), and whether the robot stood by then.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Replan {
+    pub(super) around: Vec<usize>,
+    pub(super) from: f64,
+    pub(super) route_length: f64,
+    pub(super) stuck: bool,
+}
