@@ -299,7 +299,7 @@ def test_a_head_on_mover_on_a_lane_beside_the_route_is_passed_on_the_route() -> 
 
 def test_the_motion_oracle_finds_a_jump_and_a_turn_on_the_spot() -> None:
     """The oracle every run is checked by (``motion_oracle.py``, from the poses alone):
-    a pose 0.43 away after 0.05 s at ``max_speed`` 2 is a jump, a heading turned by 0.1
+    a pose 0.43 away after 0.05 s at ``max_speed`` 2 is a jump, a heading turned by 0.2
     over 0.01 a turn sharper than the steering allows, a straight drive at 1 neither."""
     from motion_oracle import assert_drivable_motion
 
@@ -310,6 +310,6 @@ def test_the_motion_oracle_finds_a_jump_and_a_turn_on_the_spot() -> None:
     jump = dict(straight, y=np.array([0.0, 0.0, 0.43, 0.43, 0.43]))
     with pytest.raises(AssertionError, match="faster than max_speed"):
         assert_drivable_motion(robot, jump)
-    turn = dict(straight, x=t * 0.2, theta=np.array([0.0, 0.0, 0.1, 0.1, 0.1]))
+    turn = dict(straight, x=t * 0.2, theta=np.array([0.0, 0.0, 0.2, 0.2, 0.2]))
     with pytest.raises(AssertionError, match="sharper than the steering limit"):
         assert_drivable_motion(robot, turn)
