@@ -12,8 +12,10 @@ faster: many of these encounters have no escape (a standing obstacle ahead, a fa
 mover behind), which is what they are for. Every contact is found by shapely
 (``bumpsurf_rs.study.contacts``) and told apart by the robot's speed then, as in the
 study; the last line counts the runs, the contacts while moving (which the trap rule,
-docs/method.md §4.4, is there to keep at none) and the runs whose motion the trajectory
-oracle of the tests (``tests/python/motion_oracle.py``) refuses. Fully determined by
+docs/method.md §4.4, is there to keep at none; those of runs in which braking from the
+very first step is already hit while moving, a mover placed too close once sped up, are
+counted apart) and the runs whose motion the trajectory oracle of the tests
+(``tests/python/motion_oracle.py``) refuses. Fully determined by
 ``--runs``: the same rows with any number of workers.
 """
 
@@ -82,6 +84,12 @@ def world_runs(world: int) -> list[dict[str, Any]]:
                 "contacts_moving": len(judged.contacts_moving),
                 "contacts_standing": len(judged.contacts_standing),
                 "unavoidable": run.unavoidable is not None,
+                "hit_at_start": any(
+                    e["kind"] == "unavoidable"
+                    and e["t"] == 0.0
+                    and e["cause"] == "braking_hit_while_moving"
+                    for e in run.events
+                ),
                 "motion_oracle": motion,
             }
         )
@@ -95,12 +103,25 @@ def main() -> int:
     parser.add_argument("--out", type=Path)
     args = parser.parse_args()
     worlds = range(-(-args.runs // TRIALS_PER_WORLD))
+    rows: list[dict[str, Any]] = []
     with ProcessPoolExecutor(args.workers) as pool:
-        rows = [r for rs in pool.map(world_runs, worlds) for r in rs][: args.runs]
+        for rs in pool.map(world_runs, worlds):
+            rows += rs
+            moving = [r for r in rows if r.get("contacts_moving")]
+            late = sum(1 for r in moving if not r["hit_at_start"])
+            print(
+                f"{len(rows)} runs, {len(moving)} with a contact while moving, {late} of them "
+                "not already unavoidable braking from the first step",
+                file=sys.stderr,
+            )
+    rows = rows[: args.runs]
     if args.out:
         args.out.write_text("".join(json.dumps(r, sort_keys=True) + "\n" for r in rows))
     simulated = [r for r in rows if r["outcome"] != "no_path"]
-    moving = [r for r in simulated if r["contacts_moving"]]
+    # a mover placed (then sped up) so close that braking from the first step is hit while
+    # moving gives no chance: counted apart
+    at_start = [r for r in simulated if r["contacts_moving"] and r["hit_at_start"]]
+    moving = [r for r in simulated if r["contacts_moving"] and not r["hit_at_start"]]
     standing = [r for r in simulated if r["contacts_standing"] and not r["contacts_moving"]]
     for r in moving:
         print("contact while moving:", json.dumps(r, sort_keys=True))
@@ -109,7 +130,8 @@ def main() -> int:
         print("motion oracle:", json.dumps(r, sort_keys=True))
     print(
         f"{len(rows)} runs, {len(simulated)} simulated: {len(moving)} with a contact while "
-        f"moving, {len(standing)} only standing, "
+        f"moving (and {len(at_start)} already unavoidable braking from the first step), "
+        f"{len(standing)} only standing, "
         f"{sum(r['outcome'] == 'reached_goal' for r in simulated)} reached the goal, "
         f"{sum(r['unavoidable'] for r in simulated)} flagged unavoidable, "
         f"{len(undrivable)} refused by the motion oracle"
