@@ -19,6 +19,7 @@ from bumpsurf_rs._bumpsurf_rs import (
     FileError,
     FormatError,
     Scenario,
+    ScenarioError,
     import_ethucy,
     import_grid,
     import_movingai,
@@ -480,4 +481,9 @@ def _from_commonroad(
         "static_obstacles": static,
         "moving_obstacles": movers,
     }
-    return Scenario.from_dict(data)
+    try:
+        return Scenario.from_dict(data)
+    except ScenarioError as e:
+        # what the file describes is not a valid scenario (a goal on an obstacle, say):
+        # the same error, naming the file it came from
+        raise ScenarioError(f"{path}: {e}") from e
