@@ -28,8 +28,13 @@ from import_strategies import (
 from shapely.geometry import Point, Polygon
 from shapely.ops import unary_union
 
+#: derandomized: the suite sees the same examples on every run (scripts/fuzz.sh explores)
 PROPERTY = settings(
-    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow], database=None
+    max_examples=40,
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+    database=None,
+    derandomize=True,
 )
 #: where a file-format error may point: a line, or the part of a file without lines
 PLACES = ("line ", "end of file", "header", "pixels", "pixel ", "map", "<")
