@@ -131,36 +131,52 @@ def test_python_only_subcommands_run_through_the_installed_command(
         assert helped.returncode == 0 and f"usage: {prog} {name}" in helped.stdout
 
 
+def compare_faces(args: list[str], tmp_path: Path) -> tuple[int, list[str]]:
+    """Runs `args` on both faces, each in its own folder under `tmp_path`; asserts that
+    they exit the same and print the same (timings aside, each error naming its own
+    program); the exit code and the printed lines."""
+    (tmp_path / "rust").mkdir(exist_ok=True)
+    (tmp_path / "python").mkdir(exist_ok=True)
+    rust = run([BUMPSURF], args, tmp_path / "rust")
+    python = run(PYTHON_M, args, tmp_path / "python")
+    assert rust.returncode == python.returncode, (args, rust.stderr, python.stderr)
+    expected = without_timings(rust.stdout).splitlines()
+    got = without_timings(python.stdout).splitlines()
+    assert got == expected, args
+    if rust.returncode == 2:
+        assert len(rust.stderr.splitlines()) == 1, rust.stderr
+        assert len(python.stderr.splitlines()) == 1, python.stderr
+        # the same message, each naming its own program
+        assert rust.stderr.removeprefix("bumpsurf: ") == python.stderr.removeprefix(
+            "python -m bumpsurf_rs: "
+        ).replace("python -m bumpsurf_rs --help", "bumpsurf --help")
+    return rust.returncode, got
+
+
 def test_both_faces_print_the_same_and_exit_the_same(tmp_path: Path, files: dict[str, str]) -> None:
     table = invocations(files)
     listed = subcommands(run([BUMPSURF], ["--help"], tmp_path).stdout)
     # plot and study are compared by the test above and test_plot / test_study
     assert sorted(table) == sorted(set(listed) - {"plot", "study"}), "a subcommand not compared"
     codes = set()
-    for name, lines in table.items():
-        for args in lines:
-            (tmp_path / "rust").mkdir(exist_ok=True)
-            (tmp_path / "python").mkdir(exist_ok=True)
-            rust = run([BUMPSURF], args, tmp_path / "rust")
-            python = run(PYTHON_M, args, tmp_path / "python")
-            assert rust.returncode == python.returncode, (args, rust.stderr, python.stderr)
-            codes.add(rust.returncode)
-            expected = without_timings(rust.stdout).splitlines()
-            got = without_timings(python.stdout).splitlines()
-            assert got == expected, args
-            if name == "demo":  # both draw the pictures
-                assert got[-1].startswith("wrote world.png"), got
-            if rust.returncode == 2:
-                assert len(rust.stderr.splitlines()) == 1, rust.stderr
-                assert len(python.stderr.splitlines()) == 1, python.stderr
-                # the same message, each naming its own program
-                assert rust.stderr.removeprefix("bumpsurf: ") == python.stderr.removeprefix(
-                    "python -m bumpsurf_rs: "
-                ).replace("python -m bumpsurf_rs --help", "bumpsurf --help")
+    # the demo, a whole plan and run with its pictures, is the long test below
+    for args in (args for name, lines in table.items() if name != "demo" for args in lines):
+        code, _ = compare_faces(args, tmp_path)
+        codes.add(code)
     # the written files are the same too (the plan's timing aside)
-    for rel in ("r.json", "demo/scenario.json"):
-        assert (tmp_path / "rust" / rel).read_text() == (tmp_path / "python" / rel).read_text()
+    rust, python = (tmp_path / face / "r.json" for face in ("rust", "python"))
+    assert rust.read_text() == python.read_text()
     assert codes == {0, 1, 2}
+
+
+@pytest.mark.long
+def test_both_faces_run_the_same_demo(tmp_path: Path, files: dict[str, str]) -> None:
+    (args,) = invocations(files)["demo"]
+    code, got = compare_faces(args, tmp_path)
+    assert code == 0
+    assert got[-1].startswith("wrote world.png"), got  # both draw the pictures
+    rust, python = (tmp_path / face / "demo" / "scenario.json" for face in ("rust", "python"))
+    assert rust.read_text() == python.read_text()
 
 
 def test_a_usage_error_is_one_line_and_exit_2(tmp_path: Path) -> None:

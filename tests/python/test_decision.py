@@ -8,8 +8,8 @@ import math
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
+from bumpsurf_rs.study.escapes import mover_polygons
 from conftest import SCENARIOS
-from test_sim import mover_polygon
 
 
 @pytest.fixture
@@ -57,10 +57,12 @@ def test_every_overlap_the_sweep_finds_is_a_risk(
     scenario: bs.Scenario, rng: np.random.Generator
 ) -> None:
     """Move both rectangles (grown by the safety margin) in 0.05 s steps over the warning
-    horizon with shapely; wherever they overlap, the assessment must not say no risk."""
+    horizon with shapely, for 600 random pairs of robot and obstacle; wherever they
+    overlap, the assessment must not say no risk."""
+    shapely = pytest.importorskip("shapely")
     robot_dict = dict(scenario.robot)
     margin = scenario.decision["safety_margin"]
-    horizon = scenario.decision["ttc_warning"]
+    steps = np.arange(0.0, scenario.decision["ttc_warning"], 0.05)
     overlaps = 0
     for _ in range(600):
         r = (0.0, 0.0, float(rng.uniform(-np.pi, np.pi)), float(rng.uniform(0.2, 2.0)))
@@ -71,17 +73,12 @@ def test_every_overlap_the_sweep_finds_is_a_risk(
         )
         robot_m = {"x": r[0], "y": r[1], "theta": r[2], "speed": r[3]}
         obstacle_m = {"x": o[0], "y": o[1], "theta": o[2], "speed": o[3]}
-        hit = False
-        for t in np.arange(0.0, horizon, 0.05):
-            a_poly = mover_polygon(robot_m, robot_dict, float(t))
-            b_poly = mover_polygon(obstacle_m, robot_dict, float(t))
-            assert a_poly is not None and b_poly is not None
-            if a_poly.buffer(margin, join_style="mitre").intersects(
-                b_poly.buffer(margin, join_style="mitre")
-            ):
-                hit = True
-                break
-        if hit:
+        # every step's pair of rectangles at once (shapely's array functions)
+        grown = [
+            shapely.buffer(mover_polygons(m, robot_dict, steps), margin, join_style="mitre")
+            for m in (robot_m, obstacle_m)
+        ]
+        if shapely.intersects(*grown).any():
             overlaps += 1
             a = bs.assess(scenario, r, (float(o[0]), float(o[1]), o[2], o[3]))
             assert a.probability > 0 and a.action != "none", (r, o, a)

@@ -377,6 +377,7 @@ def test_a_recorded_mover_round_trips_and_bad_trajectories_name_the_point() -> N
         bs.Scenario.from_dict(missing)
 
 
+@pytest.mark.long
 def test_a_long_street_route_is_one_certified_curve_beyond_24_control_points() -> None:
     # Paris, bucket 73: 293.5 cells of grid route through dozens of bends; 24 control
     # points cannot follow it, the route-scaled cap can (docs/method.md §6)

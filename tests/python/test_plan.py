@@ -318,14 +318,22 @@ def test_evaluate_path_refuses_a_path_that_misses_the_start_or_goal_pose() -> No
         bs.evaluate_path(s, askew)
 
 
-def test_random_batch_feasible_rate() -> None:
-    """10 random worlds of every kind (slalom included) with the default planner and its
-    default settings: at least 98% are feasible (59 of 60), every feasible path passes the
-    shapely oracle, and every other one says why."""
+@pytest.mark.parametrize(
+    ("seeds", "least_feasible"),
+    [
+        pytest.param(2, 11, id="quick"),
+        pytest.param(10, 59, id="full", marks=pytest.mark.long),
+    ],
+)
+def test_random_batch_feasible_rate(seeds: int, least_feasible: int) -> None:
+    """Random worlds of every kind (slalom included), 10 of each at full size, with the
+    default planner and its default settings: at least 98% are feasible (59 of 60; all but
+    one of the quick run's 12), every feasible path passes the shapely oracle, and every
+    other one says why."""
     kinds = bs.random_kinds()
     feasible = 0
     failures: list[Any] = []
-    for seed in range(10):
+    for seed in range(seeds):
         for kind in kinds:
             s = bs.random_scenario(kind, 100 + seed)
             result = bs.plan(s)
@@ -337,7 +345,7 @@ def test_random_batch_feasible_rate() -> None:
             else:
                 assert result.status != "exact" and result.reason
                 failures.append((kind, seed, result.status))
-    assert feasible >= 59, failures
+    assert feasible >= least_feasible, failures
 
 
 def test_a_robot_of_another_shape_is_planned_for_its_own_size() -> None:

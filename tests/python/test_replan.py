@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import bumpsurf_rs as bs
+import pytest
 from bumpsurf_rs.study.contacts import shapely_collisions
 from bumpsurf_rs.study.encounters import add_movers, random_world
 from bumpsurf_rs.study.spec import load_spec
@@ -77,7 +78,17 @@ def test_a_car_parked_across_the_planned_passage_is_passed_by_the_other() -> Non
         assert shapely_collisions(scenario, run) == []
 
 
-def test_with_no_other_way_the_robot_waits_behind_the_car_and_says_why() -> None:
+@pytest.mark.parametrize(
+    ("planner", "t_max"),
+    [
+        # a smaller search: each replan that finds nothing is a tenth of the default's work
+        pytest.param({"generations": 100, "population": 100, "max_control_points": 12}, 8.0),
+        pytest.param({}, 20.0, id="default-planner", marks=pytest.mark.long),
+    ],
+)
+def test_with_no_other_way_the_robot_waits_behind_the_car_and_says_why(
+    planner: dict[str, Any], t_max: float
+) -> None:
     d = _world()
     plan = bs.plan(bs.Scenario.from_dict(d))
     upper = _through_upper(plan.to_dict()["poses"])
@@ -86,10 +97,11 @@ def test_with_no_other_way_the_robot_waits_behind_the_car_and_says_why() -> None
     if not upper:
         wall = [[5.5, 0.0], [6.5, 0.0], [6.5, 1.0], [5.5, 1.0]]
     d = _world(wall)
+    d["planner"].update(planner)
     plan = bs.plan(bs.Scenario.from_dict(d))
     assert plan.feasible and _through_upper(plan.to_dict()["poses"]) == (not upper)
     d["moving_obstacles"] = [_car_across(-0.1 if upper else 3.95)]
-    d["sim"] = {"t_max": 20.0}
+    d["sim"] = {"t_max": t_max}
     scenario = bs.Scenario.from_dict(d)
     run = bs.simulate(scenario, plan=plan)
     assert run.outcome == "timeout" and not run.reached_goal

@@ -18,6 +18,7 @@ from __future__ import annotations
 from collections import Counter
 
 import bumpsurf_rs as bs
+import pytest
 from bumpsurf_rs.study.escapes import escape_existed, flagged_before
 from encounters import WORLD_KINDS, add_movers, base_world, judge
 
@@ -29,11 +30,21 @@ WORLDS_PER_KIND, TRIALS_PER_WORLD = 11, 9
 COLLISION_SHARE = {kind: 0.02 for kind in WORLD_KINDS}
 
 
-def test_the_robot_never_moves_into_a_mover_and_escapes_where_it_can() -> None:
+@pytest.mark.parametrize(
+    ("worlds_per_kind", "least_runs"),
+    [
+        # the first world of each kind: every assertion, on a tenth of the trials
+        pytest.param(1, 30, id="quick"),
+        pytest.param(WORLDS_PER_KIND, 300, id="full", marks=pytest.mark.long),
+    ],
+)
+def test_the_robot_never_moves_into_a_mover_and_escapes_where_it_can(
+    worlds_per_kind: int, least_runs: int
+) -> None:
     tally: Counter[str] = Counter()
     moving, unflagged, escapable = [], [], []
     for k, kind in enumerate(WORLD_KINDS):
-        for w in range(WORLDS_PER_KIND):
+        for w in range(worlds_per_kind):
             world_seed = 100 * k + w
             base, plan = base_world(kind, world_seed)
             if not plan.feasible:
@@ -63,7 +74,7 @@ def test_the_robot_never_moves_into_a_mover_and_escapes_where_it_can() -> None:
                 if escape_existed(scenario, plan, run, j, since="last_news"):
                     escapable.append((kind, seed, kinds, t))
                 tally["escapable in hindsight"] += escape_existed(scenario, plan, run, j)
-    assert tally["runs"] >= 300, tally
+    assert tally["runs"] >= least_runs, tally
     assert tally["movers"] >= 2.5 * tally["runs"], tally
     assert moving == [], moving
     assert unflagged == [], unflagged

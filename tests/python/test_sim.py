@@ -119,15 +119,20 @@ def test_result_has_the_documented_columns_and_json() -> None:
     assert again.to_dict()["trajectory"] == d["trajectory"]
 
 
-def test_monte_carlo_batch_has_no_collision() -> None:
-    """At least 200 random encounters (crossing at random angles and arrival offsets,
-    head-on, overtaking) on planned paths in random sparse worlds: no collision, by the
-    shapely check. Head-on placements need a straight stretch of path with room for a
-    detour; on paths that have none the generator refuses (ArgumentError), which keeps the
-    batch to avoidable scenarios (docs/method.md §4.2)."""
+@pytest.mark.parametrize(
+    ("worlds", "least_runs"),
+    [pytest.param(4, 50, id="quick"), pytest.param(16, 200, id="full", marks=pytest.mark.long)],
+)
+def test_monte_carlo_batch_has_no_collision(worlds: int, least_runs: int) -> None:
+    """At least 200 random encounters at full size, 50 in the quick run's 4 worlds
+    (crossing at random angles and arrival offsets, head-on, overtaking) on planned paths
+    in random sparse worlds: no collision, by the shapely check. Head-on placements need a
+    straight stretch of path with room for a detour; on paths that have none the generator
+    refuses (ArgumentError), which keeps the batch to avoidable scenarios (docs/method.md
+    §4.2)."""
     runs = refused = 0
     outcomes: dict[str, int] = {}
-    for world_seed in range(16):
+    for world_seed in range(worlds):
         # the default (extended) planner's paths, with the study's smaller GA
         base = bs.random_scenario("sparse", world_seed, static_count=2).replace(
             {
@@ -150,7 +155,7 @@ def test_monte_carlo_batch_has_no_collision() -> None:
             assert hits == [] and not r.collided, (world_seed, k, kind, hits[:3], r.events)
             outcomes[r.outcome] = outcomes.get(r.outcome, 0) + 1
             runs += 1
-    assert runs >= 200, (runs, refused)
+    assert runs >= least_runs, (runs, refused)
     assert outcomes.get("reached_goal", 0) >= 0.95 * runs, outcomes
 
 

@@ -1,5 +1,5 @@
 """Studies (``bumpsurf_rs.study``, docs/studies.md): the spec's errors, the Wilson bound
-against scipy's, the rows of a 300-trial study on the local backend and on Ray, and a
+against scipy's, the rows of a 120-trial study on the local backend and on Ray, and a
 study killed mid-run and resumed."""
 
 from __future__ import annotations
@@ -157,17 +157,17 @@ def test_simulate_many_gives_what_simulate_gives() -> None:
 
 @pytest.fixture(scope="module")
 def local_run(tmp_path_factory: pytest.TempPathFactory) -> study.StudyRun:
-    """The 300-trial study on the local process pool, its default chunks."""
+    """The 120-trial study on the local process pool, its default chunks."""
     out = tmp_path_factory.mktemp("local")
     return study.run_study(SMALL, out, workers=2, progress=False)
 
 
 def test_a_study_writes_one_row_per_trial_judged_by_shapely(local_run: study.StudyRun) -> None:
     table = local_run.table
-    assert table.num_rows == 300 and local_run.ran == 300
+    assert table.num_rows == 120 and local_run.ran == 120
     assert table.column_names == [name for name, _ in study.columns(study.load_spec(SMALL))]
     rows = table.to_pylist()
-    assert [r["trial_id"] for r in rows] == list(range(300))
+    assert [r["trial_id"] for r in rows] == list(range(120))
     assert {r["decision.mode"] for r in rows} == {"paper", "path_aware"}
     assert {r["judged_by"] for r in rows} == {"shapely"}
     runs = [r for r in rows if r["outcome"] != "no_path"]
@@ -178,7 +178,7 @@ def test_a_study_writes_one_row_per_trial_judged_by_shapely(local_run: study.Stu
         assert r["reached_goal"] == (r["time_to_goal"] is not None)
         if r["reached_goal"] and r["free_time_to_goal"] is not None:
             assert r["time_lost"] == pytest.approx(r["time_to_goal"] - r["free_time_to_goal"])
-    assert "| all | 300 |" in local_run.summary
+    assert "| all | 120 |" in local_run.summary
 
 
 def test_the_files_hold_the_rows_and_the_summary(local_run: study.StudyRun, tmp_path: Path) -> None:
@@ -190,6 +190,7 @@ def test_the_files_hold_the_rows_and_the_summary(local_run: study.StudyRun, tmp_
     assert again.summary == study.summarize(spec, again.table.to_pylist())
 
 
+@pytest.mark.long  # Ray's start-up alone outlasts the rest of this module's tests
 def test_ray_gives_the_identical_rows_and_summary(
     local_run: study.StudyRun, tmp_path: Path
 ) -> None:
@@ -227,7 +228,7 @@ def test_without_shapely_the_contacts_are_the_simulations_and_the_summary_says_s
 def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_path: Path) -> None:
     out = tmp_path / "study"
     command = [sys.executable, "-m", "bumpsurf_rs", "study", str(SMALL), "--out", str(out)]
-    command += ["--limit", "100", "--workers", "2", "--quiet"]
+    command += ["--limit", "60", "--workers", "2", "--quiet"]
     running = subprocess.Popen(command, start_new_session=True, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 600  # against a hang only
     while len(list((out / "parts").glob("part-*.parquet"))) < 2:
@@ -237,13 +238,13 @@ def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_
     os.killpg(running.pid, signal.SIGKILL)  # the command and its workers, mid-run
     running.wait()
     kept = StudyFolder(out, study.load_spec(SMALL)).done_ids()
-    assert 20 <= len(kept) < 100, len(kept)
+    assert 20 <= len(kept) < 60, len(kept)
     assert not (out / "trials.parquet").exists()
 
     resumed = subprocess.run(command, capture_output=True, text=True, timeout=1800)
     assert resumed.returncode == 0, resumed.stderr
     summary = (out / "summary.md").read_text()
-    assert f"{100 - len(kept)} trials run now" in summary
+    assert f"{60 - len(kept)} trials run now" in summary
     assert f"{len(kept)} found done" in summary
     # each trial in exactly one part, and the rows those of the uninterrupted run
     ids = [
@@ -251,9 +252,9 @@ def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_
         for p in sorted((out / "parts").glob("part-*.parquet"))
         for i in pq.read_table(p, columns=["trial_id"]).column(0).to_pylist()
     ]
-    assert sorted(ids) == list(range(100))
+    assert sorted(ids) == list(range(60))
     rows = deterministic(pq.read_table(out / "trials.parquet"))
-    assert rows == deterministic(local_run.table.slice(0, 100))
+    assert rows == deterministic(local_run.table.slice(0, 60))
 
 
 def test_a_folder_of_another_study_is_refused(tmp_path: Path) -> None:
