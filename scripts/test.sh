@@ -4,10 +4,10 @@
 # (docs/testing.md, "Running the suite").
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/env.sh"
-# The Rust tests compile while pip fetches the Python packages; the extension's build
-# then finds the dependencies it shares with them compiled (Cargo.toml asks for the same
-# features in both builds).
-cargo test --release --no-run --quiet &
+# The Rust tests and benchmarks compile while pip fetches the Python packages; the
+# extension's build then finds the dependencies it shares with them compiled (Cargo.toml
+# asks for the same features in both builds).
+cargo test --release --no-run --all-targets --quiet &
 compiling=$!
 trap 'kill "$compiling" 2>/dev/null || true' EXIT
 python -m pip install --quiet ".[test]"
