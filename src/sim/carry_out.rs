@@ -1,10 +1,12 @@
 //! The decided command carried out (docs/method.md §4.2): a detour asked for becomes a
 //! route (or its fallback speed command where none can be driven, or driving on along the
-//! route where that keeps the margin), and a change of command is logged.
+//! route where that keeps the margin), and a change of command is logged: the command
+//! and what changes with it as data ([`Carried`]) for the executor.
 
-use super::event::What;
-
+use super::event::{Event, What};
 use super::event_data::{SpeedCause, SpeedCommand};
+use super::handoff::{event, Carried, Decision};
+use super::memory::MoverMemory;
 use super::sensing::Perception;
 use super::settings::DETOUR_RETRY;
 use super::state::Stepper;
@@ -20,107 +22,123 @@ impl Stepper<'_> {
     pub(super) fn logged(&self, command: Command) -> SpeedCommand {
         match command {
             Command::EmergencyBrake => SpeedCommand::EmergencyBrake {
-                max_decel: self.limits.max_decel,
+                max_decel: self.env.limits.max_decel,
             },
             Command::Decelerate(r) => SpeedCommand::Decelerate(r),
             Command::Accelerate(r) => SpeedCommand::Accelerate(r),
             Command::Hold => SpeedCommand::Hold {
-                speed: self.last_speed,
+                speed: self.robot.last_speed,
             },
             Command::Cruise | Command::Detour { .. } => SpeedCommand::Cruise,
         }
     }
 
-    /// Turns a detour command into a new route (or a brake when none can be planned), and
-    /// logs a change of command.
+    /// Turns the decision into the command to drive: a detour asked for into a route
+    /// (or its fallback speed command where none can be planned, or driving on along
+    /// the route where that keeps clear), with a change of command logged.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn carry_out(
-        &mut self,
-        command: Command,
+        &self,
+        decision: &Decision,
         t: f64,
         s: f64,
         pose: &Pose2,
         seen: &Perception,
-        route: &mut Route,
+        route: &Route,
         global: &Route,
-    ) -> Result<Command> {
-        let mut command = command;
-        if matches!(command, Command::Detour { .. }) && self.escape.is_some() {
+    ) -> Result<Carried> {
+        let mut command = decision.asked();
+        // the speed command kept if the detour tried instead of it cannot be planned
+        let mut fallback = decision.detour.map(|_| decision.command);
+        if matches!(command, Command::Detour { .. }) && self.robot.escape.is_some() {
             // an escape is being driven: it keeps clear of every sensed mover already
-            command = self.fallback.take().unwrap_or(Command::Cruise);
+            command = fallback.take().unwrap_or(Command::Cruise);
         }
-        if let Some(on_route) = self.kept_on_route(command, t, (route, s), &seen.known) {
-            self.last_command = on_route;
-            return Ok(on_route);
+        let mut carried = Carried {
+            command,
+            route_kept: None,
+            detour: None,
+            no_detour: None,
+            events: Vec::new(),
+        };
+        let (route_kept, on_route) =
+            self.kept_on_route(command, t, (route, s), &seen.known, &decision.memory);
+        carried.route_kept = route_kept;
+        if let Some((on_route, what)) = on_route {
+            carried.command = on_route;
+            carried.events.extend(what);
+            return Ok(carried);
         }
         if let Command::Detour { obstacle } = command {
             match self.detour(t, s, pose, seen, obstacle, route, global)? {
-                Ok(planned) => {
-                    self.event(t, Some(obstacle), None, What::Replan(planned));
-                    // an escape's policy and lane belong to the route it was checked on
-                    self.escape = None;
-                    self.lane = None;
+                Ok((planned, taken)) => {
+                    carried
+                        .events
+                        .push(event(t, Some(obstacle), None, What::Replan(planned)));
                     // the detour is driven at cruise speed
-                    command = Command::Cruise;
-                    self.last_command = command;
-                    return Ok(command);
+                    carried.command = Command::Cruise;
+                    carried.detour = Some(taken);
                 }
                 Err(why) => {
-                    self.memory[obstacle].detour_retry = t + DETOUR_RETRY;
-                    command = self.fallback.take().unwrap_or(Command::EmergencyBrake);
-                    self.memory[obstacle].held = command == Command::EmergencyBrake;
+                    command = fallback.take().unwrap_or(Command::EmergencyBrake);
+                    let held = command == Command::EmergencyBrake;
+                    carried.no_detour = Some((obstacle, t + DETOUR_RETRY, held));
+                    carried.command = command;
                     let what = What::Speed {
                         command: self.logged(command),
                         cause: SpeedCause::NoDetour(why),
                     };
-                    self.event(t, Some(obstacle), None, what);
+                    carried.events.push(event(t, Some(obstacle), None, what));
                 }
             }
-        } else if self.logged(command).kind() != self.logged(self.last_command).kind() {
+        } else if self.logged(command).kind() != self.logged(self.robot.last_command).kind() {
             let what = What::Speed {
                 command: self.logged(command),
                 cause: SpeedCause::Decision,
             };
-            self.event(t, None, None, what);
+            carried.events.push(event(t, None, None, what));
         }
-        self.last_command = command;
-        Ok(command)
+        Ok(carried)
     }
 
     /// Where a detour is asked for, or the robot drives on since one was asked for by an
-    /// obstacle not yet clear: the command to drive on along the route, where that keeps
-    /// clear of every sensed mover (see [`Stepper::route_suffices`]), superseding the
-    /// detour and the speed commands; `None` otherwise, and while an escape is driven.
+    /// obstacle not yet clear (by `memory`): the obstacle it drives on past, and the
+    /// command to drive on along the route, where that keeps clear of every sensed mover
+    /// (see [`Stepper::route_suffices`]), superseding the detour and the speed commands,
+    /// with its event when it starts; no command otherwise, and while an escape is driven.
+    #[allow(clippy::type_complexity)]
     pub(super) fn kept_on_route(
-        &mut self,
+        &self,
         command: Command,
         t: f64,
         (route, s): (&Route, f64),
         sensed: &[(usize, Mover)],
-    ) -> Option<Command> {
-        self.route_kept = self.route_kept.filter(|&o| self.memory[o].risky);
+        memory: &[MoverMemory],
+    ) -> (Option<usize>, Option<(Command, Option<Event>)>) {
+        let route_kept = self.robot.route_kept.filter(|&o| memory[o].risky);
         let asked = match command {
             Command::Detour { obstacle } => Some(obstacle),
-            _ => self.route_kept,
+            _ => route_kept,
         };
-        let obstacle = asked.filter(|_| self.escape.is_none())?;
-        let Some(speed) = self.route_suffices(t, (route, s), self.last_speed, sensed) else {
-            self.route_kept = None;
-            return None;
+        let Some(obstacle) = asked.filter(|_| self.robot.escape.is_none()) else {
+            return (route_kept, None);
         };
-        let command = if speed > self.limits.cruise {
-            Command::Accelerate(Rate::set(self.limits.max_accel))
+        let Some(speed) = self.route_suffices(t, (route, s), self.robot.last_speed, sensed) else {
+            return (None, None);
+        };
+        let l = &self.env.limits;
+        let command = if speed > l.cruise {
+            Command::Accelerate(Rate::set(l.max_accel))
         } else {
             Command::Cruise
         };
-        if self.route_kept != Some(obstacle) {
-            self.route_kept = Some(obstacle);
+        let started = (route_kept != Some(obstacle)).then(|| {
             let what = What::Speed {
                 command: self.logged(command),
                 cause: SpeedCause::RouteSuffices { speed },
             };
-            self.event(t, Some(obstacle), None, what);
-        }
-        Some(command)
+            event(t, Some(obstacle), None, what)
+        });
+        (Some(obstacle), Some((command, started)))
     }
 }

@@ -3,6 +3,7 @@
 //! for and the speed command kept as its fallback.
 
 use super::event::What;
+use super::handoff::{event, Decision};
 use super::state::Stepper;
 use crate::decision::{assess, assess_along_path, Action, Assessment, Encounter, Mover};
 use crate::geometry::Pose2;
@@ -12,65 +13,65 @@ use crate::path::Route;
 use crate::scenario::DecisionMode;
 
 impl Stepper<'_> {
-    /// Senses and assesses every obstacle and combines the local planner's commands.
+    /// The decision stage: assesses every obstacle in sensor range and combines the
+    /// local planner's commands, with the detour asked for; the memory of every mover,
+    /// the events and the assessments as data for the executor.
     pub(super) fn decide(
-        &mut self,
+        &self,
         t: f64,
         (route, s): (&Route, f64),
         pose: &Pose2,
         v: f64,
         movers: &[Option<Mover>],
-    ) -> Command {
-        let robot = Mover::new(*pose, v, self.footprint);
-        let range = self.scenario.robot.sensor_range;
+    ) -> Decision {
+        let robot = Mover::new(*pose, v, self.env.footprint);
+        let range = self.env.scenario.robot.sensor_range;
         let mut command = Command::Cruise;
         let mut detour: Option<usize> = None;
+        let mut memory = self.robot.memory.clone();
+        let mut detour_for = self.robot.detour_for;
+        let (mut events, mut assessments) = (Vec::new(), Vec::new());
         for (i, m) in movers.iter().enumerate() {
             let Some(m) = m else { continue };
             if (m.pose.position() - pose.position()).norm() > range {
-                if self.memory[i].risky || self.memory[i].held {
-                    self.memory[i].risky = false;
-                    self.memory[i].held = false;
-                    self.event(t, Some(i), None, What::Cleared { encounter: None });
+                if memory[i].risky || memory[i].held {
+                    memory[i].risky = false;
+                    memory[i].held = false;
+                    events.push(event(t, Some(i), None, What::Cleared { encounter: None }));
                 }
                 continue;
             }
-            if !self.memory[i].detected {
-                self.memory[i].detected = true;
+            if !memory[i].detected {
+                memory[i].detected = true;
                 let distance = (m.pose.position() - pose.position()).norm();
-                self.event(t, Some(i), None, What::Detected { distance });
+                events.push(event(t, Some(i), None, What::Detected { distance }));
             }
             let a = self.assess_at(&robot, (route, s), m);
-            let track = &mut self.result.assessments[i];
-            track.t.push(t);
-            track.ttc.push(a.ttc);
-            track.probability.push(a.probability);
-            track.action.push(a.action.as_str());
-            track.collision_area.push(a.collision_area);
-            let around = self.memory[i].planned_around && self.stands(m);
-            self.memory[i].planned_around = around;
-            if self.memory[i].last_action != Some(a.action) {
-                self.memory[i].last_action = Some(a.action);
+            assessments.push((i, a));
+            let around = memory[i].planned_around && self.stands(m);
+            memory[i].planned_around = around;
+            if memory[i].last_action != Some(a.action) {
+                memory[i].last_action = Some(a.action);
                 let what = What::Assessed {
                     encounter: a.encounter,
                     action: a.action,
                     planned_around: around && a.action != Action::None,
                     // the detour was checked against this obstacle in space and time, and is
                     // checked again every step (`detour_still_clear`)
-                    detour_checked: self.detour_for.is_some_and(|(o, _)| o == i)
+                    detour_checked: detour_for.is_some_and(|(o, _)| o == i)
                         && a.action != Action::None,
                     detour_broken: false,
                 };
-                self.event(t, Some(i), Some(&a), what);
+                events.push(event(t, Some(i), Some(&a), what));
             }
             // Clear means clear at cruise speed too: a robot that slowed down (or sped up)
             // for this obstacle keeps its speed until resuming cannot bring the risk back.
-            let off_cruise = (v - self.limits.cruise).abs() > 1e-9;
+            let off_cruise = (v - self.env.limits.cruise).abs() > 1e-9;
             let resume_risky = a.probability <= 0.0
                 && off_cruise
                 && self
                     .assess_at(
-                        &Mover::new(*pose, self.limits.cruise, self.footprint),
+                        &Mover::new(*pose, self.env.limits.cruise, self.env.footprint),
                         (route, s),
                         m,
                     )
@@ -82,24 +83,24 @@ impl Stepper<'_> {
                 || matches!(a.encounter, Encounter::Separating | Encounter::NoConflict))
                 && !resume_risky;
             if a.probability > 0.0 {
-                self.memory[i].risky = true;
-            } else if self.memory[i].risky && clear {
-                self.memory[i].risky = false;
-                self.memory[i].held = false;
+                memory[i].risky = true;
+            } else if memory[i].risky && clear {
+                memory[i].risky = false;
+                memory[i].held = false;
                 let what = What::Cleared {
                     encounter: Some(a.encounter),
                 };
-                self.event(t, Some(i), Some(&a), what);
+                events.push(event(t, Some(i), Some(&a), what));
             }
             if around {
                 continue;
             }
-            if self.detour_for.is_some_and(|(o, _)| o == i) {
-                if self.detour_still_clear(m, (route, s), v) {
+            if detour_for.is_some_and(|(o, _)| o == i) {
+                if self.detour_still_clear(detour_for, m, (route, s), v) {
                     continue;
                 }
                 // a change of speed (for another obstacle) broke the check it was taken on
-                self.detour_for = None;
+                detour_for = None;
                 let what = What::Assessed {
                     encounter: a.encounter,
                     action: a.action,
@@ -107,9 +108,16 @@ impl Stepper<'_> {
                     detour_checked: false,
                     detour_broken: true,
                 };
-                self.event(t, Some(i), Some(&a), what);
+                events.push(event(t, Some(i), Some(&a), what));
             }
-            let mut c = respond(i, &a, &robot, m, &self.limits, self.params.safety_margin);
+            let mut c = respond(
+                i,
+                &a,
+                &robot,
+                m,
+                &self.env.limits,
+                self.env.params.safety_margin,
+            );
             if c == Command::Cruise && resume_risky {
                 c = Command::Hold;
             }
@@ -121,35 +129,37 @@ impl Stepper<'_> {
                 c,
                 Command::EmergencyBrake | Command::Decelerate(_) | Command::Hold
             );
-            let margin = self.params.safety_margin;
-            let detour_helps = (speed_only && speed_cannot_help(&robot, m, &self.limits, margin))
+            let margin = self.env.params.safety_margin;
+            let detour_helps = (speed_only
+                && speed_cannot_help(&robot, m, &self.env.limits, margin))
                 || (slows_down && self.blocks_the_way(m, (route, s), &robot))
                 || self.cannot_outrun(m, &robot);
-            if detour_helps && t >= self.memory[i].detour_retry && detour.is_none() {
+            if detour_helps && t >= memory[i].detour_retry && detour.is_none() {
                 // a detour, checked against every sensed mover; should none be found, the
                 // speed command for this obstacle still stands
                 detour = Some(i);
             }
             if c == Command::EmergencyBrake {
-                self.memory[i].held = true;
-            } else if self.memory[i].held {
+                memory[i].held = true;
+            } else if memory[i].held {
                 c = if clear {
                     Command::Cruise
                 } else {
                     Command::EmergencyBrake
                 };
-                self.memory[i].held = !clear;
+                memory[i].held = !clear;
             }
             command = command.most_restrictive(c);
         }
         // Decided together: the detour (checked against every mover in view before it is
         // taken) over the speed commands, which remain the fallback.
-        match detour {
-            Some(obstacle) => {
-                self.fallback = Some(command);
-                Command::Detour { obstacle }
-            }
-            None => command,
+        Decision {
+            command,
+            detour,
+            memory,
+            detour_for,
+            assessments,
+            events,
         }
     }
 
@@ -161,12 +171,12 @@ impl Stepper<'_> {
         (route, s): (&Route, f64),
         m: &Mover,
     ) -> Assessment {
-        match self.scenario.decision.mode {
-            DecisionMode::Paper => assess(robot, m, &self.params),
+        match self.env.scenario.decision.mode {
+            DecisionMode::Paper => assess(robot, m, &self.env.params),
             DecisionMode::PathAware => {
                 let v = robot.speed;
                 let future = |dt: f64| route.pose_at(s + v * dt);
-                assess_along_path(robot, &future, m, &self.params)
+                assess_along_path(robot, &future, m, &self.env.params)
             }
         }
     }
@@ -180,49 +190,55 @@ impl Stepper<'_> {
         (route, s): (&Route, f64),
         robot: &Mover,
     ) -> bool {
-        let cruise = self.limits.cruise.max(1e-3);
-        is_passable(robot, m, &self.limits)
+        let cruise = self.env.limits.cruise.max(1e-3);
+        is_passable(robot, m, &self.env.limits)
             && !keeps_clear(
                 route,
                 s,
                 &|t| cruise * t,
-                &self.footprint,
+                &self.env.footprint,
                 m,
-                self.params.safety_margin,
-                self.scenario.robot.sensor_range / cruise,
+                self.env.params.safety_margin,
+                self.env.scenario.robot.sensor_range / cruise,
             )
     }
 
     /// Whether `m` pursues the robot in its lane and speeding up will not keep it off:
     /// it is faster than the robot may go, or the robot is braking (for it or another).
     pub(super) fn cannot_outrun(&self, m: &Mover, robot: &Mover) -> bool {
-        let l = &self.limits;
-        let braking = self.safety_braking.is_some()
+        let l = &self.env.limits;
+        let braking = self.robot.safety_braking.is_some()
             || matches!(
-                self.last_command,
+                self.robot.last_command,
                 Command::EmergencyBrake | Command::Decelerate(_) | Command::Hold
             );
-        is_pursuer(robot, m, l, self.params.safety_margin)
+        is_pursuer(robot, m, l, self.env.params.safety_margin)
             && (m.speed * m.pose.heading().dot(&robot.pose.heading()) >= l.max_speed || braking)
     }
 
     /// Whether the rest of the detour, driven from speed `v` back to cruise speed, still
     /// keeps the safety margin from `m`, the obstacle it was planned for: a detour is
     /// valid only for the speed profile it was checked with.
-    pub(super) fn detour_still_clear(&self, m: &Mover, (route, s): (&Route, f64), v: f64) -> bool {
-        let Some((_, end)) = self.detour_for else {
+    pub(super) fn detour_still_clear(
+        &self,
+        detour_for: Option<(usize, f64)>,
+        m: &Mover,
+        (route, s): (&Route, f64),
+        v: f64,
+    ) -> bool {
+        let Some((_, end)) = detour_for else {
             return false;
         };
-        let l = &self.limits;
+        let l = &self.env.limits;
         let driven = towards_cruise(v, l.cruise, l.max_accel, l.max_decel);
-        let horizon = ((end - s).max(0.0) + 2.0 * self.footprint.length) / l.cruise.max(0.1);
+        let horizon = ((end - s).max(0.0) + 2.0 * self.env.footprint.length) / l.cruise.max(0.1);
         keeps_clear(
             route,
             s,
             &driven,
-            &self.footprint,
+            &self.env.footprint,
             m,
-            self.params.safety_margin,
+            self.env.params.safety_margin,
             horizon,
         )
     }

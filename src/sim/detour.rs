@@ -4,6 +4,7 @@
 //! search and wider lanes before the robot gives up and keeps its speed command.
 
 use super::event_data::{DetourFailure, Replanned};
+use super::handoff::DetourTaken;
 use super::result::LocalPath;
 use super::safety::first_contact_while_moving;
 use super::sensing::Perception;
@@ -21,28 +22,29 @@ use crate::planner::PlanRequest;
 use crate::Result;
 
 impl Stepper<'_> {
-    /// Plans and splices a detour around `obstacle`'s lane; `Err(why)` when none is found.
-    #[allow(clippy::too_many_arguments)]
+    /// Plans and splices a detour around `obstacle`'s lane: the route it makes, where it
+    /// ends and what it records; `Err(why)` when none is found.
+    #[allow(clippy::too_many_arguments, clippy::type_complexity)]
     pub(super) fn detour(
-        &mut self,
+        &self,
         t: f64,
         s: f64,
         pose: &Pose2,
         seen: &Perception,
         obstacle: usize,
-        route: &mut Route,
+        route: &Route,
         global: &Route,
-    ) -> Result<std::result::Result<Replanned, DetourFailure>> {
+    ) -> Result<std::result::Result<(Replanned, DetourTaken), DetourFailure>> {
         let Some(m) = seen.movers[obstacle] else {
             return Ok(Err(DetourFailure::Vanished));
         };
-        let robot = Mover::new(*pose, self.limits.cruise, self.footprint);
-        let margin = self.params.safety_margin;
-        let clear_ahead = CLEAR_AHEAD_LENGTHS * self.footprint.length;
+        let robot = Mover::new(*pose, self.env.limits.cruise, self.env.footprint);
+        let margin = self.env.params.safety_margin;
+        let clear_ahead = CLEAR_AHEAD_LENGTHS * self.env.footprint.length;
         let (here_s, _) = global.project(&pose.position());
-        let p = &self.scenario.planner;
-        let d = &self.scenario.decision;
-        let request = PlanRequest::from_scenario(self.scenario);
+        let p = &self.env.scenario.planner;
+        let d = &self.env.scenario.decision;
+        let request = PlanRequest::from_scenario(self.env.scenario);
         let config = DetourConfig {
             control_points: d.detour_control_points,
             limits: request.limits,
@@ -63,10 +65,10 @@ impl Stepper<'_> {
         // more generations, a larger population, a wider passing buffer, before giving up
         // (each attempt with its own seed; the first usually succeeds)
         for (k, &(buffer, generations, population)) in DETOUR_ATTEMPTS.iter().enumerate() {
-            let cruise = self.limits.cruise;
-            let pass = if is_passable(&robot, &m, &self.limits) {
+            let cruise = self.env.limits.cruise;
+            let pass = if is_passable(&robot, &m, &self.env.limits) {
                 passing_still(&robot, &m, margin, cruise, buffer)
-            } else if is_pursuer(&robot, &m, &self.limits, margin) {
+            } else if is_pursuer(&robot, &m, &self.env.limits, margin) {
                 passing_pursuer(&robot, &m, margin, cruise, buffer)
             } else {
                 passing(&robot, &m, margin, clear_ahead, buffer)
@@ -85,12 +87,12 @@ impl Stepper<'_> {
             attempt.ga.seed = attempt.ga.seed.wrapping_add(k as u64);
             let rejoin = global.pose_at(rejoin_s);
             let planned = plan_detour(
-                self.world,
+                self.env.world,
                 *pose,
                 rejoin,
                 pass.lane.clone(),
                 &attempt,
-                self.cancel,
+                self.env.cancel,
             )?;
             let Some(path) = planned.path.as_ref().filter(|p| p.evaluation.feasible) else {
                 why = DetourFailure::Infeasible {
@@ -100,10 +102,10 @@ impl Stepper<'_> {
             };
             let detour = Route::from_control_points(&path.control_points, self.route_spacing())?;
             let candidate = route.spliced(s, &detour, global, rejoin_s);
-            let horizon =
-                (detour.length() + 2.0 * self.footprint.length) / self.limits.cruise.max(0.1);
-            let l = &self.limits;
-            let driven = towards_cruise(self.last_speed, l.cruise, l.max_accel, l.max_decel);
+            let horizon = (detour.length() + 2.0 * self.env.footprint.length)
+                / self.env.limits.cruise.max(0.1);
+            let l = &self.env.limits;
+            let driven = towards_cruise(self.robot.last_speed, l.cruise, l.max_accel, l.max_decel);
             // every mover known, at the speed profile the detour will be driven with
             let meets = sensed.iter().find_map(|&(j, other)| {
                 // the detour's obstacle at the safety margin, the others without contact
@@ -112,7 +114,7 @@ impl Stepper<'_> {
                     &candidate,
                     s,
                     &driven,
-                    &self.footprint,
+                    &self.env.footprint,
                     &other,
                     keep,
                     horizon,
@@ -121,13 +123,13 @@ impl Stepper<'_> {
             });
             // and passive safety carries over: braking at once on the detour touches no
             // mover while moving (the fallback the next step relies on)
-            let brake = self.profile(s, self.last_speed, -l.max_decel);
+            let brake = self.profile(s, self.robot.last_speed, -l.max_decel);
             let meets = meets.or_else(|| {
-                first_contact_while_moving(&candidate, &brake, &self.footprint, sensed)
+                first_contact_while_moving(&candidate, &brake, &self.env.footprint, sensed)
                     .map(|(j, _)| j)
             });
             // nor may it take away the way out, or the escape, the robot has on its route
-            let v = self.last_speed;
+            let v = self.robot.last_speed;
             if meets.is_none() && !self.keeps_way_out(&candidate, s, v, sensed) {
                 let better = *route_is_better.get_or_insert_with(|| {
                     self.keeps_way_out(route, s, v, sensed)
@@ -150,15 +152,17 @@ impl Stepper<'_> {
                 length: path.evaluation.length,
                 planning_ms: planned.elapsed_s * 1e3,
             };
-            *route = candidate;
-            self.detour_for = Some((obstacle, s + detour.length()));
-            self.result.local_paths.push(LocalPath {
-                t,
-                obstacle,
-                lane: pass.lane,
-                plan: planned,
-            });
-            return Ok(Ok(detail));
+            let taken = DetourTaken {
+                route: candidate,
+                detour_for: (obstacle, s + detour.length()),
+                local_path: LocalPath {
+                    t,
+                    obstacle,
+                    lane: pass.lane,
+                    plan: planned,
+                },
+            };
+            return Ok(Ok((detail, taken)));
         }
         Ok(Err(why))
     }

@@ -10,11 +10,10 @@
 //! route's line on an arc. Only when none exists is the encounter `unavoidable`, logged
 //! before the contact.
 
-use super::event::What;
-
-use super::event_data::{EscapeWhy, ResumeWhy, Unavoidable, UnavoidableCause};
+use super::event_data::{Unavoidable, UnavoidableCause};
+use super::handoff::{Guarded, Override};
 use super::settings::{
-    ESCAPE_RETRY, JOIN_TOLERANCE, OFFSETS_IN_WIDTHS, STANDING, STUCK_TIME, WAY_OUT_GAP_IN_WIDTHS,
+    ESCAPE_RETRY, JOIN_TOLERANCE, OFFSETS_IN_WIDTHS, STUCK_TIME, WAY_OUT_GAP_IN_WIDTHS,
 };
 use super::state::Stepper;
 use crate::decision::Mover;
@@ -26,132 +25,107 @@ impl Stepper<'_> {
     /// How far ahead the ways out are checked (s): long enough for the robot to cross
     /// the sensed disc three times at cruise speed, so that a pursuer has passed.
     pub(super) fn escape_horizon(&self) -> f64 {
-        let cruise = self.limits.cruise.max(1e-3);
-        (3.0 * self.scenario.robot.sensor_range / cruise).clamp(6.0, 30.0)
+        let cruise = self.env.limits.cruise.max(1e-3);
+        (3.0 * self.env.scenario.robot.sensor_range / cruise).clamp(6.0, 30.0)
     }
 
-    /// The acceleration to apply: `a` where it keeps a way out; else that of the escape
-    /// being driven, while it stays clear; else that of a new escape (which may change
-    /// `route`); else `a`, with the encounter flagged `unavoidable`.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn actively_safe(
-        &mut self,
+    /// The active guard: `a` where it keeps a way out ([`Override::Keep`], or what
+    /// [`Stepper::unblock_guard`] makes of it); else that of the escape being driven,
+    /// while it stays clear ([`Override::KeepEscape`]); else that of a new escape, which
+    /// may bring a new route ([`Override::Escape`]); else standing, with the encounter
+    /// flagged `unavoidable` ([`Override::Trapped`]). It reads the state as the executor
+    /// settled it for the step (see `Stepper::settle`): the lane and since when the
+    /// robot stands.
+    pub(super) fn active_guard(
+        &self,
         a: f64,
         t: f64,
-        route: &mut Route,
+        route: &Route,
         s: f64,
         v: f64,
         sensed: &[(usize, Mover)],
-    ) -> Result<f64> {
-        let dt = self.scenario.sim.dt;
-        if self
-            .lane
-            .as_ref()
-            .is_some_and(|l| s >= l.s0 + l.shift.length())
-        {
-            self.lane = None; // back on the route it left
-        }
-        if v > STANDING * self.limits.cruise {
-            self.standing_since = None;
-        } else if self.standing_since.is_none() {
-            self.standing_since = Some(t);
-        }
-        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
-        let release_gap = if self.escape.is_some() {
+    ) -> Result<Guarded> {
+        let dt = self.env.scenario.sim.dt;
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.env.footprint.width;
+        let release_gap = if self.robot.escape.is_some() {
             2.0 * gap
         } else {
             gap
         };
         let threat = self.no_way_out(a, route, s, v, sensed, release_gap);
-        if let Some(e) = self.escape.take() {
-            let plan = e.policy.plan(s, v, t, &self.limits);
+        let mut let_go = None;
+        if let Some(e) = &self.robot.escape {
+            let plan = e.policy.plan(s, v, t, &self.env.limits);
             // kept while a threat lasts, or until the robot that it got going is past
             // what blocked it (or stands again, where it pulled over short of it: what
             // gets it past is looked for again); and only while it keeps clear
             let stood_again = self
+                .robot
                 .standing_since
                 .is_some_and(|since| t - since >= STUCK_TIME);
             let needed = threat.is_some() || (e.unblocks && s < e.back && !stood_again);
             let kept = self.takes(route, s, v, &plan, sensed);
             if needed && kept {
-                self.escape = Some(e);
-                return Ok(plan.first_step(dt));
+                return Ok(Guarded::of(plan.first_step(dt), Override::KeepEscape));
             }
-            if threat.is_none() {
-                let why = What::Resume(ResumeWhy::EscapeReleased);
-                self.event(t, Some(e.obstacle), None, why);
-            }
+            let_go = Some((e.obstacle, threat.is_none()));
         }
         let Some(threat) = threat else {
-            self.trapped = false;
-            self.withdraw_unavoidable(t, ResumeWhy::WayOutAgain);
-            return self.unblock(a, t, route, s, v, sensed);
+            let mut guarded = self.unblock_guard(a, t, route, s, v, sensed)?;
+            guarded.let_go = let_go;
+            guarded.way_out = true;
+            return Ok(guarded);
         };
-        if t < self.escape_retry {
+        let mut guarded = if t < self.robot.escape_retry {
             // trapped (no escape a moment ago): the robot stands until one opens
-            return Ok(if self.trapped { self.stand(a) } else { a });
-        }
-        self.cancel.check()?;
-        let policies = self.threat_policies(t, v, route.pose_at(s).theta, sensed);
-        match self.find_escape(t, route, s, v, sensed, threat.obstacle, policies) {
-            Some((escape, plan, candidate, what)) => {
-                if let Some(r) = candidate {
-                    *route = r;
-                    self.lane = escape.lane.clone();
-                }
-                self.withdraw_unavoidable(t, ResumeWhy::EscapeExists);
-                self.trapped = false;
-                let what = escape.what(what, EscapeWhy::Threat);
-                self.event(t, Some(escape.obstacle), None, what);
-                self.escape = Some(escape);
-                Ok(plan.first_step(dt))
-            }
-            None => {
-                self.escape = None;
-                self.escape_retry = t + ESCAPE_RETRY;
-                if self.result.unavoidable.is_none() {
-                    let why = Unavoidable {
+            let a = if self.robot.trapped { self.stand(a) } else { a };
+            Guarded::of(a, Override::Wait)
+        } else {
+            self.env.cancel.check()?;
+            let policies = self.threat_policies(t, v, route.pose_at(s).theta, sensed);
+            match self.find_escape(t, route, s, v, sensed, threat.obstacle, policies) {
+                Some((escape, plan, route, manoeuvre)) => Guarded::of(
+                    plan.first_step(dt),
+                    Override::Escape {
+                        escape,
+                        route,
+                        manoeuvre,
+                    },
+                ),
+                None => {
+                    let unavoidable = self.result.unavoidable.is_none().then(|| Unavoidable {
                         t,
                         obstacle: threat.obstacle,
                         within: threat.t,
                         cause: UnavoidableCause::NoEscape {
                             widest_shift: OFFSETS_IN_WIDTHS[OFFSETS_IN_WIDTHS.len() - 1]
-                                * self.footprint.width,
-                            max_speed: self.limits.max_speed,
+                                * self.env.footprint.width,
+                            max_speed: self.env.limits.max_speed,
                         },
-                    };
-                    let what = What::Unavoidable(why.clone());
-                    self.event(t, Some(threat.obstacle), None, what);
-                    self.result.unavoidable = Some(why);
+                    });
+                    // the trap rule (docs/method.md §4.4): where no escape exists, stand, so
+                    // that a contact that cannot be avoided finds the robot at rest or as
+                    // slow as braking at once makes it
+                    let retry = t + ESCAPE_RETRY;
+                    Guarded::of(self.stand(a), Override::Trapped { unavoidable, retry })
                 }
-                // the trap rule (docs/method.md §4): where no escape exists, stand, so that
-                // a contact that cannot be avoided finds the robot at rest or as slow as
-                // braking at once makes it
-                self.trapped = true;
-                Ok(self.stand(a))
             }
-        }
+        };
+        guarded.let_go = let_go;
+        Ok(guarded)
     }
 
     /// Whether every sensed mover is predicted exactly: one at constant velocity (the
     /// paper's Assumption 5), not a recorded one whose velocity is an estimate.
     pub(super) fn predicted_exactly(&self, sensed: &[(usize, Mover)]) -> bool {
-        let movers = &self.scenario.moving_obstacles;
+        let movers = &self.env.scenario.moving_obstacles;
         sensed.iter().all(|(i, _)| movers[*i].trajectory.is_none())
     }
 
     /// The trap rule's command: the hardest braking (or `a`, where it brakes harder: never
     /// the case within the limits), held until the robot stands.
     pub(super) fn stand(&self, a: f64) -> f64 {
-        a.min(-self.limits.max_decel)
-    }
-
-    /// Takes back an `unavoidable` flag once the robot has a way out or an escape again:
-    /// the flag says what holds when the contact comes, the events what held before.
-    pub(super) fn withdraw_unavoidable(&mut self, t: f64, why: ResumeWhy) {
-        if self.result.unavoidable.take().is_some() {
-            self.event(t, None, None, What::Resume(why));
-        }
+        a.min(-self.env.limits.max_decel)
     }
 }
 

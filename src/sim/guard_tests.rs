@@ -10,6 +10,7 @@ use super::event::What;
 
 use super::escape::starts_where_it_stands;
 use super::event_data::{EscapeWhy, EventKind, UnavoidableCause};
+use super::handoff::Override;
 use super::state::Stepper;
 use crate::cancel::Cancel;
 use crate::decision::Mover;
@@ -72,14 +73,33 @@ fn stepper<'a>(scenario: &'a Scenario, world: &'a World, cancel: &'a Cancel) -> 
     Stepper::new(scenario, world, cancel, global)
 }
 
-/// What the robot at arc `s` of `route` knows of the movers at time `t`.
+/// What the robot at arc `s` of `route` knows of the movers at time `t` (the perception
+/// taken in, as the step takes it in).
 fn known(sim: &mut Stepper<'_>, route: &Route, s: f64, t: f64) -> Vec<(usize, Mover)> {
     let truth = sim.movers_at(t);
-    sim.perceive(t, &route.pose_at(s), &truth).known
+    let sensed = sim.perceive(t, &route.pose_at(s), &truth);
+    sim.sensed(sim.robot.last_speed, sensed).known
 }
 
 fn kinds(sim: &Stepper<'_>) -> Vec<EventKind> {
     sim.result.events.iter().map(|e| e.kind()).collect()
+}
+
+/// The active guard at `t` from arc `s` of `route` at speed `v` for the command `a`,
+/// then applied as the step applies it: its override and the acceleration after it.
+fn active(
+    sim: &mut Stepper<'_>,
+    a: f64,
+    t: f64,
+    (route, s): (&mut Route, f64),
+    v: f64,
+    seen: &[(usize, Mover)],
+) -> (Override, f64) {
+    sim.settle(t, s, v);
+    let guarded = sim.active_guard(a, t, route, s, v, seen).unwrap();
+    let over = guarded.over.clone();
+    let mut planned = route.clone();
+    (over, sim.apply(t, guarded, route, &mut planned))
 }
 
 #[test]
@@ -91,17 +111,29 @@ fn a_parked_car_within_braking_reach_makes_the_safety_brake_override_the_command
     let mut sim = stepper(&near, &world, &cancel);
     let route = straight();
     let seen = known(&mut sim, &route, 0.0, 0.0);
-    let a = sim.passively_safe(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
-    assert_eq!(a, -2.0);
+    let guarded = sim.passive_guard(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
+    assert!(
+        matches!(guarded.over, Override::SafetyBrake { obstacle: 0, overridden, .. } if overridden == 1.0),
+        "{guarded:?}"
+    );
+    assert_eq!(guarded.a, -2.0);
+    // the guard changes nothing: the executor records the brake
+    assert!(sim.result.events.is_empty() && sim.robot.safety_braking.is_none());
+    let mut planned = route.clone();
+    assert_eq!(
+        sim.apply(0.0, guarded, &mut route.clone(), &mut planned),
+        -2.0
+    );
     assert_eq!(kinds(&sim), [EventKind::SafetyBrake]);
+    assert_eq!(sim.robot.safety_braking, Some(0));
     // far enough ahead, the command stands
     let far = world_json(1.0, None, &[mover(5.0, 6.0, 0.0, 0.0, 0.0)]);
     let world = World::new(&far).unwrap();
     let mut sim = stepper(&far, &world, &cancel);
     let seen = known(&mut sim, &route, 0.0, 0.0);
-    let a = sim.passively_safe(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
-    assert_eq!(a, 1.0);
-    assert!(sim.result.events.is_empty());
+    let guarded = sim.passive_guard(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
+    assert_eq!((guarded.a, &guarded.over), (1.0, &Override::Safe));
+    assert!(guarded.unavoidable.is_none());
 }
 
 #[test]
@@ -114,8 +146,8 @@ fn a_mover_closing_from_behind_on_an_open_road_is_escaped_on_a_route_from_where_
     let at = 6.0;
     let here = route.pose_at(at);
     let seen = known(&mut sim, &route, at, 0.0);
-    sim.actively_safe(0.0, 0.0, &mut route, at, 1.0, &seen)
-        .unwrap();
+    let (over, _) = active(&mut sim, 0.0, 0.0, (&mut route, at), 1.0, &seen);
+    assert!(matches!(over, Override::Escape { .. }), "{over:?}");
     let escape = sim.result.events.last().expect("an escape event");
     assert!(
         matches!(
@@ -128,7 +160,7 @@ fn a_mover_closing_from_behind_on_an_open_road_is_escaped_on_a_route_from_where_
         "{:?}",
         escape.what
     );
-    assert!(sim.escape.is_some() && sim.result.unavoidable.is_none());
+    assert!(sim.robot.escape.is_some() && sim.result.unavoidable.is_none());
     assert!(starts_where_it_stands(&route, at, &here, 0.25));
 }
 
@@ -141,22 +173,20 @@ fn an_escape_that_a_new_mover_closes_is_let_go() {
     let mut sim = stepper(&s, &world, &cancel);
     let mut route = straight();
     let seen = known(&mut sim, &route, 6.0, 0.0);
-    sim.actively_safe(0.0, 0.0, &mut route, 6.0, 1.0, &seen)
-        .unwrap();
-    let first = sim.escape.clone().expect("an escape");
+    active(&mut sim, 0.0, 0.0, (&mut route, 6.0), 1.0, &seen);
+    let first = sim.robot.escape.clone().expect("an escape");
     // a car parked on the escape's route, a few lengths ahead, sensed the next step
     let ahead = route.pose_at(8.5);
     let car = mover(ahead.x, ahead.y, 0.0, 0.0, 0.0);
     let s2 = world_json(1.0, None, &[pursuer, car]);
     let world2 = World::new(&s2).unwrap();
     let mut later = stepper(&s2, &world2, &cancel);
-    later.escape = Some(first.clone());
-    later.lane = sim.lane.clone();
+    later.robot.escape = Some(first.clone());
+    later.robot.lane = sim.robot.lane.clone();
     let seen = known(&mut later, &route, 6.05, 0.05);
-    later
-        .actively_safe(0.0, 0.05, &mut route, 6.05, 1.0, &seen)
-        .unwrap();
-    assert_ne!(later.escape.as_ref(), Some(&first));
+    let (over, _) = active(&mut later, 0.0, 0.05, (&mut route, 6.05), 1.0, &seen);
+    assert_ne!(over, Override::KeepEscape);
+    assert_ne!(later.robot.escape.as_ref(), Some(&first));
     assert!(
         kinds(&later)
             .iter()
@@ -180,22 +210,24 @@ fn trapped_between_a_parked_car_and_a_faster_mover_behind_the_robot_stands() {
         let mut sim = stepper(&s, &world, &cancel);
         let mut route = straight();
         let seen = known(&mut sim, &route, 8.0, 0.0);
-        let a = sim
-            .actively_safe(0.5, 0.0, &mut route, 8.0, 1.0, &seen)
-            .unwrap();
+        let (over, a) = active(&mut sim, 0.5, 0.0, (&mut route, 8.0), 1.0, &seen);
+        assert!(
+            matches!(over, Override::Trapped { unavoidable: Some(_), retry } if retry > 0.0),
+            "{over:?}"
+        );
         assert_eq!(a, -2.0, "scale {scale}");
+        assert!(sim.robot.trapped);
         let why = sim
             .result
             .unavoidable
             .as_ref()
             .expect("flagged unavoidable");
         assert!(matches!(why.cause, UnavoidableCause::NoEscape { .. }));
-        assert!(sim.escape.is_none());
+        assert!(sim.robot.escape.is_none());
         // the next step, before the next search: still standing, whatever was decided
         let seen = known(&mut sim, &route, 8.05, 0.05);
-        let a = sim
-            .actively_safe(1.0, 0.05, &mut route, 8.05, 0.9, &seen)
-            .unwrap();
+        let (over, a) = active(&mut sim, 1.0, 0.05, (&mut route, 8.05), 0.9, &seen);
+        assert_eq!(over, Override::Wait);
         assert_eq!(a, -2.0, "scale {scale}");
     }
 }
@@ -206,10 +238,14 @@ fn a_robot_that_stood_behind_a_parked_car_drives_around_it() {
     let (world, cancel) = (World::new(&s).unwrap(), Cancel::new());
     let mut sim = stepper(&s, &world, &cancel);
     let mut route = straight();
-    sim.standing_since = Some(0.0);
+    sim.robot.standing_since = Some(0.0);
     let seen = known(&mut sim, &route, 0.5, 2.0);
-    sim.actively_safe(0.0, 2.0, &mut route, 0.5, 0.0, &seen)
-        .unwrap();
+    let (over, _) = active(&mut sim, 0.0, 2.0, (&mut route, 0.5), 0.0, &seen);
+    assert!(
+        matches!(over, Override::Unblock { blocker: 0, stood: Some(stood), .. } if stood == 2.0),
+        "{over:?}"
+    );
+    assert!(sim.robot.escape.as_ref().is_some_and(|e| e.unblocks));
     let escape = sim.result.events.last().expect("an escape event");
     assert!(
         matches!(
@@ -234,4 +270,60 @@ fn a_route_that_does_not_pass_where_the_robot_stands_is_not_taken() {
         .collect();
     let beside = Route::from_control_points(&beside, 0.02).unwrap();
     assert!(!starts_where_it_stands(&beside, 5.0, &here, 0.25));
+}
+
+#[test]
+fn an_escape_is_kept_while_the_threat_lasts() {
+    let s = world_json(1.0, None, &[mover(6.8, 6.0, 0.0, 2.0, 0.0)]);
+    let (world, cancel) = (World::new(&s).unwrap(), Cancel::new());
+    let mut sim = stepper(&s, &world, &cancel);
+    let mut route = straight();
+    let seen = known(&mut sim, &route, 6.0, 0.0);
+    active(&mut sim, 0.0, 0.0, (&mut route, 6.0), 1.0, &seen);
+    let first = sim.robot.escape.clone().expect("an escape");
+    let events = sim.result.events.len();
+    let seen = known(&mut sim, &route, 6.05, 0.05);
+    let (over, _) = active(&mut sim, 0.0, 0.05, (&mut route, 6.05), 1.0, &seen);
+    assert_eq!(over, Override::KeepEscape);
+    assert_eq!(sim.robot.escape, Some(first));
+    assert_eq!(sim.result.events.len(), events, "nothing new to log");
+}
+
+#[test]
+fn with_nothing_in_view_every_guard_keeps_the_command() {
+    let s = world_json(1.0, None, &[mover(50.0, 2.0, 0.0, 0.0, 0.0)]);
+    let (world, cancel) = (World::new(&s).unwrap(), Cancel::new());
+    let mut sim = stepper(&s, &world, &cancel);
+    let mut route = straight();
+    let seen = known(&mut sim, &route, 1.0, 0.0);
+    assert!(seen.is_empty());
+    let guarded = sim.passive_guard(0.5, 0.0, (&route, 1.0), &route.pose_at(1.0), 1.0, &seen);
+    assert_eq!((guarded.a, &guarded.over), (0.5, &Override::Safe));
+    let (over, a) = active(&mut sim, 0.5, 0.0, (&mut route, 1.0), 1.0, &seen);
+    assert_eq!((over, a), (Override::Keep, 0.5));
+    assert!(sim.result.events.is_empty());
+}
+
+#[test]
+fn a_robot_behind_a_parked_car_in_a_closed_corridor_waits_after_a_replan_finds_no_way_round() {
+    // too narrow to shift past the car and no other way to the goal: the replan is
+    // tried once, and the next look is a stand later (a delay)
+    let mut s = world_json(1.0, Some(0.6), &[mover(5.0, 6.0, 0.0, 0.0, 0.0)]);
+    s.planner.population = 16;
+    s.planner.generations = 4;
+    let (world, cancel) = (World::new(&s).unwrap(), Cancel::new());
+    let mut sim = stepper(&s, &world, &cancel);
+    let mut route = straight();
+    sim.robot.standing_since = Some(0.0);
+    let seen = known(&mut sim, &route, 0.5, 2.0);
+    sim.settle(2.0, 0.5, 0.0);
+    let guarded = sim.active_guard(0.0, 2.0, &route, 0.5, 0.0, &seen).unwrap();
+    assert_eq!(guarded.over, Override::Delay { until: 3.0 }, "{guarded:?}");
+    let replan = guarded.replan.as_ref().expect("a replan tried");
+    assert!(replan.tried.is_some() && replan.local_path.is_none());
+    let mut planned = route.clone();
+    assert_eq!(sim.apply(2.0, guarded, &mut route, &mut planned), 0.0);
+    assert_eq!(sim.robot.escape_retry, 3.0);
+    assert_eq!(sim.robot.replans.len(), 1);
+    assert_eq!(kinds(&sim), [EventKind::Replan]);
 }

@@ -21,8 +21,10 @@ mod event;
 mod event_data;
 mod event_json;
 mod event_text;
+mod execute;
 #[cfg(test)]
 mod guard_tests;
+mod handoff;
 mod manoeuvre;
 mod memory;
 mod motion;

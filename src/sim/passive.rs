@@ -2,9 +2,8 @@
 //! computed once a step, and the check that one more step of the command leaves it able
 //! to brake to rest touching no sensed mover.
 
-use super::event::What;
-
-use super::event_data::{ResumeWhy, Unavoidable, UnavoidableCause};
+use super::event_data::{Unavoidable, UnavoidableCause};
+use super::handoff::{Guarded, Override, Sensed};
 use super::safety::{first_contact_while_moving, BrakingProfile};
 use super::sensing::Perception;
 use super::state::Stepper;
@@ -15,33 +14,37 @@ use crate::path::Route;
 impl Stepper<'_> {
     /// What the robot senses at time `t` from `pose` of the movers present (`truth`),
     /// computed once a step: every later stage reads it, none senses again.
-    pub(super) fn perceive(&mut self, t: f64, pose: &Pose2, truth: &[Option<Mover>]) -> Perception {
-        let movers = self
-            .sensor
-            .sense(t, pose, &self.scenario.moving_obstacles, truth);
-        let known = self.known(t, pose, &movers);
-        Perception { movers, known }
+    pub(super) fn perceive(&self, t: f64, pose: &Pose2, truth: &[Option<Mover>]) -> Sensed {
+        let mut sensor = self.robot.sensor.clone();
+        let movers = sensor.sense(t, pose, &self.env.scenario.moving_obstacles, truth);
+        let (known, tracks) = self.known(t, pose, &movers);
+        Sensed {
+            perception: Perception { movers, known },
+            sensor,
+            tracks,
+        }
     }
 
     /// What the robot knows of the movers at time `t`, with their indices: those in
     /// sensor range of `pose` as sensed, and those sensed before and out of range since,
     /// predicted from their last sensing at constant velocity (a track, as a vehicle's
-    /// tracker keeps one) while they may still come within twice the range. Updates the
-    /// tracks.
+    /// tracker keeps one) while they may still come within twice the range; and the
+    /// tracks of those in range, from now on.
+    #[allow(clippy::type_complexity)]
     pub(super) fn known(
-        &mut self,
+        &self,
         t: f64,
         pose: &Pose2,
         movers: &[Option<Mover>],
-    ) -> Vec<(usize, Mover)> {
-        let range = self.scenario.robot.sensor_range;
+    ) -> (Vec<(usize, Mover)>, Vec<(usize, (f64, Mover))>) {
+        let range = self.env.scenario.robot.sensor_range;
         let here = pose.position();
-        let mut out = Vec::new();
+        let (mut out, mut tracks) = (Vec::new(), Vec::new());
         for (i, m) in movers.iter().enumerate() {
             if let Some(m) = m.filter(|m| (m.pose.position() - here).norm() <= range) {
-                self.memory[i].track = Some((t, m));
+                tracks.push((i, (t, m)));
                 out.push((i, m));
-            } else if let Some((seen, last)) = self.memory[i].track {
+            } else if let Some((seen, last)) = self.robot.memory[i].track {
                 let mut m = last;
                 let d = last.speed * (t - seen);
                 m.pose.x += d * last.pose.heading().x;
@@ -51,33 +54,33 @@ impl Stepper<'_> {
                 }
             }
         }
-        out
+        (out, tracks)
     }
 
     /// One control step at `a` from arc `s` at speed `v`, then braking to rest.
     pub(super) fn profile(&self, s: f64, v: f64, a: f64) -> BrakingProfile {
-        let l = &self.limits;
-        BrakingProfile::new(s, v, a, self.scenario.sim.dt, l.max_speed, l.max_decel)
+        let l = &self.env.limits;
+        BrakingProfile::new(s, v, a, self.env.scenario.sim.dt, l.max_speed, l.max_decel)
     }
 
-    /// The passive-safety check (see [`super::safety`]): `a` when, after one step at it,
-    /// the robot can still brake to rest touching no sensed mover; the hardest braking
-    /// otherwise, logged, and flagged `unavoidable` when even that cannot stop in time.
-    /// Where even braking at once cannot keep a mover coming from behind off, and `a`
-    /// keeps a way out, `a` stands: passive safety is out of reach there, and the way out
-    /// is the safer motion.
-    pub(super) fn passively_safe(
-        &mut self,
+    /// The passive-safety guard (see [`super::safety`]): [`Override::Safe`] when, after
+    /// one step at `a`, the robot can still brake to rest touching no sensed mover; the
+    /// hardest braking otherwise ([`Override::SafetyBrake`]), with the encounter flagged
+    /// unavoidable when even that cannot stop in time. Where even braking at once cannot
+    /// keep a mover coming from behind off, and `a` keeps a way out, `a` stands: passive
+    /// safety is out of reach there, and the way out is the safer motion.
+    pub(super) fn passive_guard(
+        &self,
         a: f64,
         t: f64,
         (route, s): (&Route, f64),
         pose: &Pose2,
         v: f64,
         sensed: &[(usize, Mover)],
-    ) -> f64 {
-        let brake = -self.limits.max_decel;
+    ) -> Guarded {
+        let brake = -self.env.limits.max_decel;
         let (footprint, profile_of, seen) =
-            (self.footprint, |a: f64| self.profile(s, v, a), sensed);
+            (self.env.footprint, |a: f64| self.profile(s, v, a), sensed);
         let contact =
             move |a: f64| first_contact_while_moving(route, &profile_of(a), &footprint, seen);
         let threat = if a > brake { contact(a) } else { None };
@@ -95,35 +98,26 @@ impl Stepper<'_> {
         };
         let active = when_braking.is_some_and(|(j, _)| from_behind(j))
             && self.way_out_after(a, route, s, v, sensed);
-        if let Some((j, when)) = when_braking.filter(|_| !active) {
-            if self.result.unavoidable.is_none() {
-                let why = Unavoidable {
-                    t,
-                    obstacle: j,
-                    within: when,
-                    cause: UnavoidableCause::BrakingHitWhileMoving,
-                };
-                self.event(t, Some(j), None, What::Unavoidable(why.clone()));
-                self.result.unavoidable = Some(why);
-            }
-        }
-        let threat = threat.filter(|_| !active);
-        let Some((i, when)) = threat else {
-            if let Some(i) = self.safety_braking.take() {
-                let why = What::Resume(ResumeWhy::SafetyBrakeReleased);
-                self.event(t, Some(i), None, why);
-            }
-            return a;
-        };
-        if self.safety_braking.is_none() {
-            let what = What::SafetyBrake {
-                overridden: a,
+        let unavoidable = when_braking
+            .filter(|_| !active && self.result.unavoidable.is_none())
+            .map(|(j, when)| Unavoidable {
+                t,
+                obstacle: j,
                 within: when,
+                cause: UnavoidableCause::BrakingHitWhileMoving,
+            });
+        let mut guarded = match threat.filter(|_| !active) {
+            None => Guarded::of(a, Override::Safe),
+            Some((obstacle, within)) => Guarded::of(
                 brake,
-            };
-            self.event(t, Some(i), None, what);
-        }
-        self.safety_braking = Some(i);
-        brake
+                Override::SafetyBrake {
+                    obstacle,
+                    overridden: a,
+                    within,
+                },
+            ),
+        };
+        guarded.unavoidable = unavoidable;
+        guarded
     }
 }

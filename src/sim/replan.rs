@@ -9,8 +9,8 @@
 use std::ops::ControlFlow;
 
 use super::event::What;
-
 use super::event_data::{GlobalPathFailure, Replanned};
+use super::handoff::{event, ReplanRecord};
 use super::result::LocalPath;
 use super::settings::{
     LEAST_ROOM, LONGER_BEFORE_STUCK, REPLAN_EFFORT, ROOM_KEPT, SEED_STRIDE, STATIONARY,
@@ -27,7 +27,7 @@ use crate::Result;
 impl Stepper<'_> {
     /// Whether mover `m` stands, for the replan (see [`STATIONARY`]).
     pub(super) fn stands(&self, m: &Mover) -> bool {
-        m.speed.abs() < STATIONARY * self.limits.cruise.max(1e-3)
+        m.speed.abs() < STATIONARY * self.env.limits.cruise.max(1e-3)
     }
 
     /// A route from arc `s` of `route` (the robot at `pose`, `blocker` standing in its
@@ -43,41 +43,49 @@ impl Stepper<'_> {
     /// too close to start a path, or no path is found; and, before the robot is `stuck`
     /// (has stood a while), where the new path is much longer than the rest of its route. The robot
     /// keeps a way out on the new route (checked as every route is), or it is not taken.
+    #[allow(clippy::type_complexity)]
     pub(super) fn replanned(
-        &mut self,
+        &self,
         t: f64,
         (route, s): (&Route, f64),
         pose: &Pose2,
         blocker: usize,
         stuck: bool,
         sensed: &[(usize, Mover)],
-    ) -> Result<Option<Route>> {
+    ) -> Result<(Option<ReplanRecord>, Option<Route>)> {
         // a recorded mover's speed is an estimate: one that stands now may walk on, and is
         // waited for rather than planned around
-        let movers = &self.scenario.moving_obstacles;
+        let movers = &self.env.scenario.moving_obstacles;
         let still: Vec<&(usize, Mover)> = sensed
             .iter()
             .filter(|(i, m)| movers[*i].trajectory.is_none() && self.stands(m))
             .collect();
         let around: Vec<usize> = still.iter().map(|(i, _)| *i).collect();
-        let length = self.footprint.length;
-        let tried = self.replans.iter().any(|r| {
+        let length = self.env.footprint.length;
+        let tried = self.robot.replans.iter().any(|r| {
             r.around == around
                 && (r.from - s).abs() < length
                 && r.route_length == route.length()
                 && r.stuck == stuck
         });
         if !around.contains(&blocker) || tried {
-            return Ok(None);
+            return Ok((None, None));
         }
-        self.replans.push(Replan {
-            around: around.clone(),
-            from: s,
-            route_length: route.length(),
-            stuck,
-        });
-        self.cancel.check()?;
-        let mut scenario = self.scenario.clone();
+        let mut record = ReplanRecord {
+            tried: Some(Replan {
+                around: around.clone(),
+                from: s,
+                route_length: route.length(),
+                stuck,
+            }),
+            events: Vec::new(),
+            local_path: None,
+            planned_around: Vec::new(),
+        };
+        // the replans tried so far, this one included
+        let replans = self.robot.replans.len() + 1;
+        self.env.cancel.check()?;
+        let mut scenario = self.env.scenario.clone();
         scenario.moving_obstacles.clear();
         scenario.start = Pose {
             x: pose.x,
@@ -106,8 +114,8 @@ impl Stepper<'_> {
                     kept: None,
                     d_safe,
                 });
-                self.event(t, Some(around[0]), None, what);
-                return Ok(None);
+                record.events.push(event(t, Some(around[0]), None, what));
+                return Ok((Some(record), None));
             }
             scenario.planner.d_safe = ROOM_KEPT * room;
         }
@@ -118,9 +126,12 @@ impl Stepper<'_> {
             scenario.planner.population = planner.population * population;
             scenario.planner.seed = planner
                 .seed
-                .wrapping_add(SEED_STRIDE * (REPLAN_EFFORT.len() * self.replans.len() + k) as u64);
-            let result =
-                plan_with_observer(&scenario, &mut |_| ControlFlow::Continue(()), self.cancel)?;
+                .wrapping_add(SEED_STRIDE * (REPLAN_EFFORT.len() * replans + k) as u64);
+            let result = plan_with_observer(
+                &scenario,
+                &mut |_| ControlFlow::Continue(()),
+                self.env.cancel,
+            )?;
             let feasible = result.path.as_ref().is_some_and(|p| p.evaluation.feasible);
             planned = Some(result);
             if feasible {
@@ -137,19 +148,19 @@ impl Stepper<'_> {
                 kept,
                 d_safe,
             });
-            self.event(t, Some(around[0]), None, what);
-            return Ok(None);
+            record.events.push(event(t, Some(around[0]), None, what));
+            return Ok((Some(record), None));
         };
         let new = Route::from_control_points(&path.control_points, self.route_spacing())?;
         if !stuck && new.length() > LONGER_BEFORE_STUCK * (route.length() - s) {
             // a long way round only once the robot stands: what blocks it may clear
-            return Ok(None);
+            return Ok((Some(record), None));
         }
         let candidate = route.spliced(s, &new, &new, new.length());
         if !self.keeps_way_out(&candidate, s, 0.0, sensed) {
             // planned, but not drivable now: planned again when the movers allow
-            self.replans.pop();
-            return Ok(None);
+            record.tried = None;
+            return Ok((Some(record), None));
         }
         let what = What::Replan(Replanned::GlobalPath {
             around: around.clone(),
@@ -159,19 +170,17 @@ impl Stepper<'_> {
             kept,
             d_safe,
         });
-        self.event(t, Some(around[0]), None, what);
+        record.events.push(event(t, Some(around[0]), None, what));
         // the first standing mover's rectangle stands for what the path avoids
         let (_, first) = still[0];
         let lane = first.footprint.corners(&first.pose).to_vec();
-        self.result.local_paths.push(LocalPath {
+        record.local_path = Some(LocalPath {
             t,
             obstacle: around[0],
             lane,
             plan: planned,
         });
-        for &i in &around {
-            self.memory[i].planned_around = true;
-        }
-        Ok(Some(candidate))
+        record.planned_around = around;
+        Ok((Some(record), Some(candidate)))
     }
 }

@@ -49,7 +49,7 @@ impl Stepper<'_> {
         heading: f64,
         sensed: &[(usize, Mover)],
     ) -> Motions {
-        let l = self.limits;
+        let l = self.env.limits;
         let go = |speed: f64| Policy::Go { speed };
         let mut on_route = vec![
             go(l.cruise),
@@ -93,7 +93,7 @@ impl Stepper<'_> {
     /// The motions that get a robot standing in its way going again: driving on at
     /// cruise speed or at half of it, on its route or around what blocks it.
     pub(super) fn unblock_policies(&self) -> Motions {
-        let c = self.limits.cruise;
+        let c = self.env.limits.cruise;
         Motions {
             on_route: vec![Policy::Go { speed: c }, Policy::Go { speed: 0.5 * c }],
             race: Vec::new(),
@@ -118,7 +118,7 @@ impl Stepper<'_> {
         threat: usize,
         motions: Motions,
     ) -> Option<(Escape, SpeedPlan, Option<Route>, Manoeuvre)> {
-        let l = self.limits;
+        let l = self.env.limits;
         let escape = |policy, back| Escape {
             policy,
             obstacle: threat,
@@ -137,7 +137,7 @@ impl Stepper<'_> {
         }
         // on past the threat, then standing short of what the drive would run into (a
         // stopped car come into view ahead of a robot racing past a mover)
-        let fp = &self.footprint;
+        let fp = &self.env.footprint;
         let gap = WAY_OUT_GAP_IN_WIDTHS * fp.width;
         for &speed in &motions.race {
             let go = Policy::Go { speed }.plan(s, v, t, &l);
@@ -183,7 +183,7 @@ impl Stepper<'_> {
                 .map(|p| match *p {
                     ShiftPolicy::Go(speed) => Policy::Go { speed },
                     ShiftPolicy::PullOver(speed) => Policy::PullOver {
-                        stop_at: s.max(lane.s0 + lane.shift.transition) + self.footprint.length,
+                        stop_at: s.max(lane.s0 + lane.shift.transition) + self.env.footprint.length,
                         speed,
                     },
                 })
@@ -198,7 +198,7 @@ impl Stepper<'_> {
         let sharp = sharp.into_iter().map(|lane| {
             let stops = [
                 lane.s0 + lane.shift.furthest_out(),
-                lane.s0 + lane.shift.transition + self.footprint.length,
+                lane.s0 + lane.shift.transition + self.env.footprint.length,
             ];
             let standing = stops.into_iter().flat_map(|stop_at| {
                 motions
@@ -216,7 +216,7 @@ impl Stepper<'_> {
                 lane.s0,
                 &lane.shift,
                 spacing,
-                self.max_curvature,
+                self.env.max_curvature,
             ) else {
                 continue;
             };
@@ -244,7 +244,7 @@ impl Stepper<'_> {
             return None;
         }
         let away = if side > 0.0 { -1.0 } else { 1.0 };
-        let curvature = TURN_OUT_CURVATURE * self.max_curvature;
+        let curvature = TURN_OUT_CURVATURE * self.env.max_curvature;
         for out in TURN_OUT_ARCS_IN_LENGTHS.map(|k| k * fp.length) {
             for sign in [away, -away] {
                 let Some((candidate, stop_at, back)) =
@@ -256,7 +256,7 @@ impl Stepper<'_> {
                             out,
                             k * fp.length,
                             spacing,
-                            self.max_curvature,
+                            self.env.max_curvature,
                         )?;
                         (starts_where_it_stands(&r, s, &pose, fp.width)
                             && self.statically_clear(&r, s, back, spacing))
@@ -285,7 +285,7 @@ impl Stepper<'_> {
     /// nearest first, away from the side `side` (of the threat: positive left) first,
     /// each held a few robot lengths or as long as the route allows.
     pub(super) fn lanes(&self, route: &Route, s: f64, side: f64) -> Vec<Lane> {
-        let fp = &self.footprint;
+        let fp = &self.env.footprint;
         let mut out = Vec::new();
         let hold_for = |shift: &Shift, s0: f64, base: &Route, lengths: f64| {
             if lengths.is_finite() {
@@ -294,7 +294,12 @@ impl Stepper<'_> {
                 base.length() - s0 - 2.0 * shift.transition - fp.length
             }
         };
-        if let Some(lane) = self.lane.as_ref().filter(|l| s < l.s0 + l.shift.length()) {
+        if let Some(lane) = self
+            .robot
+            .lane
+            .as_ref()
+            .filter(|l| s < l.s0 + l.shift.length())
+        {
             // still before the way back: the same lane, its hold reaching further
             let held = (s - lane.s0 - lane.shift.transition).max(0.0);
             for lengths in HOLDS_IN_LENGTHS {
@@ -313,7 +318,7 @@ impl Stepper<'_> {
         for k in OFFSETS_IN_WIDTHS {
             for sign in [away, -away] {
                 for lengths in HOLDS_IN_LENGTHS {
-                    let mut shift = Shift::new(sign * k * fp.width, 0.0, self.max_curvature);
+                    let mut shift = Shift::new(sign * k * fp.width, 0.0, self.env.max_curvature);
                     shift.hold = hold_for(&shift, s, route, lengths);
                     if shift.hold >= 0.0 {
                         out.push(Lane {
@@ -331,7 +336,7 @@ impl Stepper<'_> {
     /// The sharp shifts to try from arc `s` of `route`: nearest first, away from the
     /// side `side` first, each held briefly, the sharpest arcs first.
     pub(super) fn sharp_lanes(&self, route: &Route, s: f64, side: f64) -> Vec<Lane> {
-        let fp = &self.footprint;
+        let fp = &self.env.footprint;
         let away = if side > 0.0 { -1.0 } else { 1.0 };
         let mut out = Vec::new();
         for k in SHARP_OFFSETS_IN_WIDTHS {
@@ -340,7 +345,8 @@ impl Stepper<'_> {
                     for f in SHARP_CURVATURES {
                         let offset = sign * k * fp.width;
                         let hold = lengths * fp.length;
-                        if let Some(shift) = Shift::sharp(offset, hold, f * self.max_curvature) {
+                        if let Some(shift) = Shift::sharp(offset, hold, f * self.env.max_curvature)
+                        {
                             out.push(Lane {
                                 base: route.clone(),
                                 s0: s,
@@ -358,12 +364,12 @@ impl Stepper<'_> {
     /// arc `from` to `to`: at every sample by more than the most any of its points can
     /// move between two samples, so nothing touches in between either.
     pub(super) fn statically_clear(&self, route: &Route, from: f64, to: f64, spacing: f64) -> bool {
-        let reach = self.footprint.reach();
-        let need = spacing * (1.0 + self.max_curvature * reach);
+        let reach = self.env.footprint.reach();
+        let need = spacing * (1.0 + self.env.max_curvature * reach);
         let n = ((to - from) / spacing).ceil() as usize;
         (0..=n).all(|k| {
             let pose = route.pose_at(from + (to - from) * k as f64 / n.max(1) as f64);
-            self.world.clearance_below(&pose, false, 2.0 * need) > need
+            self.env.world.clearance_below(&pose, false, 2.0 * need) > need
         })
     }
 }

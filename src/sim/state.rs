@@ -1,8 +1,7 @@
-//! The state of one run: the world it reads (scenario, static world, movers' shapes),
-//! the robot's own state (its speed, command, route memory, the escape or detour it
-//! drives, its memory of every mover) and what the run records. The stages of a step
-//! (docs/method.md §4) are methods on it, each in its own file; only this file and
-//! those stages' results change it.
+//! The state of one run, in three parts: the world it reads (scenario, static world,
+//! movers' shapes: [`Env`]), the robot's own state (its command, the escape or detour it
+//! drives, its memory of every mover: [`RobotState`]) and what the run records. The
+//! stages of a step (docs/method.md §4) read all three; only the executor changes them.
 
 use super::event::What;
 
@@ -20,8 +19,19 @@ use crate::planner::{PlanRequest, PlanResult};
 use crate::scenario::Scenario;
 use crate::world::World;
 
-/// The state of one run.
+/// One run: the world's part it reads ([`Env`]), the robot's state ([`RobotState`]) and
+/// the record ([`SimResult`]). The stages of a step (docs/method.md §4) are `&self`
+/// methods, each in its own file, that return what they decided as data; only the
+/// executor (`execute.rs`) changes the robot's state and the record.
 pub(super) struct Stepper<'a> {
+    pub(super) env: Env<'a>,
+    pub(super) robot: RobotState,
+    pub(super) result: SimResult,
+}
+
+/// The world's part of a run, read-only from its first step to its last: the scenario,
+/// the static world, the movers' shapes and the limits and settings resolved from them.
+pub(super) struct Env<'a> {
     pub(super) scenario: &'a Scenario,
     pub(super) world: &'a World,
     pub(super) cancel: &'a Cancel,
@@ -29,7 +39,14 @@ pub(super) struct Stepper<'a> {
     pub(super) shapes: Vec<Footprint>,
     pub(super) params: DecisionParams,
     pub(super) limits: SpeedLimits,
-    pub(super) result: SimResult,
+    /// The route's curvature bound, `tan(max_steer) / wheelbase`.
+    pub(super) max_curvature: f64,
+}
+
+/// The robot's own state between two steps: what it drives and what it remembers.
+/// Changed only by the executor (`execute.rs`).
+#[derive(Debug, Clone)]
+pub(super) struct RobotState {
     /// What the robot keeps of every mover, one record each (see [`MoverMemory`]).
     pub(super) memory: Vec<MoverMemory>,
     /// The obstacle a detour is being driven for, and the route arc where it ends.
@@ -37,8 +54,6 @@ pub(super) struct Stepper<'a> {
     pub(super) last_command: Command,
     /// The robot's speed at the current step.
     pub(super) last_speed: f64,
-    /// The speed command to keep if the detour tried instead of it cannot be planned.
-    pub(super) fallback: Option<Command>,
     /// The obstacle a detour was asked for and not needed, the route keeping clear of
     /// every sensed mover (see [`Stepper::route_suffices`]): the robot drives on along it
     /// while that holds and the obstacle is not clear.
@@ -52,8 +67,6 @@ pub(super) struct Stepper<'a> {
     /// Whether the last search for an escape from a threat found none: the robot stands
     /// (the trap rule) until a way out or an escape exists again.
     pub(super) trapped: bool,
-    /// The route's curvature bound, `tan(max_steer) / wheelbase`.
-    pub(super) max_curvature: f64,
     /// Since when the robot has stood still, if it does.
     pub(super) standing_since: Option<f64>,
     /// The shifted lane an escape put the robot in, until it is back on its route.
@@ -62,9 +75,6 @@ pub(super) struct Stepper<'a> {
     pub(super) sensor: Sensor,
     /// The new global paths tried so far (see [`super::replan`]).
     pub(super) replans: Vec<Replan>,
-    /// A new global path from the last step's replan, for the loop to take up: the route
-    /// that detours rejoin from then on.
-    pub(super) new_global: Option<Route>,
 }
 
 impl<'a> Stepper<'a> {
@@ -78,7 +88,7 @@ impl<'a> Stepper<'a> {
     ) -> Self {
         let r = &scenario.robot;
         let n = scenario.moving_obstacles.len();
-        Stepper {
+        let env = Env {
             scenario,
             world,
             cancel,
@@ -90,23 +100,27 @@ impl<'a> Stepper<'a> {
                 .collect(),
             params: DecisionParams::of_scenario(scenario),
             limits: SpeedLimits::of_robot(r),
-            result: SimResult::before_start(global, n),
+            max_curvature: PlanRequest::from_scenario(scenario).limits.max_curvature,
+        };
+        let robot = RobotState {
             memory: vec![MoverMemory::default(); n],
             detour_for: None,
             last_command: Command::Cruise,
             last_speed: r.speed,
-            fallback: None,
             route_kept: None,
             safety_braking: None,
             escape: None,
             escape_retry: 0.0,
             trapped: false,
-            max_curvature: PlanRequest::from_scenario(scenario).limits.max_curvature,
             standing_since: None,
             lane: None,
             sensor: Sensor::new(n, r.sensor_range),
             replans: Vec::new(),
-            new_global: None,
+        };
+        Stepper {
+            env,
+            robot,
+            result: SimResult::before_start(global, n),
         }
     }
 }

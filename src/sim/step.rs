@@ -1,21 +1,21 @@
 //! One step after another (docs/method.md §4, "one step"): the robot's pose is recorded
 //! and checked for contact, then what it senses is computed once and handed on through
-//! the stages, each in its own file: decision (`decide.rs`), its execution as a route
-//! (`carry_out.rs`), the passive-safety guard (`passive.rs`) and active avoidance
-//! (`escape.rs`), and the speed is integrated; between two steps, conservative
-//! advancement looks for a contact a coarse step would skip.
+//! the stages, each in its own file, each returning its result as data: perception and
+//! the passive-safety guard (`passive.rs`), decision (`decide.rs`), its execution as a
+//! route (`carry_out.rs`), active avoidance (`escape.rs`, `unblock.rs`); the executor
+//! (`execute.rs`) applies each; then the speed is integrated, and between two steps
+//! conservative advancement looks for a contact a coarse step would skip.
 
 use parry2d_f64::query;
 
-use super::event::{Event, What};
-
-use super::event_data::ResumeWhy;
+use super::event::What;
+use super::handoff::{event, Touch};
 use super::motion::mover_pose;
 use super::result::Outcome;
 use super::safety::BrakingProfile;
 use super::settings::ROUTE_SPACING;
 use super::state::Stepper;
-use crate::decision::{Assessment, Mover};
+use crate::decision::Mover;
 use crate::geometry::Pose2;
 use crate::local::Command;
 use crate::path::Route;
@@ -36,35 +36,80 @@ const MAX_ADVANCES: usize = 10_000;
 impl Stepper<'_> {
     /// The arc spacing of the routes the robot drives (see [`ROUTE_SPACING`]).
     pub(super) fn route_spacing(&self) -> f64 {
-        ROUTE_SPACING * self.footprint.width.min(self.footprint.length)
+        ROUTE_SPACING * self.env.footprint.width.min(self.env.footprint.length)
     }
 
-    /// Records an event.
-    pub(super) fn event(
+    /// The run: a step after another until the goal, a contact or the time limit.
+    pub(super) fn run(&mut self, global: Route) -> Result<()> {
+        let dt = self.env.scenario.sim.dt;
+        let t_max = self.t_max(&global)?;
+        let mut route = global.clone();
+        // the path detours rejoin: the global path, or one planned again on the way
+        let mut planned = global.clone();
+        let (mut s, mut v, mut t) = (0.0_f64, self.env.limits.cruise, 0.0_f64);
+        loop {
+            self.env.cancel.check()?;
+            let Some(truth) = self.observe(t, (&route, s), v, &global, t_max) else {
+                break;
+            };
+            let a = self.step(t, (&mut route, s), v, &truth, &mut planned)?;
+            // the same kinematics as the safety check's: the speed stops at its bounds
+            let profile = self.profile(s, v, a);
+            // a step that reaches the goal ends there: the run is over at that moment
+            let step = goal_within(&profile, route.length(), dt);
+            // Between two steps as well: no contact may slip through a coarse dt.
+            if let Some(contact) = self.contact_within_step(&route, t, &profile, step) {
+                let movers = self.movers_at(contact.t);
+                self.record_pose(contact.t, (&route, contact.s), contact.v, &movers);
+                let pose = route.pose_at(contact.s);
+                if self.record_touch(contact.t, self.touches(&pose, &movers)) {
+                    break;
+                }
+            }
+            (s, v) = profile.at(step);
+            t += step;
+        }
+        Ok(())
+    }
+
+    /// One step at `t` from arc `s` of `route` at speed `v`, the movers at `truth`, in
+    /// its stages (docs/method.md §4): sense, decide, carry out, the guards, each applied
+    /// by the executor; the acceleration to integrate.
+    fn step(
         &mut self,
         t: f64,
-        obstacle: Option<usize>,
-        a: Option<&Assessment>,
-        what: What,
-    ) {
-        self.result.events.push(Event {
-            t,
-            obstacle,
-            ttc: a.map(|a| a.ttc),
-            probability: a.map(|a| a.probability),
-            what,
-        });
+        (route, s): (&mut Route, f64),
+        v: f64,
+        truth: &[Option<Mover>],
+        planned: &mut Route,
+    ) -> Result<f64> {
+        let pose = route.pose_at(s);
+        // contact is checked on the true movers, decided on the sensed ones
+        let sensed = self.perceive(t, &pose, truth);
+        let seen = self.sensed(v, sensed);
+        let decision = self.decide(t, (route, s), &pose, v, &seen.movers);
+        let carried = self.carry_out(&decision, t, s, &pose, &seen, route, planned)?;
+        let a = self.acceleration(carried.command, v);
+        self.carry(t, s, decision, carried, route);
+        let passive = self.passive_guard(a, t, (route, s), &pose, v, &seen.known);
+        let a = self.apply(t, passive, route, planned);
+        self.settle(t, s, v);
+        let active = self.active_guard(a, t, route, s, v, &seen.known)?;
+        Ok(self.apply(t, active, route, planned))
     }
 
-    pub(super) fn run(&mut self, global: Route) -> Result<()> {
-        let dt = self.scenario.sim.dt;
-        let cruise = self.limits.cruise.max(1e-3);
+    /// The time limit of a run along `global`: the scenario's, or three times the time
+    /// to drive it at cruise speed and half a minute; refused where the trajectory, a
+    /// pose a step, could not hold it.
+    fn t_max(&self, global: &Route) -> Result<f64> {
+        let dt = self.env.scenario.sim.dt;
+        let cruise = self.env.limits.cruise.max(1e-3);
         let t_max = self
+            .env
             .scenario
             .sim
             .t_max
             .unwrap_or(3.0 * global.length() / cruise + 30.0);
-        // The trajectory holds a pose a step: refuse a run it could not hold.
         let steps = t_max / dt;
         if steps > MAX_SIM_STEPS as f64 {
             return Err(Error::argument(
@@ -76,84 +121,55 @@ impl Stepper<'_> {
                 ),
             ));
         }
-        let mut route = global.clone();
-        // the path detours rejoin: the global path, or one planned again on the way
-        let mut planned = global.clone();
-        let (mut s, mut v, mut t) = (0.0_f64, self.limits.cruise, 0.0_f64);
-        let wheelbase = self.scenario.robot.wheelbase;
-        loop {
-            self.cancel.check()?;
-            let pose = route.pose_at(s);
-            self.result.trajectory.push(t, &pose);
-            self.result.speed.push(v);
-            self.result
-                .steer
-                .push((wheelbase * route.curvature_at(s)).atan());
-            let deviation = global.project(&pose.position()).1;
-            self.result.max_path_deviation = self.result.max_path_deviation.max(deviation);
-            let movers = self.movers_at(t);
-            if self.check_collision(t, &pose, &movers) {
-                break;
-            }
-            if s >= route.length() - 1e-9 {
-                self.result.outcome = Outcome::ReachedGoal;
-                self.result.time_to_goal = Some(t);
-                self.event(t, None, None, What::Goal);
-                break;
-            }
-            if t >= t_max {
-                self.event(t, None, None, What::Timeout { t_max });
-                break;
-            }
-            self.last_speed = v;
-            self.fallback = None;
-            // contact is checked on the true movers, decided on the sensed ones
-            let seen = self.perceive(t, &pose, &movers);
-            let command = self.decide(t, (&route, s), &pose, v, &seen.movers);
-            let command = self.carry_out(command, t, s, &pose, &seen, &mut route, &planned)?;
-            if let Some((obstacle, end)) = self.detour_for {
-                if s >= end {
-                    self.detour_for = None;
-                    let why = What::Resume(ResumeWhy::RejoinedGlobalPath);
-                    self.event(t, Some(obstacle), None, why);
-                }
-            }
-            let a = match command {
-                Command::EmergencyBrake => -self.limits.max_decel,
-                Command::Decelerate(d) => -d.applied,
-                Command::Accelerate(a) => a.applied,
-                Command::Hold => 0.0,
-                Command::Cruise | Command::Detour { .. } => ((self.limits.cruise - v) / dt)
-                    .clamp(-self.limits.max_decel, self.limits.max_accel),
-            };
-            let a = self.passively_safe(a, t, (&route, s), &pose, v, &seen.known);
-            let a = self.actively_safe(a, t, &mut route, s, v, &seen.known)?;
-            if let Some(new) = self.new_global.take() {
-                planned = new;
-            }
-            // the same kinematics as the safety check's: the speed stops at its bounds
-            let profile = self.profile(s, v, a);
-            // a step that reaches the goal ends there: the run is over at that moment
-            let step = goal_within(&profile, route.length(), dt);
-            let (s_next, v_next) = profile.at(step);
-            // Between two steps as well: no contact may slip through a coarse dt.
-            if let Some(contact) = self.contact_within_step(&route, t, &profile, step) {
-                let pose = route.pose_at(contact.s);
-                self.result.trajectory.push(contact.t, &pose);
-                self.result.speed.push(contact.v);
-                self.result
-                    .steer
-                    .push((wheelbase * route.curvature_at(contact.s)).atan());
-                let movers = self.movers_at(contact.t);
-                if self.check_collision(contact.t, &pose, &movers) {
-                    break;
-                }
-            }
-            s = s_next;
-            v = v_next;
-            t += step;
+        Ok(t_max)
+    }
+
+    /// Records the robot at arc `s` of `route` at `t` at speed `v`, and how far it is
+    /// from the `global` path; the movers present, unless the run ends here: a contact,
+    /// the goal reached, or the time limit `t_max`.
+    fn observe(
+        &mut self,
+        t: f64,
+        (route, s): (&Route, f64),
+        v: f64,
+        global: &Route,
+        t_max: f64,
+    ) -> Option<Vec<Option<Mover>>> {
+        let movers = self.movers_at(t);
+        self.record_pose(t, (route, s), v, &movers);
+        let pose = route.pose_at(s);
+        let deviation = global.project(&pose.position()).1;
+        self.result.max_path_deviation = self.result.max_path_deviation.max(deviation);
+        if self.record_touch(t, self.touches(&pose, &movers)) {
+            return None;
         }
-        Ok(())
+        if s >= route.length() - 1e-9 {
+            self.result.outcome = Outcome::ReachedGoal;
+            self.result.time_to_goal = Some(t);
+            self.result.events.push(event(t, None, None, What::Goal));
+            return None;
+        }
+        if t >= t_max {
+            self.result
+                .events
+                .push(event(t, None, None, What::Timeout { t_max }));
+            return None;
+        }
+        Some(movers)
+    }
+
+    /// The acceleration that carries out `command` from speed `v` over one step.
+    fn acceleration(&self, command: Command, v: f64) -> f64 {
+        let (l, dt) = (&self.env.limits, self.env.scenario.sim.dt);
+        match command {
+            Command::EmergencyBrake => -l.max_decel,
+            Command::Decelerate(d) => -d.applied,
+            Command::Accelerate(a) => a.applied,
+            Command::Hold => 0.0,
+            Command::Cruise | Command::Detour { .. } => {
+                ((l.cruise - v) / dt).clamp(-l.max_decel, l.max_accel)
+            }
+        }
     }
 
     /// The first moment within a step from time `t0`, along `profile` (its first `step`
@@ -173,20 +189,20 @@ impl Stepper<'_> {
         let dt = step;
         let top_speed = profile.top_speed();
         let kappa = route.max_curvature();
-        let robot_rate = top_speed * (1.0 + kappa * self.footprint.reach());
+        let robot_rate = top_speed * (1.0 + kappa * self.env.footprint.reach());
         let contact_at = |tau: f64| {
             let (s, v) = profile.at(tau);
             Contact { t: t0 + tau, s, v }
         };
         // The step's start was checked; so is its end at the next step.
-        let fp = &self.footprint;
+        let fp = &self.env.footprint;
         let smallest = fp.width.min(fp.length);
         let floor = dt * 1e-4;
         let mut tau = 0.0_f64;
         for _ in 0..MAX_ADVANCES {
             let pose = route.pose_at(profile.at(tau).0);
             let mut step = f64::INFINITY;
-            let d = self.world.clearance(&pose, false);
+            let d = self.env.world.clearance(&pose, false);
             if d <= 0.0 {
                 return Some(contact_at(tau));
             }
@@ -194,7 +210,7 @@ impl Stepper<'_> {
                 step = step.min(d / robot_rate);
             }
             let (iso, cuboid) = (fp.isometry(&pose), fp.cuboid());
-            for (i, m) in self.scenario.moving_obstacles.iter().enumerate() {
+            for (i, m) in self.env.scenario.moving_obstacles.iter().enumerate() {
                 let Some(mp) = mover_pose(m, t0 + tau) else {
                     // Not there yet: free until it appears.
                     if m.t0 > t0 + tau {
@@ -202,7 +218,7 @@ impl Stepper<'_> {
                     }
                     continue;
                 };
-                let shape = &self.shapes[i];
+                let shape = &self.env.shapes[i];
                 let d = query::distance(&iso, &cuboid, &shape.isometry(&mp), &shape.cuboid())
                     .unwrap_or(f64::INFINITY);
                 if d <= 0.0 {
@@ -223,45 +239,39 @@ impl Stepper<'_> {
         None
     }
 
-    pub(super) fn movers_at(&mut self, t: f64) -> Vec<Option<Mover>> {
-        let mut out = Vec::with_capacity(self.shapes.len());
-        for (i, m) in self.scenario.moving_obstacles.iter().enumerate() {
-            let pose = mover_pose(m, t);
-            if let Some(p) = &pose {
-                self.result.obstacles[i].push(t, p);
-            }
-            out.push(pose.map(|p| Mover::new(p, m.speed, self.shapes[i])));
-        }
-        out
+    /// The movers present at `t`, as they truly are.
+    pub(super) fn movers_at(&self, t: f64) -> Vec<Option<Mover>> {
+        let movers = &self.env.scenario.moving_obstacles;
+        let shapes = &self.env.shapes;
+        (movers.iter().zip(shapes))
+            .map(|(m, shape)| mover_pose(m, t).map(|p| Mover::new(p, m.speed, *shape)))
+            .collect()
     }
 
-    /// Checks the robot against every obstacle; records the separation; true on contact.
-    pub(super) fn check_collision(
-        &mut self,
-        t: f64,
-        pose: &Pose2,
-        movers: &[Option<Mover>],
-    ) -> bool {
-        let fp = &self.footprint;
-        let (iso, cuboid) = (fp.isometry(pose), fp.cuboid());
-        if self.world.clearance(pose, false) <= 0.0 {
-            self.result.outcome = Outcome::Collision;
-            self.event(t, None, None, What::Collision { with_static: true });
-            return true;
+    /// Whether the robot at `pose` touches a static obstacle or one of `movers`, and its
+    /// least separation from them (until a contact).
+    pub(super) fn touches(&self, pose: &Pose2, movers: &[Option<Mover>]) -> Touch {
+        let mut touch = Touch {
+            separation: f64::INFINITY,
+            contact: None,
+        };
+        if self.env.world.clearance(pose, false) <= 0.0 {
+            touch.contact = Some(None);
+            return touch;
         }
+        let fp = &self.env.footprint;
+        let (iso, cuboid) = (fp.isometry(pose), fp.cuboid());
         for (i, m) in movers.iter().enumerate() {
             let Some(m) = m else { continue };
             let other = (m.footprint.isometry(&m.pose), m.footprint.cuboid());
             let d = query::distance(&iso, &cuboid, &other.0, &other.1).unwrap_or(f64::INFINITY);
-            self.result.min_separation = self.result.min_separation.min(d);
+            touch.separation = touch.separation.min(d);
             if d <= 0.0 {
-                self.result.outcome = Outcome::Collision;
-                let what = What::Collision { with_static: false };
-                self.event(t, Some(i), None, what);
-                return true;
+                touch.contact = Some(Some(i));
+                return touch;
             }
         }
-        false
+        touch
     }
 }
 

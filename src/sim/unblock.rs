@@ -3,7 +3,7 @@
 //! route or around what blocks it, then for a new global path, then for a point short of
 //! it from where it can still steer around it.
 
-use super::event_data::EscapeWhy;
+use super::handoff::{Guarded, Override, ReplanRecord};
 use super::manoeuvre::{Policy, Shift, SpeedPlan};
 use super::safety::{first_contact, Hit, SpeedProfile};
 use super::search::Motions;
@@ -15,22 +15,25 @@ use crate::path::Route;
 use crate::Result;
 
 impl Stepper<'_> {
-    /// `a`, unless the robot has stood for [`STUCK_TIME`] with no threat and `a` would
-    /// not get it going (it brakes, or it would drive into a mover that stands, which
-    /// the safety brake does not allow): then the first motion that drives on clear of
-    /// every sensed mover, on its route or around what blocks it (no deadlock behind a
-    /// stopped car).
-    pub(super) fn unblock(
-        &mut self,
+    /// The unblock guard: `a` ([`Override::Keep`]), unless the robot has stood for
+    /// [`STUCK_TIME`] with no threat and `a` would not get it going (it brakes, or it
+    /// would drive into a mover that stands, which the safety brake does not allow): then
+    /// the first motion that drives on clear of every sensed mover, on its route or
+    /// around what blocks it ([`Override::Unblock`]: no deadlock behind a stopped car),
+    /// else a new global path ([`Override::NewRoute`]), else a look again later
+    /// ([`Override::Delay`]).
+    pub(super) fn unblock_guard(
+        &self,
         a: f64,
         t: f64,
-        route: &mut Route,
+        route: &Route,
         s: f64,
         v: f64,
         sensed: &[(usize, Mover)],
-    ) -> Result<f64> {
-        if t < self.escape_retry || sensed.is_empty() {
-            return Ok(a);
+    ) -> Result<Guarded> {
+        let keep = Guarded::of(a, Override::Keep);
+        if t < self.robot.escape_retry || sensed.is_empty() {
+            return Ok(keep);
         }
         let held_back = || {
             self.driving_on_hits(route, s, v, sensed)
@@ -42,9 +45,10 @@ impl Stepper<'_> {
                 })
         };
         if a > 0.0 && !held_back() {
-            return Ok(a);
+            return Ok(keep);
         }
         let stuck = self
+            .robot
             .standing_since
             .is_some_and(|since| t - since >= STUCK_TIME);
         let pose = route.pose_at(s);
@@ -60,15 +64,20 @@ impl Stepper<'_> {
             self.blocked_by(route, s, v, sensed)
         };
         let Some(blocker) = blocker else {
-            return Ok(a);
+            return Ok(keep);
         };
-        self.cancel.check()?;
+        self.env.cancel.check()?;
         let policies = self.unblock_policies();
         let mut found = self.find_escape(t, route, s, v, sensed, blocker, policies);
+        let mut replan = None;
         if found.is_none() {
             // no way past nearby: another way round, if the world has one
-            if let Some(a) = self.drive_replanned(a, t, (route, s), v, blocker, stuck, sensed)? {
-                return Ok(a);
+            let (record, new_route) =
+                self.drive_replanned(a, t, (route, s), v, blocker, stuck, sensed)?;
+            replan = record;
+            if let Some(mut guarded) = new_route {
+                guarded.replan = replan;
+                return Ok(guarded);
             }
         }
         if found.is_none() {
@@ -76,7 +85,7 @@ impl Stepper<'_> {
                 // no way past yet: closer, with room left to steer around it from there
                 let policy = Policy::PullOver {
                     stop_at,
-                    speed: self.limits.cruise,
+                    speed: self.env.limits.cruise,
                 };
                 let motions = Motions {
                     on_route: vec![policy],
@@ -92,69 +101,80 @@ impl Stepper<'_> {
                     });
             }
         }
-        let Some((mut escape, plan, candidate, what)) = found else {
-            self.escape_retry = t + if stuck { STUCK_TIME } else { ESCAPE_RETRY };
-            return Ok(a);
+        let mut guarded = match found {
+            None => {
+                let until = t + if stuck { STUCK_TIME } else { ESCAPE_RETRY };
+                Guarded::of(a, Override::Delay { until })
+            }
+            Some((mut escape, plan, route, manoeuvre)) => {
+                escape.unblocks = true;
+                if route.is_none() && escape.back <= s {
+                    // driving on along the route: for as far as the sensor reaches
+                    escape.back = s + self.env.scenario.robot.sensor_range;
+                }
+                let stood = self.robot.standing_since.map(|since| t - since);
+                let a = plan.first_step(self.env.scenario.sim.dt);
+                let over = Override::Unblock {
+                    escape,
+                    route,
+                    manoeuvre,
+                    blocker,
+                    stood,
+                };
+                Guarded::of(a, over)
+            }
         };
-        let on_route = candidate.is_none();
-        if let Some(r) = candidate {
-            *route = r;
-            self.lane = escape.lane.clone();
-        }
-        escape.unblocks = true;
-        if on_route && escape.back <= s {
-            // driving on along the route: for as far as the sensor reaches
-            escape.back = s + self.scenario.robot.sensor_range;
-        }
-        let stood = self.standing_since.map(|since| t - since);
-        let what = escape.what(what, EscapeWhy::Unblock { stood });
-        self.event(t, Some(blocker), None, what);
-        // standing is counted again from here: an escape that leaves the robot standing
-        // (pulled over short of what blocks it) is let go after a while
-        self.standing_since = None;
-        self.escape = Some(escape);
-        Ok(plan.first_step(self.scenario.sim.dt))
+        guarded.replan = replan;
+        Ok(guarded)
     }
 
     /// Where a new global path around the standing `blocker` is found (see
-    /// [`Stepper::replanned`]): `route` becomes it, the path detours rejoin from then on,
-    /// and the acceleration to drive it at cruise speed where that keeps clear (else `a`:
-    /// the robot stands on the new route until it does). `None` without a new path.
+    /// [`Stepper::replanned`]): [`Override::NewRoute`], the acceleration to drive it at
+    /// cruise speed where that keeps clear (else `a`: the robot stands on the new route
+    /// until it does). No override without a new path; what the replan tried, either way.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn drive_replanned(
-        &mut self,
+        &self,
         a: f64,
         t: f64,
-        (route, s): (&mut Route, f64),
+        (route, s): (&Route, f64),
         v: f64,
         blocker: usize,
         stuck: bool,
         sensed: &[(usize, Mover)],
-    ) -> Result<Option<f64>> {
+    ) -> Result<(Option<ReplanRecord>, Option<Guarded>)> {
         let pose = route.pose_at(s);
-        let Some(replanned) = self.replanned(t, (route, s), &pose, blocker, stuck, sensed)? else {
-            return Ok(None);
+        let (record, new) = self.replanned(t, (route, s), &pose, blocker, stuck, sensed)?;
+        let Some(route) = new else {
+            return Ok((record, None));
         };
-        *route = replanned;
-        self.lane = None;
-        self.detour_for = None;
-        self.new_global = Some(route.clone());
         let policy = Policy::Go {
-            speed: self.limits.cruise,
+            speed: self.env.limits.cruise,
         };
-        let plan = policy.plan(s, v, t, &self.limits);
-        if !self.takes(route, s, v, &plan, sensed) {
-            self.escape_retry = t + ESCAPE_RETRY;
-            return Ok(Some(a));
-        }
-        self.escape = Some(Escape {
-            policy,
-            obstacle: blocker,
-            back: s + self.scenario.robot.sensor_range,
-            unblocks: true,
-            lane: None,
-        });
-        Ok(Some(plan.first_step(self.scenario.sim.dt)))
+        let plan = policy.plan(s, v, t, &self.env.limits);
+        let guarded = if !self.takes(&route, s, v, &plan, sensed) {
+            let over = Override::NewRoute {
+                route,
+                escape: None,
+                retry: Some(t + ESCAPE_RETRY),
+            };
+            Guarded::of(a, over)
+        } else {
+            let escape = Escape {
+                policy,
+                obstacle: blocker,
+                back: s + self.env.scenario.robot.sensor_range,
+                unblocks: true,
+                lane: None,
+            };
+            let over = Override::NewRoute {
+                route,
+                escape: Some(escape),
+                retry: None,
+            };
+            Guarded::of(plan.first_step(self.env.scenario.sim.dt), over)
+        };
+        Ok((record, Some(guarded)))
     }
 
     /// The first contact driving on from arc `s` at speed `v` towards cruise speed along
@@ -166,11 +186,11 @@ impl Stepper<'_> {
         v: f64,
         sensed: &[(usize, Mover)],
     ) -> Option<(Hit, SpeedPlan)> {
-        let mut on = SpeedPlan::new(s, v, self.limits.max_speed);
-        on.reach(self.limits.cruise, &self.limits);
-        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
+        let mut on = SpeedPlan::new(s, v, self.env.limits.max_speed);
+        on.reach(self.env.limits.cruise, &self.env.limits);
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.env.footprint.width;
         let horizon = self.escape_horizon();
-        first_contact(route, &on, &self.footprint, sensed, horizon, false, gap).map(|h| (h, on))
+        first_contact(route, &on, &self.env.footprint, sensed, horizon, false, gap).map(|h| (h, on))
     }
 
     /// Where to stop when driving on would run into something standing in the way: far
@@ -186,12 +206,12 @@ impl Stepper<'_> {
         let (hit, on) = self.driving_on_hits(route, s, v, sensed)?;
         let (_, m) = sensed.iter().find(|(i, _)| *i == hit.obstacle)?;
         let smallest = Shift::new(
-            OFFSETS_IN_WIDTHS[0] * self.footprint.width,
+            OFFSETS_IN_WIDTHS[0] * self.env.footprint.width,
             0.0,
-            self.max_curvature,
+            self.env.max_curvature,
         );
         let stop_at = on.at(hit.t).0 - 2.0 * smallest.transition;
-        (m.speed <= 0.0 && stop_at > s + self.footprint.length).then_some(stop_at)
+        (m.speed <= 0.0 && stop_at > s + self.env.footprint.length).then_some(stop_at)
     }
 
     /// The obstacle standing or creeping in the robot's way (see
@@ -205,9 +225,9 @@ impl Stepper<'_> {
         v: f64,
         sensed: &[(usize, Mover)],
     ) -> Option<usize> {
-        let robot = Mover::new(route.pose_at(s), v, self.footprint);
+        let robot = Mover::new(route.pose_at(s), v, self.env.footprint);
         let (hit, _) = self.driving_on_hits(route, s, v, sensed)?;
         let (_, m) = sensed.iter().find(|(i, _)| *i == hit.obstacle)?;
-        is_passable(&robot, m, &self.limits).then_some(hit.obstacle)
+        is_passable(&robot, m, &self.env.limits).then_some(hit.obstacle)
     }
 }

@@ -21,8 +21,8 @@ impl Stepper<'_> {
         v: f64,
         sensed: &[(usize, Mover)],
     ) -> bool {
-        let l = &self.limits;
-        let a = ((l.cruise - v) / self.scenario.sim.dt).clamp(-l.max_decel, l.max_accel);
+        let l = &self.env.limits;
+        let a = ((l.cruise - v) / self.env.scenario.sim.dt).clamp(-l.max_decel, l.max_accel);
         self.way_out_after(a, route, s, v, sensed)
     }
 
@@ -37,7 +37,7 @@ impl Stepper<'_> {
         v: f64,
         sensed: &[(usize, Mover)],
     ) -> bool {
-        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.env.footprint.width;
         self.no_way_out(a, route, s, v, sensed, gap).is_none()
     }
 
@@ -72,12 +72,12 @@ impl Stepper<'_> {
             return None;
         }
         let horizon = self.escape_horizon();
-        let fp = &self.footprint;
+        let fp = &self.env.footprint;
         let brake = self.profile(s, v, a);
         let stop = first_contact(route, &brake, fp, sensed, horizon, true, gap)?;
-        let mut on = SpeedPlan::new(s, v, self.limits.max_speed);
-        on.phase(self.scenario.sim.dt, a);
-        on.reach(self.limits.cruise, &self.limits);
+        let mut on = SpeedPlan::new(s, v, self.env.limits.max_speed);
+        on.phase(self.env.scenario.sim.dt, a);
+        on.reach(self.env.limits.cruise, &self.env.limits);
         first_contact(route, &on, fp, sensed, horizon, true, gap).map(|_| stop)
     }
 
@@ -95,13 +95,13 @@ impl Stepper<'_> {
         plan: &SpeedPlan,
         sensed: &[(usize, Mover)],
     ) -> bool {
-        let fp = &self.footprint;
-        let first = self.profile(s, v, plan.first_step(self.scenario.sim.dt));
+        let fp = &self.env.footprint;
+        let first = self.profile(s, v, plan.first_step(self.env.scenario.sim.dt));
         let passive = self.predicted_exactly(sensed)
             || first_contact_while_moving(route, &first, fp, sensed).is_none()
             || first_contact_while_moving(
                 route,
-                &self.profile(s, v, -self.limits.max_decel),
+                &self.profile(s, v, -self.env.limits.max_decel),
                 fp,
                 sensed,
             )
@@ -127,14 +127,22 @@ impl Stepper<'_> {
         if !self.predicted_exactly(sensed) {
             return None;
         }
-        let margin = self.params.safety_margin;
+        let margin = self.env.params.safety_margin;
         let horizon = self.escape_horizon();
-        [self.limits.cruise, self.limits.max_speed]
+        [self.env.limits.cruise, self.env.limits.max_speed]
             .into_iter()
             .find(|&speed| {
-                let plan = Policy::Go { speed }.plan(s, v, t, &self.limits);
-                first_contact(route, &plan, &self.footprint, sensed, horizon, true, margin)
-                    .is_none()
+                let plan = Policy::Go { speed }.plan(s, v, t, &self.env.limits);
+                first_contact(
+                    route,
+                    &plan,
+                    &self.env.footprint,
+                    sensed,
+                    horizon,
+                    true,
+                    margin,
+                )
+                .is_none()
             })
     }
 
@@ -142,8 +150,8 @@ impl Stepper<'_> {
     /// standing included. Such a plan supersedes the passive-safety brake: it touches
     /// nothing at all, where braking might be hit.
     pub(super) fn clear(&self, route: &Route, plan: &SpeedPlan, sensed: &[(usize, Mover)]) -> bool {
-        let gap = WAY_OUT_GAP_IN_WIDTHS * self.footprint.width;
+        let gap = WAY_OUT_GAP_IN_WIDTHS * self.env.footprint.width;
         let horizon = self.escape_horizon();
-        first_contact(route, plan, &self.footprint, sensed, horizon, true, gap).is_none()
+        first_contact(route, plan, &self.env.footprint, sensed, horizon, true, gap).is_none()
     }
 }
