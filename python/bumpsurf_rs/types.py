@@ -19,8 +19,10 @@ __all__ = [
     "DecisionDict",
     "DetectedEvent",
     "DetourFailure",
+    "DetourTunablesDict",
     "Encounter",
     "EscapeEvent",
+    "EscapeTunablesDict",
     "EventDict",
     "EventKind",
     "FloatArray",
@@ -29,6 +31,7 @@ __all__ = [
     "PlannerDict",
     "PoseDict",
     "ReplanEvent",
+    "ReplanTunablesDict",
     "ResumeEvent",
     "ResumeWhy",
     "RobotDict",
@@ -37,6 +40,7 @@ __all__ = [
     "SimDict",
     "SpeedEvent",
     "SpeedWhy",
+    "StandingDict",
     "StaticObstacleDict",
     "TimeoutEvent",
     "TrackColumns",
@@ -146,9 +150,53 @@ class DecisionDict(TypedDict):
     detour_generations: int
 
 
+class StandingDict(TypedDict):
+    robot: float
+    mover: float
+    stuck_time: float
+
+
+class EscapeTunablesDict(TypedDict):
+    retry: float
+    way_out_gap: float
+    offsets: list[float]
+    turn_out_arcs: list[float]
+    turn_out_back: list[float]
+    turn_out_curvature: float
+    sharp_offsets: list[float]
+    sharp_holds: list[float]
+    sharp_curvatures: list[float]
+    waits: list[float]
+    pace_factors: list[float]
+    pace_min: float
+    race_back_offs: int
+    join_tolerance: float
+
+
+class DetourTunablesDict(TypedDict):
+    retry: float
+    clear_ahead: float
+    #: (passing buffer in robot lengths, generations factor, population factor)
+    attempts: list[tuple[float, int, int]]
+
+
+class ReplanTunablesDict(TypedDict):
+    longer_before_stuck: float
+    #: (generations factor, population factor)
+    effort: list[tuple[int, int]]
+    seed_stride: int
+    room_kept: float
+    least_room: float
+
+
 class SimDict(TypedDict):
     dt: float
     t_max: float | None
+    route_spacing: float
+    standing: StandingDict
+    escape: EscapeTunablesDict
+    detour: DetourTunablesDict
+    replan: ReplanTunablesDict
 
 
 class ScenarioDict(TypedDict, total=False):

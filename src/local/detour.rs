@@ -8,16 +8,16 @@
 //! gets there, the obstacle has passed. The paper ends the detour at the obstacle's current
 //! position; ending it just behind the passing point instead lets the robot rejoin a path
 //! whose goal lies in the obstacle's line. Every detour is then checked in space and time
-//! against the obstacle moving on ([`keeps_clear`]) before the robot takes it.
+//! against the obstacle moving on (`keeps_clear`, in the dynamic phase's contact queries)
+//! before the robot takes it.
 
 use parry2d_f64::na::{Point2, Vector2};
-use parry2d_f64::query;
 
 use crate::cancel::Cancel;
 use crate::decision::Mover;
 use crate::ga::GaConfig;
-use crate::geometry::{Footprint, Pose2};
-use crate::path::{PathLimits, Route};
+use crate::geometry::Pose2;
+use crate::path::PathLimits;
 use crate::planner::{plan_in, PlanRequest, PlanResult};
 use crate::scenario::InitKind;
 use crate::world::World;
@@ -177,42 +177,6 @@ const LANE_BUFFER: f64 = 2.0;
 /// robot at a stand would meet the obstacle at its own front).
 const MIN_SPEED: f64 = 0.2;
 
-/// Time step of [`keeps_clear`] (s).
-const CLEARANCE_STEP: f64 = 0.05;
-
-/// Whether a robot driving `route` from arc `s`, `travelled(t)` along it after `t`
-/// seconds, keeps `margin` from an obstacle that keeps its heading and speed, over
-/// `horizon` seconds. The travel is the speed profile the robot will really drive (a
-/// detour checked at cruise speed is not safe for a robot that starts it from rest).
-pub fn keeps_clear(
-    route: &Route,
-    s: f64,
-    travelled: &dyn Fn(f64) -> f64,
-    footprint: &Footprint,
-    obstacle: &Mover,
-    margin: f64,
-    horizon: f64,
-) -> bool {
-    let dt = CLEARANCE_STEP;
-    let (cuboid, other) = (footprint.cuboid(), obstacle.footprint.cuboid());
-    let steps = (horizon / dt).ceil() as usize;
-    (0..=steps).all(|k| {
-        let t = k as f64 * dt;
-        let pose = route.pose_at(s + travelled(t));
-        let d = obstacle.speed * t;
-        let o = &obstacle.pose;
-        let o_pose = Pose2::new(o.x + d * o.theta.cos(), o.y + d * o.theta.sin(), o.theta);
-        let distance = query::distance(
-            &footprint.isometry(&pose),
-            &cuboid,
-            &obstacle.footprint.isometry(&o_pose),
-            &other,
-        )
-        .unwrap_or(0.0);
-        distance >= margin
-    })
-}
-
 /// The distance travelled after `t` seconds by a robot that starts at `v0` and goes to
 /// `cruise` at `accel` (or down at `decel`), then keeps it: how a detour is driven.
 pub fn towards_cruise(v0: f64, cruise: f64, accel: f64, decel: f64) -> impl Fn(f64) -> f64 {
@@ -332,6 +296,7 @@ pub fn plan_detour(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::Footprint;
     use std::f64::consts::PI;
 
     fn head_on_pair() -> (Mover, Mover) {

@@ -14,10 +14,12 @@
 //! for other tools as a JSON Schema by [`json_schema`].
 
 mod schema;
+mod tunables;
 mod types;
 mod validate;
 
 pub use schema::json_schema;
+pub use tunables::{DetourTunables, EscapeTunables, ReplanTunables, Standing};
 pub use types::{
     DecisionConfig, DecisionMode, InitKind, MovingObstacle, PlannerConfig, PlannerMode, Pose,
     Robot, Scenario, SimConfig, StaticObstacle, TrajectoryPoint, WorldBounds,

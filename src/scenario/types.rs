@@ -5,6 +5,7 @@
 //! in one place (the `default_*` functions and the `Default` impls) so that the Rust
 //! values, the serde defaults and the schema's `default` keywords cannot drift apart.
 
+use super::tunables::{DetourTunables, EscapeTunables, ReplanTunables, Standing};
 use crate::geometry::Footprint;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
@@ -642,6 +643,18 @@ pub struct SimConfig {
     /// the path's length and the robot's speed. Default null.
     #[schemars(extend("exclusiveMinimum" = 0.0))]
     pub t_max: Option<f64>,
+    /// Arc spacing of the routes the robot drives, in units of the robot's smaller side
+    /// (0.02 for the default 0.25-wide robot). Default 0.08.
+    #[schemars(extend("exclusiveMinimum" = 0.0))]
+    pub route_spacing: f64,
+    /// What counts as standing, for the robot and for the movers it senses.
+    pub standing: Standing,
+    /// The escape search's motions and retry (docs/method.md §4.4).
+    pub escape: EscapeTunables,
+    /// The detour's retry and attempts (docs/method.md §4.2).
+    pub detour: DetourTunables,
+    /// The new global path's search (docs/method.md §4.4).
+    pub replan: ReplanTunables,
 }
 
 impl Default for SimConfig {
@@ -649,6 +662,11 @@ impl Default for SimConfig {
         SimConfig {
             dt: 0.05,
             t_max: None,
+            route_spacing: 0.08,
+            standing: Standing::default(),
+            escape: EscapeTunables::default(),
+            detour: DetourTunables::default(),
+            replan: ReplanTunables::default(),
         }
     }
 }

@@ -409,6 +409,28 @@ fn check_decision(decision: &DecisionConfig, planner: &PlannerConfig) -> Result<
 
 fn check_sim(sim: &SimConfig) -> Result<()> {
     positive("sim.dt", sim.dt)?;
+    positive("sim.route_spacing", sim.route_spacing)?;
+    non_negative("sim.standing.robot", sim.standing.robot)?;
+    non_negative("sim.standing.mover", sim.standing.mover)?;
+    non_negative("sim.standing.stuck_time", sim.standing.stuck_time)?;
+    non_negative("sim.escape.retry", sim.escape.retry)?;
+    non_negative("sim.escape.way_out_gap", sim.escape.way_out_gap)?;
+    non_negative("sim.detour.retry", sim.detour.retry)?;
+    positive("sim.replan.room_kept", sim.replan.room_kept)?;
+    let offsets = sim.escape.offsets.len();
+    require(
+        offsets > 0,
+        "sim.escape.offsets",
+        "at least one offset",
+        offsets,
+    )?;
+    let efforts = sim.replan.effort.len();
+    require(
+        efforts > 0,
+        "sim.replan.effort",
+        "at least one search",
+        efforts,
+    )?;
     if let Some(t_max) = sim.t_max {
         positive("sim.t_max", t_max)?;
         let steps = t_max / sim.dt;
@@ -1132,6 +1154,29 @@ mod tests {
     fn simulation_times_must_be_positive() {
         assert_rejected("/sim/dt", json!(0), "sim.dt: must be > 0, got 0");
         assert_rejected("/sim/t_max", json!(-1), "sim.t_max: must be > 0, got -1");
+    }
+
+    #[test]
+    fn the_dynamic_phases_tunables_default_to_their_documented_values_and_are_checked() {
+        let sim = SimConfig::default();
+        assert_eq!(sim.standing.robot, 0.05);
+        assert_eq!(sim.standing.mover, 0.02);
+        assert_eq!(sim.escape.offsets, [1.4, 2.8, 4.0, 6.0]);
+        assert_eq!(sim.replan.effort, [(1, 1), (3, 2)]);
+        assert_rejected(
+            "/sim/escape/offsets",
+            json!([]),
+            "sim.escape.offsets: must be at least one offset, got 0",
+        );
+        assert_rejected(
+            "/sim/standing/robot",
+            json!(-0.1),
+            "sim.standing.robot: must be >= 0, got -0.1",
+        );
+        let mut value = good();
+        set(&mut value, "/sim/detour/attempts", json!([[3.0, 1, 1]]));
+        let scenario = Scenario::from_value(value).unwrap();
+        assert_eq!(scenario.sim.detour.attempts, [(3.0, 1, 1)]);
     }
 
     #[test]

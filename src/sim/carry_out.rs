@@ -8,7 +8,6 @@ use super::event_data::{SpeedCause, SpeedCommand};
 use super::handoff::{event, Carried, Decision};
 use super::memory::MoverMemory;
 use super::sensing::Perception;
-use super::settings::DETOUR_RETRY;
 use super::state::Stepper;
 use crate::decision::Mover;
 use crate::geometry::Pose2;
@@ -82,7 +81,7 @@ impl Stepper<'_> {
                 Err(why) => {
                     command = fallback.take().unwrap_or(Command::EmergencyBrake);
                     let held = command == Command::EmergencyBrake;
-                    carried.no_detour = Some((obstacle, t + DETOUR_RETRY, held));
+                    carried.no_detour = Some((obstacle, t + self.env.settings.detour.retry, held));
                     carried.command = command;
                     let what = What::Speed {
                         command: self.logged(command),

@@ -2,12 +2,13 @@
 //! sensor range, its events, and the commands combined into one, with the detour asked
 //! for and the speed command kept as its fallback.
 
+use super::contact::{keeps_clear, ContactOptions};
 use super::event::What;
 use super::handoff::{event, Decision};
 use super::state::Stepper;
 use crate::decision::{assess, assess_along_path, Action, Assessment, Encounter, Mover};
 use crate::geometry::Pose2;
-use crate::local::detour::{keeps_clear, towards_cruise};
+use crate::local::detour::towards_cruise;
 use crate::local::{is_passable, is_pursuer, respond, speed_cannot_help, Command};
 use crate::path::Route;
 use crate::scenario::DecisionMode;
@@ -198,8 +199,10 @@ impl Stepper<'_> {
                 &|t| cruise * t,
                 &self.env.footprint,
                 m,
-                self.env.params.safety_margin,
-                self.env.scenario.robot.sensor_range / cruise,
+                ContactOptions::within(
+                    self.env.scenario.robot.sensor_range / cruise,
+                    self.env.params.safety_margin,
+                ),
             )
     }
 
@@ -238,8 +241,7 @@ impl Stepper<'_> {
             &driven,
             &self.env.footprint,
             m,
-            self.env.params.safety_margin,
-            horizon,
+            ContactOptions::within(horizon, self.env.params.safety_margin),
         )
     }
 }

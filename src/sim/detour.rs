@@ -3,18 +3,17 @@
 //! path from the robot to a rejoin point of the global path beyond it, retried with more
 //! search and wider lanes before the robot gives up and keeps its speed command.
 
+use super::contact::{first_contact_while_moving, keeps_clear, ContactOptions};
 use super::event_data::{DetourFailure, Replanned};
 use super::handoff::DetourTaken;
 use super::result::LocalPath;
-use super::safety::first_contact_while_moving;
 use super::sensing::Perception;
-use super::settings::{CLEAR_AHEAD_LENGTHS, DETOUR_ATTEMPTS};
 use super::state::Stepper;
 use crate::decision::Mover;
 use crate::ga::GaConfig;
 use crate::geometry::Pose2;
 use crate::local::detour::{
-    keeps_clear, passing, passing_pursuer, passing_still, plan_detour, towards_cruise, DetourConfig,
+    passing, passing_pursuer, passing_still, plan_detour, towards_cruise, DetourConfig,
 };
 use crate::local::{is_passable, is_pursuer};
 use crate::path::Route;
@@ -40,7 +39,7 @@ impl Stepper<'_> {
         };
         let robot = Mover::new(*pose, self.env.limits.cruise, self.env.footprint);
         let margin = self.env.params.safety_margin;
-        let clear_ahead = CLEAR_AHEAD_LENGTHS * self.env.footprint.length;
+        let clear_ahead = self.env.settings.detour.clear_ahead * self.env.footprint.length;
         let (here_s, _) = global.project(&pose.position());
         let p = &self.env.scenario.planner;
         let d = &self.env.scenario.decision;
@@ -64,7 +63,9 @@ impl Stepper<'_> {
         let mut route_is_better: Option<bool> = None;
         // more generations, a larger population, a wider passing buffer, before giving up
         // (each attempt with its own seed; the first usually succeeds)
-        for (k, &(buffer, generations, population)) in DETOUR_ATTEMPTS.iter().enumerate() {
+        for (k, &(buffer, generations, population)) in
+            self.env.settings.detour.attempts.iter().enumerate()
+        {
             let cruise = self.env.limits.cruise;
             let pass = if is_passable(&robot, &m, &self.env.limits) {
                 passing_still(&robot, &m, margin, cruise, buffer)
@@ -116,8 +117,7 @@ impl Stepper<'_> {
                     &driven,
                     &self.env.footprint,
                     &other,
-                    keep,
-                    horizon,
+                    ContactOptions::within(horizon, keep),
                 ))
                 .then_some(j)
             });

@@ -12,9 +12,6 @@
 
 use super::event_data::{Unavoidable, UnavoidableCause};
 use super::handoff::{Guarded, Override};
-use super::settings::{
-    ESCAPE_RETRY, JOIN_TOLERANCE, OFFSETS_IN_WIDTHS, STUCK_TIME, WAY_OUT_GAP_IN_WIDTHS,
-};
 use super::state::Stepper;
 use crate::decision::Mover;
 use crate::geometry::Pose2;
@@ -46,7 +43,7 @@ impl Stepper<'_> {
         sensed: &[(usize, Mover)],
     ) -> Result<Guarded> {
         let dt = self.env.scenario.sim.dt;
-        let gap = WAY_OUT_GAP_IN_WIDTHS * self.env.footprint.width;
+        let gap = self.env.settings.escape.way_out_gap * self.env.footprint.width;
         let release_gap = if self.robot.escape.is_some() {
             2.0 * gap
         } else {
@@ -62,7 +59,7 @@ impl Stepper<'_> {
             let stood_again = self
                 .robot
                 .standing_since
-                .is_some_and(|since| t - since >= STUCK_TIME);
+                .is_some_and(|since| t - since >= self.env.settings.standing.stuck_time);
             let needed = threat.is_some() || (e.unblocks && s < e.back && !stood_again);
             let kept = self.takes(route, s, v, &plan, sensed);
             if needed && kept {
@@ -98,7 +95,8 @@ impl Stepper<'_> {
                         obstacle: threat.obstacle,
                         within: threat.t,
                         cause: UnavoidableCause::NoEscape {
-                            widest_shift: OFFSETS_IN_WIDTHS[OFFSETS_IN_WIDTHS.len() - 1]
+                            widest_shift: self.env.settings.escape.offsets
+                                [self.env.settings.escape.offsets.len() - 1]
                                 * self.env.footprint.width,
                             max_speed: self.env.limits.max_speed,
                         },
@@ -106,7 +104,7 @@ impl Stepper<'_> {
                     // the trap rule (docs/method.md §4.4): where no escape exists, stand, so
                     // that a contact that cannot be avoided finds the robot at rest or as
                     // slow as braking at once makes it
-                    let retry = t + ESCAPE_RETRY;
+                    let retry = t + self.env.settings.escape.retry;
                     Guarded::of(self.stand(a), Override::Trapped { unavoidable, retry })
                 }
             }
@@ -129,12 +127,18 @@ impl Stepper<'_> {
     }
 }
 
-/// Whether `candidate` is at `pose` (the robot's) at the robot's arc `s`, where the
+/// Whether `candidate` is at `pose` (the robot's) at the robot's arc `s`, within
+/// `tolerance` (`sim.escape.join_tolerance` robot widths), where the
 /// executor goes on from: a route that is not would move the robot without driving it
 /// there (the lane it is in, held longer from its way back, holds the full offset where
 /// the robot is part-way back).
-pub(super) fn starts_where_it_stands(candidate: &Route, s: f64, pose: &Pose2, width: f64) -> bool {
+pub(super) fn starts_where_it_stands(
+    candidate: &Route,
+    s: f64,
+    pose: &Pose2,
+    tolerance: f64,
+) -> bool {
     // the position only: where a new route is spliced in, its sampled heading may differ
     // from the old one's by the turn of a sample, which the steering covers
-    (candidate.pose_at(s).position() - pose.position()).norm() <= JOIN_TOLERANCE * width
+    (candidate.pose_at(s).position() - pose.position()).norm() <= tolerance
 }

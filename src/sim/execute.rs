@@ -3,12 +3,12 @@
 //! carried out, each guard's override), to the robot's state and the route it drives,
 //! and records the events; and it records the poses and the contacts of the run.
 
+use super::contact::Touch;
 use super::event::What;
 use super::event_data::{EscapeWhy, ResumeWhy};
-use super::handoff::{event, Carried, Decision, Guarded, Override, ReplanRecord, Sensed, Touch};
+use super::handoff::{event, Carried, Decision, Guarded, Override, ReplanRecord, Sensed};
 use super::result::Outcome;
 use super::sensing::Perception;
-use super::settings::STANDING;
 use super::state::Stepper;
 use crate::decision::Mover;
 use crate::path::Route;
@@ -114,7 +114,7 @@ impl Stepper<'_> {
     }
 
     /// What the guards read of the robot at arc `s` at speed `v` at `t`, settled first:
-    /// the lane it is back from is left, and since when it stands (see [`STANDING`]).
+    /// the lane it is back from is left, and since when it stands (see [`super::settings::RunSettings::robot_stands`]).
     pub(super) fn settle(&mut self, t: f64, s: f64, v: f64) {
         if self
             .robot
@@ -124,7 +124,7 @@ impl Stepper<'_> {
         {
             self.robot.lane = None; // back on the route it left
         }
-        if v > STANDING * self.env.limits.cruise {
+        if !self.env.settings.robot_stands(v) {
             self.robot.standing_since = None;
         } else if self.robot.standing_since.is_none() {
             self.robot.standing_since = Some(t);

@@ -1,8 +1,10 @@
 //! The guards of one step, each tested from a constructed state (a robot on a straight
-//! route, movers placed by hand), without a whole run: the passive-safety brake, the
-//! escape from a mover behind, an escape that a new mover closes, the trap rule, the
-//! unblocking of a robot that stands behind a parked car, and the route an escape puts
-//! in place starting where the robot stands.
+//! route, movers placed by hand), without a whole run, by the override it returns and
+//! what the executor makes of it: the passive-safety brake and its release, the escape
+//! from a mover behind and its keeping, an escape that a new mover closes, the trap rule
+//! and its wait (with the scenario's retry), the unblocking of a robot that stands behind
+//! a parked car, the delay where a closed corridor leaves no way round, nothing in view,
+//! and the route an escape puts in place starting where the robot stands.
 
 use parry2d_f64::na::Point2;
 
@@ -161,7 +163,7 @@ fn a_mover_closing_from_behind_on_an_open_road_is_escaped_on_a_route_from_where_
         escape.what
     );
     assert!(sim.robot.escape.is_some() && sim.result.unavoidable.is_none());
-    assert!(starts_where_it_stands(&route, at, &here, 0.25));
+    assert!(starts_where_it_stands(&route, at, &here, 0.02 * 0.25));
 }
 
 #[test]
@@ -264,12 +266,12 @@ fn a_robot_that_stood_behind_a_parked_car_drives_around_it() {
 fn a_route_that_does_not_pass_where_the_robot_stands_is_not_taken() {
     let route = straight();
     let here = route.pose_at(5.0);
-    assert!(starts_where_it_stands(&route, 5.0, &here, 0.25));
+    assert!(starts_where_it_stands(&route, 5.0, &here, 0.02 * 0.25));
     let beside: Vec<Point2<f64>> = (0..8)
         .map(|k| Point2::new(2.0 + k as f64 * 8.0, 6.43))
         .collect();
     let beside = Route::from_control_points(&beside, 0.02).unwrap();
-    assert!(!starts_where_it_stands(&beside, 5.0, &here, 0.25));
+    assert!(!starts_where_it_stands(&beside, 5.0, &here, 0.02 * 0.25));
 }
 
 #[test]
@@ -326,4 +328,28 @@ fn a_robot_behind_a_parked_car_in_a_closed_corridor_waits_after_a_replan_finds_n
     assert_eq!(sim.robot.escape_retry, 3.0);
     assert_eq!(sim.robot.replans.len(), 1);
     assert_eq!(kinds(&sim), [EventKind::Replan]);
+}
+
+#[test]
+fn the_trap_rule_waits_the_scenarios_escape_retry_before_the_next_search() {
+    let movers = [
+        mover(14.0, 6.0, 0.0, 0.0, 0.0),
+        mover(6.5, 6.0, 0.0, 2.0, 0.0),
+    ];
+    for (retry, expected) in [(None, 0.25), (Some(1.5), 1.5)] {
+        let mut s = world_json(1.0, Some(0.6), &movers);
+        if let Some(retry) = retry {
+            s.sim.escape.retry = retry;
+        }
+        let (world, cancel) = (World::new(&s).unwrap(), Cancel::new());
+        let mut sim = stepper(&s, &world, &cancel);
+        let route = straight();
+        let seen = known(&mut sim, &route, 8.0, 0.0);
+        sim.settle(0.0, 8.0, 1.0);
+        let guarded = sim.active_guard(0.5, 0.0, &route, 8.0, 1.0, &seen).unwrap();
+        assert!(
+            matches!(guarded.over, Override::Trapped { retry, .. } if retry == expected),
+            "{guarded:?}"
+        );
+    }
 }

@@ -25,13 +25,6 @@ pub(super) fn event(t: f64, obstacle: Option<usize>, a: Option<&Assessment>, wha
     }
 }
 
-/// What a contact check found (see `Stepper::touches`): the least separation from a
-/// mover, and the contact, if any (`Some(None)` with a static obstacle).
-pub(super) struct Touch {
-    pub(super) separation: f64,
-    pub(super) contact: Option<Option<usize>>,
-}
-
 /// What the robot senses this step: the perception every later stage reads, and the
 /// sensor's and the tracks' new state.
 pub(super) struct Sensed {

@@ -5,7 +5,7 @@
 
 use parry2d_f64::na::{Point2, Vector2};
 
-use super::safety::SpeedProfile;
+use super::profile::SpeedProfile;
 use crate::geometry::Pose2;
 use crate::local::SpeedLimits;
 use crate::path::Route;

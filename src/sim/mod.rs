@@ -14,6 +14,7 @@
 //! as it happened: the simulation stops there.
 
 mod carry_out;
+mod contact;
 mod decide;
 mod detour;
 mod escape;
@@ -29,6 +30,7 @@ mod manoeuvre;
 mod memory;
 mod motion;
 mod passive;
+mod profile;
 mod replan;
 mod result;
 pub mod safety;

@@ -2,9 +2,10 @@
 //! computed once a step, and the check that one more step of the command leaves it able
 //! to brake to rest touching no sensed mover.
 
+use super::contact::first_contact_while_moving;
 use super::event_data::{Unavoidable, UnavoidableCause};
 use super::handoff::{Guarded, Override, Sensed};
-use super::safety::{first_contact_while_moving, BrakingProfile};
+use super::profile::BrakingProfile;
 use super::sensing::Perception;
 use super::state::Stepper;
 use crate::decision::Mover;

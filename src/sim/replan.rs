@@ -12,9 +12,6 @@ use super::event::What;
 use super::event_data::{GlobalPathFailure, Replanned};
 use super::handoff::{event, ReplanRecord};
 use super::result::LocalPath;
-use super::settings::{
-    LEAST_ROOM, LONGER_BEFORE_STUCK, REPLAN_EFFORT, ROOM_KEPT, SEED_STRIDE, STATIONARY,
-};
 use super::state::{Replan, Stepper};
 use crate::decision::Mover;
 use crate::geometry::Pose2;
@@ -25,9 +22,9 @@ use crate::world::World;
 use crate::Result;
 
 impl Stepper<'_> {
-    /// Whether mover `m` stands, for the replan (see [`STATIONARY`]).
+    /// Whether mover `m` stands, for the replan (see [`super::settings::RunSettings::mover_stands`]).
     pub(super) fn stands(&self, m: &Mover) -> bool {
-        m.speed.abs() < STATIONARY * self.env.limits.cruise.max(1e-3)
+        self.env.settings.mover_stands(m)
     }
 
     /// A route from arc `s` of `route` (the robot at `pose`, `blocker` standing in its
@@ -42,7 +39,9 @@ impl Stepper<'_> {
     /// the blocker moves or is a recorded one, it was tried already, the robot stands
     /// too close to start a path, or no path is found; and, before the robot is `stuck`
     /// (has stood a while), where the new path is much longer than the rest of its route. The robot
-    /// keeps a way out on the new route (checked as every route is), or it is not taken.
+    /// keeps a way out on the new route (checked as every route is), or it is not taken. With
+    /// it, what the attempt leaves to record ([`ReplanRecord`]: the attempt, its event, the
+    /// path planned), for the executor; none where nothing was tried.
     #[allow(clippy::type_complexity)]
     pub(super) fn replanned(
         &self,
@@ -107,7 +106,7 @@ impl Stepper<'_> {
         let room = World::new(&scenario)?.clearance(pose, true);
         let d_safe = scenario.planner.d_safe;
         if room < d_safe {
-            if room < LEAST_ROOM * d_safe {
+            if room < self.env.settings.replan.least_room * d_safe {
                 let what = What::Replan(Replanned::NoGlobalPath {
                     around: around.clone(),
                     failure: GlobalPathFailure::TooClose { room },
@@ -117,16 +116,18 @@ impl Stepper<'_> {
                 record.events.push(event(t, Some(around[0]), None, what));
                 return Ok((Some(record), None));
             }
-            scenario.planner.d_safe = ROOM_KEPT * room;
+            scenario.planner.d_safe = self.env.settings.replan.room_kept * room;
         }
         let planner = scenario.planner.clone();
+        let replan = &self.env.settings.replan;
+        let (seed_stride, efforts) = (replan.seed_stride, replan.effort.len());
         let mut planned = None;
-        for (k, &(generations, population)) in REPLAN_EFFORT.iter().enumerate() {
+        for (k, &(generations, population)) in replan.effort.iter().enumerate() {
             scenario.planner.generations = planner.generations * generations;
             scenario.planner.population = planner.population * population;
             scenario.planner.seed = planner
                 .seed
-                .wrapping_add(SEED_STRIDE * (REPLAN_EFFORT.len() * replans + k) as u64);
+                .wrapping_add(seed_stride * (efforts * replans + k) as u64);
             let result = plan_with_observer(
                 &scenario,
                 &mut |_| ControlFlow::Continue(()),
@@ -152,7 +153,9 @@ impl Stepper<'_> {
             return Ok((Some(record), None));
         };
         let new = Route::from_control_points(&path.control_points, self.route_spacing())?;
-        if !stuck && new.length() > LONGER_BEFORE_STUCK * (route.length() - s) {
+        if !stuck
+            && new.length() > self.env.settings.replan.longer_before_stuck * (route.length() - s)
+        {
             // a long way round only once the robot stands: what blocks it may clear
             return Ok((Some(record), None));
         }

@@ -2,15 +2,12 @@
 //! racing and standing, on shifted lanes, on sharp lanes, turning out), each checked
 //! against every known mover and the static world; the first that keeps clear is taken.
 
+use super::contact::{first_contact, statically_clear};
 use super::escape::starts_where_it_stands;
 use super::event_data::Manoeuvre;
 use super::manoeuvre::{shifted, turned_out, Policy, Ramp, Shift, SpeedPlan};
-use super::safety::{first_contact, SpeedProfile};
-use super::settings::{
-    HOLDS_IN_LENGTHS, OFFSETS_IN_WIDTHS, PACE_FACTORS, PACE_MIN_IN_CRUISE, RACE_BACK_OFFS,
-    SHARP_CURVATURES, SHARP_HOLDS_IN_LENGTHS, SHARP_OFFSETS_IN_WIDTHS, TURN_OUT_ARCS_IN_LENGTHS,
-    TURN_OUT_BACK_IN_LENGTHS, TURN_OUT_CURVATURE, WAITS, WAY_OUT_GAP_IN_WIDTHS,
-};
+use super::profile::SpeedProfile;
+use super::settings::HOLDS_IN_LENGTHS;
 use super::state::{Escape, Lane, Stepper};
 use crate::decision::Mover;
 use crate::path::Route;
@@ -61,15 +58,25 @@ impl Stepper<'_> {
             go(0.5 * l.cruise),
             go(0.25 * l.cruise),
         ];
-        on_route.extend(WAITS.iter().map(|w| Policy::StopThenGo {
-            resume_at: t + w,
-            speed: l.cruise,
-        }));
+        on_route.extend(
+            self.env
+                .settings
+                .escape
+                .waits
+                .iter()
+                .map(|w| Policy::StopThenGo {
+                    resume_at: t + w,
+                    speed: l.cruise,
+                }),
+        );
         for (_, m) in sensed {
             let along = m.speed * (m.pose.theta - heading).cos();
-            if along > PACE_MIN_IN_CRUISE * l.cruise {
+            if along > self.env.settings.escape.pace_min * l.cruise {
                 on_route.extend(
-                    PACE_FACTORS
+                    self.env
+                        .settings
+                        .escape
+                        .pace_factors
                         .iter()
                         .map(|f| go((f * along).min(l.max_speed))),
                 );
@@ -119,6 +126,8 @@ impl Stepper<'_> {
         motions: Motions,
     ) -> Option<(Escape, SpeedPlan, Option<Route>, Manoeuvre)> {
         let l = self.env.limits;
+        let fp_curv = (&self.env.footprint, self.env.max_curvature);
+        let join = self.env.settings.escape.join_tolerance * self.env.footprint.width;
         let escape = |policy, back| Escape {
             policy,
             obstacle: threat,
@@ -138,7 +147,7 @@ impl Stepper<'_> {
         // on past the threat, then standing short of what the drive would run into (a
         // stopped car come into view ahead of a robot racing past a mover)
         let fp = &self.env.footprint;
-        let gap = WAY_OUT_GAP_IN_WIDTHS * fp.width;
+        let gap = self.env.settings.escape.way_out_gap * fp.width;
         for &speed in &motions.race {
             let go = Policy::Go { speed }.plan(s, v, t, &l);
             let Some(hit) = first_contact(route, &go, fp, sensed, self.escape_horizon(), true, gap)
@@ -146,7 +155,7 @@ impl Stepper<'_> {
                 continue;
             };
             let reached = go.at(hit.t).0;
-            for k in 1..=RACE_BACK_OFFS {
+            for k in 1..=self.env.settings.escape.race_back_offs {
                 let stop_at = reached - k as f64 * fp.length;
                 if stop_at <= s {
                     break;
@@ -222,8 +231,8 @@ impl Stepper<'_> {
             };
             // to where it is back on its route, in the new route's own arc length (a shift
             // is longer than the stretch of route it replaces)
-            if !starts_where_it_stands(&candidate, s, &pose, fp.width)
-                || !self.statically_clear(&candidate, s, back, spacing)
+            if !starts_where_it_stands(&candidate, s, &pose, join)
+                || !statically_clear(self.env.world, fp_curv, &candidate, (s, back), spacing)
             {
                 continue;
             }
@@ -244,11 +253,18 @@ impl Stepper<'_> {
             return None;
         }
         let away = if side > 0.0 { -1.0 } else { 1.0 };
-        let curvature = TURN_OUT_CURVATURE * self.env.max_curvature;
-        for out in TURN_OUT_ARCS_IN_LENGTHS.map(|k| k * fp.length) {
+        let curvature = self.env.settings.escape.turn_out_curvature * self.env.max_curvature;
+        for out in self
+            .env
+            .settings
+            .escape
+            .turn_out_arcs
+            .iter()
+            .map(|k| k * fp.length)
+        {
             for sign in [away, -away] {
                 let Some((candidate, stop_at, back)) =
-                    TURN_OUT_BACK_IN_LENGTHS.iter().find_map(|k| {
+                    self.env.settings.escape.turn_out_back.iter().find_map(|k| {
                         let (r, stop_at, back) = turned_out(
                             route,
                             s,
@@ -258,8 +274,8 @@ impl Stepper<'_> {
                             spacing,
                             self.env.max_curvature,
                         )?;
-                        (starts_where_it_stands(&r, s, &pose, fp.width)
-                            && self.statically_clear(&r, s, back, spacing))
+                        (starts_where_it_stands(&r, s, &pose, join)
+                            && statically_clear(self.env.world, fp_curv, &r, (s, back), spacing))
                         .then_some((r, stop_at, back))
                     })
                 else {
@@ -315,7 +331,7 @@ impl Stepper<'_> {
         }
         // away from the threat first
         let away = if side > 0.0 { -1.0 } else { 1.0 };
-        for k in OFFSETS_IN_WIDTHS {
+        for &k in &self.env.settings.escape.offsets {
             for sign in [away, -away] {
                 for lengths in HOLDS_IN_LENGTHS {
                     let mut shift = Shift::new(sign * k * fp.width, 0.0, self.env.max_curvature);
@@ -339,10 +355,10 @@ impl Stepper<'_> {
         let fp = &self.env.footprint;
         let away = if side > 0.0 { -1.0 } else { 1.0 };
         let mut out = Vec::new();
-        for k in SHARP_OFFSETS_IN_WIDTHS {
+        for &k in &self.env.settings.escape.sharp_offsets {
             for sign in [away, -away] {
-                for lengths in SHARP_HOLDS_IN_LENGTHS {
-                    for f in SHARP_CURVATURES {
+                for &lengths in &self.env.settings.escape.sharp_holds {
+                    for &f in &self.env.settings.escape.sharp_curvatures {
                         let offset = sign * k * fp.width;
                         let hold = lengths * fp.length;
                         if let Some(shift) = Shift::sharp(offset, hold, f * self.env.max_curvature)
@@ -358,18 +374,5 @@ impl Stepper<'_> {
             }
         }
         out
-    }
-
-    /// Whether the robot's rectangle keeps off every static obstacle along `route` from
-    /// arc `from` to `to`: at every sample by more than the most any of its points can
-    /// move between two samples, so nothing touches in between either.
-    pub(super) fn statically_clear(&self, route: &Route, from: f64, to: f64, spacing: f64) -> bool {
-        let reach = self.env.footprint.reach();
-        let need = spacing * (1.0 + self.env.max_curvature * reach);
-        let n = ((to - from) / spacing).ceil() as usize;
-        (0..=n).all(|k| {
-            let pose = route.pose_at(from + (to - from) * k as f64 / n.max(1) as f64);
-            self.env.world.clearance_below(&pose, false, 2.0 * need) > need
-        })
     }
 }

@@ -23,8 +23,9 @@ use crate::scenario::MovingObstacle;
 pub const WINDOW: usize = 3;
 
 /// Below this speed (world units per second) an estimate has no direction worth trusting:
-/// the mover keeps its sensed orientation.
-const STANDING: f64 = 1e-3;
+/// the mover keeps its sensed orientation. Not a rule for standing (that is
+/// `sim.standing`, docs/method.md §4): a mover this slow may still count as moving.
+const NO_HEADING_BELOW: f64 = 1e-3;
 
 /// What the robot senses in one step, computed once and handed to every stage after it.
 #[derive(Debug, Clone)]
@@ -86,7 +87,7 @@ impl Sensor {
                 }
                 let velocity = estimate(history);
                 let speed = velocity.norm();
-                let heading = if speed > STANDING {
+                let heading = if speed > NO_HEADING_BELOW {
                     velocity.y.atan2(velocity.x)
                 } else {
                     m.pose.theta

@@ -10,6 +10,7 @@ use super::manoeuvre::{Policy, Shift};
 use super::memory::MoverMemory;
 use super::result::SimResult;
 use super::sensing::Sensor;
+use super::settings::RunSettings;
 use crate::cancel::Cancel;
 use crate::decision::DecisionParams;
 use crate::geometry::Footprint;
@@ -41,6 +42,8 @@ pub(super) struct Env<'a> {
     pub(super) limits: SpeedLimits,
     /// The route's curvature bound, `tan(max_steer) / wheelbase`.
     pub(super) max_curvature: f64,
+    /// The tunables of the run (see [`RunSettings`]).
+    pub(super) settings: RunSettings,
 }
 
 /// The robot's own state between two steps: what it drives and what it remembers.
@@ -101,6 +104,7 @@ impl<'a> Stepper<'a> {
             params: DecisionParams::of_scenario(scenario),
             limits: SpeedLimits::of_robot(r),
             max_curvature: PlanRequest::from_scenario(scenario).limits.max_curvature,
+            settings: RunSettings::of_scenario(scenario),
         };
         let robot = RobotState {
             memory: vec![MoverMemory::default(); n],

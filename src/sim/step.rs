@@ -6,42 +6,27 @@
 //! (`execute.rs`) applies each; then the speed is integrated, and between two steps
 //! conservative advancement looks for a contact a coarse step would skip.
 
-use parry2d_f64::query;
-
+use super::contact::{contact_in_step, touches, ContactOptions};
 use super::event::What;
-use super::handoff::{event, Touch};
+use super::handoff::event;
 use super::motion::mover_pose;
+use super::profile::BrakingProfile;
 use super::result::Outcome;
-use super::safety::BrakingProfile;
-use super::settings::ROUTE_SPACING;
 use super::state::Stepper;
 use crate::decision::Mover;
-use crate::geometry::Pose2;
 use crate::local::Command;
 use crate::path::Route;
 use crate::scenario::MAX_SIM_STEPS;
 use crate::{Error, Result};
 
-/// Where and when a contact may happen within a step.
-#[derive(Debug, Clone, Copy)]
-pub(super) struct Contact {
-    t: f64,
-    s: f64,
-    v: f64,
-}
-
-/// Conservative-advancement iterations within one step at most.
-const MAX_ADVANCES: usize = 10_000;
-
 impl Stepper<'_> {
-    /// The arc spacing of the routes the robot drives (see [`ROUTE_SPACING`]).
+    /// The arc spacing of the routes the robot drives (`sim.route_spacing`).
     pub(super) fn route_spacing(&self) -> f64 {
-        ROUTE_SPACING * self.env.footprint.width.min(self.env.footprint.length)
+        self.env.settings.route_spacing * self.env.footprint.width.min(self.env.footprint.length)
     }
 
     /// The run: a step after another until the goal, a contact or the time limit.
     pub(super) fn run(&mut self, global: Route) -> Result<()> {
-        let dt = self.env.scenario.sim.dt;
         let t_max = self.t_max(&global)?;
         let mut route = global.clone();
         // the path detours rejoin: the global path, or one planned again on the way
@@ -53,21 +38,10 @@ impl Stepper<'_> {
                 break;
             };
             let a = self.step(t, (&mut route, s), v, &truth, &mut planned)?;
-            // the same kinematics as the safety check's: the speed stops at its bounds
-            let profile = self.profile(s, v, a);
-            // a step that reaches the goal ends there: the run is over at that moment
-            let step = goal_within(&profile, route.length(), dt);
-            // Between two steps as well: no contact may slip through a coarse dt.
-            if let Some(contact) = self.contact_within_step(&route, t, &profile, step) {
-                let movers = self.movers_at(contact.t);
-                self.record_pose(contact.t, (&route, contact.s), contact.v, &movers);
-                let pose = route.pose_at(contact.s);
-                if self.record_touch(contact.t, self.touches(&pose, &movers)) {
-                    break;
-                }
-            }
-            (s, v) = profile.at(step);
-            t += step;
+            let Some(next) = self.integrate(t, (&route, s), v, a) else {
+                break;
+            };
+            (s, v, t) = next;
         }
         Ok(())
     }
@@ -96,6 +70,41 @@ impl Stepper<'_> {
         self.settle(t, s, v);
         let active = self.active_guard(a, t, route, s, v, &seen.known)?;
         Ok(self.apply(t, active, route, planned))
+    }
+
+    /// The step from `t` at arc `s` of `route` at speed `v` integrated at acceleration `a`:
+    /// the next arc, speed and time; `None` where the robot touches something on the way
+    /// (recorded where it does).
+    fn integrate(
+        &mut self,
+        t: f64,
+        (route, s): (&Route, f64),
+        v: f64,
+        a: f64,
+    ) -> Option<(f64, f64, f64)> {
+        // the same kinematics as the safety check's: the speed stops at its bounds
+        let profile = self.profile(s, v, a);
+        // a step that reaches the goal ends there: the run is over at that moment
+        let step = goal_within(&profile, route.length(), self.env.scenario.sim.dt);
+        // Between two steps as well: no contact may slip through a coarse dt.
+        let (world, footprint) = (self.env.world, &self.env.footprint);
+        let truth = (
+            &self.env.scenario.moving_obstacles[..],
+            &self.env.shapes[..],
+        );
+        let options = ContactOptions::within(step, 0.0);
+        if let Some(contact) = contact_in_step(world, truth, route, footprint, t, &profile, options)
+        {
+            let movers = self.movers_at(contact.t);
+            self.record_pose(contact.t, (route, contact.s), contact.v, &movers);
+            let pose = route.pose_at(contact.s);
+            let touch = touches(world, &self.env.footprint, &pose, &movers);
+            if self.record_touch(contact.t, touch) {
+                return None;
+            }
+        }
+        let (s, v) = profile.at(step);
+        Some((s, v, t + step))
     }
 
     /// The time limit of a run along `global`: the scenario's, or three times the time
@@ -140,7 +149,10 @@ impl Stepper<'_> {
         let pose = route.pose_at(s);
         let deviation = global.project(&pose.position()).1;
         self.result.max_path_deviation = self.result.max_path_deviation.max(deviation);
-        if self.record_touch(t, self.touches(&pose, &movers)) {
+        if self.record_touch(
+            t,
+            touches(self.env.world, &self.env.footprint, &pose, &movers),
+        ) {
             return None;
         }
         if s >= route.length() - 1e-9 {
@@ -172,73 +184,6 @@ impl Stepper<'_> {
         }
     }
 
-    /// The first moment within a step from time `t0`, along `profile` (its first `step`
-    /// seconds: `dt`, or less when the goal comes first), at
-    /// which the robot may touch a static obstacle or a mover, found by conservative
-    /// advancement: a separation `d` cannot close faster than the robot's points move (at
-    /// most `v (1 + κ r)`, `r` its reach) plus the mover's speed, so the next `d / rate` is
-    /// free of contact. `None` when the whole step is. The robot moves as the profile
-    /// says, the same kinematics as the step's.
-    pub(super) fn contact_within_step(
-        &self,
-        route: &Route,
-        t0: f64,
-        profile: &BrakingProfile,
-        step: f64,
-    ) -> Option<Contact> {
-        let dt = step;
-        let top_speed = profile.top_speed();
-        let kappa = route.max_curvature();
-        let robot_rate = top_speed * (1.0 + kappa * self.env.footprint.reach());
-        let contact_at = |tau: f64| {
-            let (s, v) = profile.at(tau);
-            Contact { t: t0 + tau, s, v }
-        };
-        // The step's start was checked; so is its end at the next step.
-        let fp = &self.env.footprint;
-        let smallest = fp.width.min(fp.length);
-        let floor = dt * 1e-4;
-        let mut tau = 0.0_f64;
-        for _ in 0..MAX_ADVANCES {
-            let pose = route.pose_at(profile.at(tau).0);
-            let mut step = f64::INFINITY;
-            let d = self.env.world.clearance(&pose, false);
-            if d <= 0.0 {
-                return Some(contact_at(tau));
-            }
-            if robot_rate > 0.0 {
-                step = step.min(d / robot_rate);
-            }
-            let (iso, cuboid) = (fp.isometry(&pose), fp.cuboid());
-            for (i, m) in self.env.scenario.moving_obstacles.iter().enumerate() {
-                let Some(mp) = mover_pose(m, t0 + tau) else {
-                    // Not there yet: free until it appears.
-                    if m.t0 > t0 + tau {
-                        step = step.min(m.t0 - (t0 + tau));
-                    }
-                    continue;
-                };
-                let shape = &self.env.shapes[i];
-                let d = query::distance(&iso, &cuboid, &shape.isometry(&mp), &shape.cuboid())
-                    .unwrap_or(f64::INFINITY);
-                if d <= 0.0 {
-                    return Some(contact_at(tau));
-                }
-                let rate = robot_rate + m.speed;
-                if rate > 0.0 {
-                    step = step.min(d / rate);
-                }
-            }
-            // Near contact the advance is floored: what it may skip is a sliver far below
-            // the robot's size.
-            tau += step.max(floor.min(smallest * 1e-3 / (robot_rate + 1.0)));
-            if tau >= dt {
-                return None;
-            }
-        }
-        None
-    }
-
     /// The movers present at `t`, as they truly are.
     pub(super) fn movers_at(&self, t: f64) -> Vec<Option<Mover>> {
         let movers = &self.env.scenario.moving_obstacles;
@@ -246,32 +191,6 @@ impl Stepper<'_> {
         (movers.iter().zip(shapes))
             .map(|(m, shape)| mover_pose(m, t).map(|p| Mover::new(p, m.speed, *shape)))
             .collect()
-    }
-
-    /// Whether the robot at `pose` touches a static obstacle or one of `movers`, and its
-    /// least separation from them (until a contact).
-    pub(super) fn touches(&self, pose: &Pose2, movers: &[Option<Mover>]) -> Touch {
-        let mut touch = Touch {
-            separation: f64::INFINITY,
-            contact: None,
-        };
-        if self.env.world.clearance(pose, false) <= 0.0 {
-            touch.contact = Some(None);
-            return touch;
-        }
-        let fp = &self.env.footprint;
-        let (iso, cuboid) = (fp.isometry(pose), fp.cuboid());
-        for (i, m) in movers.iter().enumerate() {
-            let Some(m) = m else { continue };
-            let other = (m.footprint.isometry(&m.pose), m.footprint.cuboid());
-            let d = query::distance(&iso, &cuboid, &other.0, &other.1).unwrap_or(f64::INFINITY);
-            touch.separation = touch.separation.min(d);
-            if d <= 0.0 {
-                touch.contact = Some(Some(i));
-                return touch;
-            }
-        }
-        touch
     }
 }
 

@@ -3,11 +3,11 @@
 //! route or around what blocks it, then for a new global path, then for a point short of
 //! it from where it can still steer around it.
 
+use super::contact::{first_contact, Hit};
 use super::handoff::{Guarded, Override, ReplanRecord};
 use super::manoeuvre::{Policy, Shift, SpeedPlan};
-use super::safety::{first_contact, Hit, SpeedProfile};
+use super::profile::SpeedProfile;
 use super::search::Motions;
-use super::settings::{ESCAPE_RETRY, OFFSETS_IN_WIDTHS, STUCK_TIME, WAY_OUT_GAP_IN_WIDTHS};
 use super::state::{Escape, Stepper};
 use crate::decision::Mover;
 use crate::local::is_passable;
@@ -16,7 +16,7 @@ use crate::Result;
 
 impl Stepper<'_> {
     /// The unblock guard: `a` ([`Override::Keep`]), unless the robot has stood for
-    /// [`STUCK_TIME`] with no threat and `a` would not get it going (it brakes, or it
+    /// `sim.standing.stuck_time` with no threat and `a` would not get it going (it brakes, or it
     /// would drive into a mover that stands, which the safety brake does not allow): then
     /// the first motion that drives on clear of every sensed mover, on its route or
     /// around what blocks it ([`Override::Unblock`]: no deadlock behind a stopped car),
@@ -50,7 +50,7 @@ impl Stepper<'_> {
         let stuck = self
             .robot
             .standing_since
-            .is_some_and(|since| t - since >= STUCK_TIME);
+            .is_some_and(|since| t - since >= self.env.settings.standing.stuck_time);
         let pose = route.pose_at(s);
         let blocker = if stuck {
             sensed
@@ -103,7 +103,11 @@ impl Stepper<'_> {
         }
         let mut guarded = match found {
             None => {
-                let until = t + if stuck { STUCK_TIME } else { ESCAPE_RETRY };
+                let until = t + if stuck {
+                    self.env.settings.standing.stuck_time
+                } else {
+                    self.env.settings.escape.retry
+                };
                 Guarded::of(a, Override::Delay { until })
             }
             Some((mut escape, plan, route, manoeuvre)) => {
@@ -156,7 +160,7 @@ impl Stepper<'_> {
             let over = Override::NewRoute {
                 route,
                 escape: None,
-                retry: Some(t + ESCAPE_RETRY),
+                retry: Some(t + self.env.settings.escape.retry),
             };
             Guarded::of(a, over)
         } else {
@@ -188,7 +192,7 @@ impl Stepper<'_> {
     ) -> Option<(Hit, SpeedPlan)> {
         let mut on = SpeedPlan::new(s, v, self.env.limits.max_speed);
         on.reach(self.env.limits.cruise, &self.env.limits);
-        let gap = WAY_OUT_GAP_IN_WIDTHS * self.env.footprint.width;
+        let gap = self.env.settings.escape.way_out_gap * self.env.footprint.width;
         let horizon = self.escape_horizon();
         first_contact(route, &on, &self.env.footprint, sensed, horizon, false, gap).map(|h| (h, on))
     }
@@ -206,7 +210,7 @@ impl Stepper<'_> {
         let (hit, on) = self.driving_on_hits(route, s, v, sensed)?;
         let (_, m) = sensed.iter().find(|(i, _)| *i == hit.obstacle)?;
         let smallest = Shift::new(
-            OFFSETS_IN_WIDTHS[0] * self.env.footprint.width,
+            self.env.settings.escape.offsets[0] * self.env.footprint.width,
             0.0,
             self.env.max_curvature,
         );

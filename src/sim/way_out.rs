@@ -3,16 +3,15 @@
 //! within the horizon; and whether a plan may be taken (it keeps clear, and passive
 //! safety holds after its first step where a mover's velocity is an estimate).
 
+use super::contact::{first_contact, first_contact_while_moving, Hit};
 use super::manoeuvre::{Policy, SpeedPlan};
-use super::safety::{first_contact, first_contact_while_moving, Hit};
-use super::settings::WAY_OUT_GAP_IN_WIDTHS;
 use super::state::Stepper;
 use crate::decision::Mover;
 use crate::path::Route;
 
 impl Stepper<'_> {
     /// Whether the robot, driving `route` from arc `s` at speed `v` towards cruise speed,
-    /// keeps a way out (see [`Stepper::actively_safe`]): what a new route must not take
+    /// keeps a way out (see [`Stepper::active_guard`]): what a new route must not take
     /// away where the present one has it.
     pub(super) fn keeps_way_out(
         &self,
@@ -37,7 +36,7 @@ impl Stepper<'_> {
         v: f64,
         sensed: &[(usize, Mover)],
     ) -> bool {
-        let gap = WAY_OUT_GAP_IN_WIDTHS * self.env.footprint.width;
+        let gap = self.env.settings.escape.way_out_gap * self.env.footprint.width;
         self.no_way_out(a, route, s, v, sensed, gap).is_none()
     }
 
@@ -150,7 +149,7 @@ impl Stepper<'_> {
     /// standing included. Such a plan supersedes the passive-safety brake: it touches
     /// nothing at all, where braking might be hit.
     pub(super) fn clear(&self, route: &Route, plan: &SpeedPlan, sensed: &[(usize, Mover)]) -> bool {
-        let gap = WAY_OUT_GAP_IN_WIDTHS * self.env.footprint.width;
+        let gap = self.env.settings.escape.way_out_gap * self.env.footprint.width;
         let horizon = self.escape_horizon();
         first_contact(route, plan, &self.env.footprint, sensed, horizon, true, gap).is_none()
     }
