@@ -177,13 +177,13 @@ class DetourTunablesDict(TypedDict):
     retry: float
     clear_ahead: float
     #: (passing buffer in robot lengths, generations factor, population factor)
-    attempts: list[tuple[float, int, int]]
+    attempts: list[list[float]]
 
 
 class ReplanTunablesDict(TypedDict):
     longer_before_stuck: float
     #: (generations factor, population factor)
-    effort: list[tuple[int, int]]
+    effort: list[list[int]]
     seed_stride: int
     room_kept: float
     least_room: float
