@@ -353,3 +353,40 @@ fn the_trap_rule_waits_the_scenarios_escape_retry_before_the_next_search() {
         );
     }
 }
+
+#[test]
+fn a_robot_behind_a_parked_car_between_two_walls_takes_a_new_global_path_around_them() {
+    // walls either side of the car leave no shift past it: the way round is a new path
+    let mut s = world_json(1.0, None, &[mover(8.5, 6.0, 0.0, 0.0, 0.0)]);
+    for (low, high) in [(4.5, 5.7), (6.3, 7.5)] {
+        let polygon = vec![[7.0, low], [10.0, low], [10.0, high], [7.0, high]];
+        s.static_obstacles
+            .push(crate::scenario::StaticObstacle { polygon });
+    }
+    s.planner.population = 60;
+    s.planner.generations = 30;
+    let (world, cancel) = (World::new(&s).unwrap(), Cancel::new());
+    let mut sim = stepper(&s, &world, &cancel);
+    let mut route = straight();
+    sim.robot.standing_since = Some(0.0);
+    let seen = known(&mut sim, &route, 0.5, 2.0);
+    sim.settle(2.0, 0.5, 0.0);
+    let guarded = sim.active_guard(0.0, 2.0, &route, 0.5, 0.0, &seen).unwrap();
+    let Override::NewRoute { route: new, .. } = &guarded.over else {
+        panic!("{guarded:?}");
+    };
+    let new = new.clone();
+    assert!(guarded
+        .replan
+        .as_ref()
+        .is_some_and(|r| r.local_path.is_some()));
+    let mut planned = route.clone();
+    sim.apply(2.0, guarded, &mut route, &mut planned);
+    assert_eq!(
+        (route.length(), planned.length()),
+        (new.length(), new.length())
+    );
+    assert!(sim.robot.memory[0].planned_around);
+    assert_eq!(sim.result.local_paths.len(), 1);
+    assert_eq!(kinds(&sim), [EventKind::Replan]);
+}

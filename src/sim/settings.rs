@@ -58,3 +58,31 @@ impl RunSettings {
         m.speed.abs() < self.standing.mover * self.cruise.max(1e-3)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Footprint, Pose2};
+
+    #[test]
+    fn the_robot_stands_up_to_its_threshold_a_mover_strictly_below_its_own() {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/crossing.json");
+        let mut scenario = Scenario::load(file).unwrap();
+        scenario.robot.speed = 2.0;
+        let settings = RunSettings::of_scenario(&scenario);
+        assert!(settings.robot_stands(0.0) && settings.robot_stands(0.1));
+        assert!(!settings.robot_stands(0.1 + 1e-12));
+        let at = |speed: f64| {
+            Mover::new(
+                Pose2::new(0.0, 0.0, 0.0),
+                speed,
+                Footprint::new(1.0, 0.5, 0.1),
+            )
+        };
+        assert!(settings.mover_stands(&at(0.0)) && settings.mover_stands(&at(0.039)));
+        assert!(!settings.mover_stands(&at(0.04)));
+        // swept from the scenario
+        scenario.sim.standing.mover = 0.5;
+        assert!(RunSettings::of_scenario(&scenario).mover_stands(&at(0.9)));
+    }
+}
