@@ -14,6 +14,7 @@
 //! as it happened: the simulation stops there.
 
 mod carry_out;
+mod contact;
 mod decide;
 mod detour;
 mod escape;
@@ -21,12 +22,15 @@ mod event;
 mod event_data;
 mod event_json;
 mod event_text;
+mod execute;
 #[cfg(test)]
 mod guard_tests;
+mod handoff;
 mod manoeuvre;
 mod memory;
 mod motion;
 mod passive;
+mod profile;
 mod replan;
 mod result;
 pub mod safety;
