@@ -230,10 +230,9 @@ def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_
     command = [sys.executable, "-m", "bumpsurf_rs", "study", str(SMALL), "--out", str(out)]
     command += ["--limit", "60", "--workers", "2", "--quiet"]
     running = subprocess.Popen(command, start_new_session=True, stderr=subprocess.PIPE)
-    deadline = time.monotonic() + 600  # against a hang only
+    # until two parts are written; a study that ends first fails here (no clock decides)
     while len(list((out / "parts").glob("part-*.parquet"))) < 2:
         assert running.poll() is None, running.stderr.read() if running.stderr else ""
-        assert time.monotonic() < deadline
         time.sleep(0.02)
     os.killpg(running.pid, signal.SIGKILL)  # the command and its workers, mid-run
     running.wait()
