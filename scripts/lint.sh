@@ -4,10 +4,9 @@
 # commonroad, ray) may be absent: what their absence leaves unchecked is said, not failed.
 set -euo pipefail
 . "$(dirname "${BASH_SOURCE[0]}")/env.sh"
-cargo fmt --check
+cargo fmt --all --check
 python scripts/check_sim_layout.py
-cargo clippy --all-targets -- -D warnings
-cargo clippy --all-targets --features python -- -D warnings
+cargo clippy --workspace --all-targets -- -D warnings
 ruff check python tests benches examples scripts
 ruff format --check python tests benches examples
 

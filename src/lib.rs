@@ -64,9 +64,6 @@ pub mod sim;
 pub mod spline;
 pub mod world;
 
-#[cfg(feature = "python")]
-mod python;
-
 pub use error::{Error, Result};
 
 /// Points and vectors: the nalgebra that parry re-exports, so there is one math library.

@@ -1,4 +1,4 @@
-//! `bumpsurf_rs._bumpsurf_rs.cli_main`: the Rust command line ([`crate::cli`]) run from
+//! `bumpsurf_rs._bumpsurf_rs.cli_main`: the Rust command line ([`bumpsurf::cli`]) run from
 //! Python, so that the `bumpsurf` console script and `python -m bumpsurf_rs` print exactly
 //! what the standalone binary prints.
 //!
@@ -11,14 +11,14 @@ use std::path::Path;
 
 use pyo3::prelude::*;
 
-use super::interrupt::interruptible;
-use super::planner::plan_result;
-use super::scenario::PyScenario;
-use super::sim::PySimResult;
-use crate::cli::{run_with, Face};
-use crate::scenario::Scenario;
-use crate::sim::SimResult;
-use crate::Error;
+use crate::interrupt::interruptible;
+use crate::planner::plan_result;
+use crate::scenario::PyScenario;
+use crate::sim::PySimResult;
+use bumpsurf::cli::{run_with, Face};
+use bumpsurf::scenario::Scenario;
+use bumpsurf::sim::SimResult;
+use bumpsurf::Error;
 
 /// Calls `draw(scenario, plan, sim, out)` and returns the names it gives back.
 fn draw(
@@ -67,7 +67,7 @@ pub fn cli_main(
                         *raised = Some(e);
                         Error::Interrupted
                     })
-                }) as Box<crate::cli::Pictures<'_>>
+                }) as Box<bumpsurf::cli::Pictures<'_>>
             });
             let face = Face {
                 prog: &prog,

@@ -9,8 +9,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::{Map, Number, Value};
 
-use super::errors::argument_error;
-use crate::Error;
+use crate::errors::argument_error;
+use bumpsurf::Error;
 
 /// A 2-D float array argument (any array-like, converted to float64).
 pub type Matrix<'py> = PyArrayLike2<'py, f64, AllowTypeChange>;
@@ -216,7 +216,7 @@ fn float(v: f64, path: &str) -> PyResult<Value> {
 
 fn scenario_error(path: &str, message: String) -> PyErr {
     let path = if path.is_empty() { "<root>" } else { path };
-    Error::scenario(path, message).into()
+    crate::errors::py_error(Error::scenario(path, message))
 }
 
 /// A JSON value as plain Python objects.

@@ -1,4 +1,4 @@
-//! The Python exception hierarchy, mirrored from [`crate::Error`].
+//! The Python exception hierarchy, mirrored from [`bumpsurf::Error`].
 //!
 //! ```text
 //! BumpsurfError(Exception)
@@ -20,7 +20,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyTuple, PyType};
 
-use crate::Error;
+use bumpsurf::Error;
 
 pyo3::create_exception!(
     bumpsurf_rs,
@@ -107,24 +107,26 @@ pub fn register<'py>(m: &Bound<'py, PyModule>) -> PyResult<()> {
     Ok(())
 }
 
-impl From<Error> for PyErr {
-    fn from(error: Error) -> PyErr {
-        Python::attach(|py| {
-            let message = error.to_string();
-            match error {
-                Error::Scenario { .. } => PyErr::from_type(class(py, &SCENARIO_ERROR), message),
-                Error::Argument { .. } => PyErr::from_type(class(py, &ARGUMENT_ERROR), message),
-                Error::Io { .. } => PyErr::from_type(class(py, &FILE_ERROR), message),
-                Error::Format { .. } => PyErr::from_type(class(py, &FORMAT_ERROR), message),
-                Error::Interrupted => PyKeyboardInterrupt::new_err(message),
-            }
-        })
-    }
+/// The Python exception a library error becomes: its class by the variant, its message the
+/// error's own (which starts with the field, argument or file it names).
+pub fn py_error(error: Error) -> PyErr {
+    Python::attach(|py| {
+        let message = error.to_string();
+        match error {
+            Error::Scenario { .. } => PyErr::from_type(class(py, &SCENARIO_ERROR), message),
+            Error::Argument { .. } => PyErr::from_type(class(py, &ARGUMENT_ERROR), message),
+            Error::Io { .. } => PyErr::from_type(class(py, &FILE_ERROR), message),
+            Error::Format { .. } => PyErr::from_type(class(py, &FORMAT_ERROR), message),
+            Error::Interrupted => PyKeyboardInterrupt::new_err(message),
+            // a variant added to the library later is still one of ours
+            _ => PyErr::from_type(py.get_type::<BumpsurfError>(), message),
+        }
+    })
 }
 
 /// An argument error raised from the bindings themselves.
 pub fn argument_error(name: &str, message: impl std::fmt::Display) -> PyErr {
-    Error::argument(name, message).into()
+    py_error(Error::argument(name, message))
 }
 
 /// An integer argument within `min..=max`, or the project's error naming it: Python's ints
@@ -160,10 +162,10 @@ pub fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 /// Runs `f` with the GIL released (long work), panics caught, errors converted.
 pub fn detached<T: Send>(
     py: Python<'_>,
-    f: impl FnOnce() -> crate::Result<T> + Send,
+    f: impl FnOnce() -> bumpsurf::Result<T> + Send,
 ) -> PyResult<T> {
     match py.detach(|| catch_unwind(AssertUnwindSafe(f))) {
-        Ok(result) => result.map_err(PyErr::from),
+        Ok(result) => result.map_err(py_error),
         Err(payload) => Err(internal_error(py, payload.as_ref())),
     }
 }

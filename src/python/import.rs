@@ -1,16 +1,16 @@
-//! `bumpsurf_rs._bumpsurf_rs.import_*`: the importers of [`crate::import`], which
+//! `bumpsurf_rs._bumpsurf_rs.import_*`: the importers of [`bumpsurf::import`], which
 //! `bumpsurf_rs.io` wraps with the CommonRoad reader beside them.
 
 use std::path::PathBuf;
 
 use pyo3::prelude::*;
 
-use super::convert::to_json;
-use super::errors::{argument_error, detached, guarded};
-use super::scenario::PyScenario;
-use crate::experiment::standard_robot;
-use crate::import;
-use crate::scenario::{Pose, Robot};
+use crate::convert::to_json;
+use crate::errors::{argument_error, detached, guarded};
+use crate::scenario::PyScenario;
+use bumpsurf::experiment::standard_robot;
+use bumpsurf::import;
+use bumpsurf::scenario::{Pose, Robot};
 
 /// The robot a dict describes (the scenario file's `robot` section), or the standard one.
 fn robot_of(robot: Option<&Bound<'_, PyAny>>) -> PyResult<Robot> {
@@ -32,7 +32,7 @@ fn pose(name: &str, (x, y, theta): (f64, f64, f64)) -> PyResult<Pose> {
 }
 
 fn problem_index(problem: i128) -> PyResult<usize> {
-    Ok(super::errors::int_in("problem", problem, 0, u32::MAX as u64)? as usize)
+    Ok(crate::errors::int_in("problem", problem, 0, u32::MAX as u64)? as usize)
 }
 
 /// Problem `problem` of a MovingAI `.scen` on its `.map`.

@@ -14,8 +14,8 @@ use std::time::Duration;
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 
-use super::errors::internal_error;
-use crate::cancel::Cancel;
+use crate::errors::internal_error;
+use bumpsurf::cancel::Cancel;
 
 /// How often the waiting thread looks for a signal.
 const POLL: Duration = Duration::from_millis(20);
@@ -28,7 +28,7 @@ const WORKER_STACK: usize = 16 << 20;
 /// exception wins over the `Interrupted` error it caused.
 pub fn interruptible<T: Send>(
     py: Python<'_>,
-    work: impl FnOnce(&Cancel) -> crate::Result<T> + Send,
+    work: impl FnOnce(&Cancel) -> bumpsurf::Result<T> + Send,
 ) -> PyResult<T> {
     let cancel = Cancel::new();
     let mut signal: Option<PyErr> = None;
@@ -63,7 +63,7 @@ pub fn interruptible<T: Send>(
         return Err(e);
     }
     match outcome {
-        Ok(Ok(result)) => result.map_err(PyErr::from),
+        Ok(Ok(result)) => result.map_err(crate::errors::py_error),
         Ok(Err(payload)) => Err(internal_error(py, payload.as_ref())),
         Err(e) => Err(PyOSError::new_err(format!(
             "could not start a worker thread: {e}"

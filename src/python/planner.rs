@@ -2,29 +2,29 @@
 
 use std::ops::ControlFlow;
 
+use bumpsurf::na::Point2;
 use numpy::{PyArray1, PyArray2};
-use parry2d_f64::na::Point2;
 use pyo3::prelude::*;
 
-use super::convert::{array1, array2, from_json, matrix, rows};
-use super::errors::detached;
-use super::interrupt::interruptible;
-use super::scenario::PyScenario;
-use crate::ga::GenerationStats;
-use crate::path::EvaluatedPath;
-use crate::planner::{self, PlanResult};
-use crate::Error;
+use crate::convert::{array1, array2, from_json, matrix, rows};
+use crate::errors::detached;
+use crate::interrupt::interruptible;
+use crate::scenario::PyScenario;
+use bumpsurf::ga::GenerationStats;
+use bumpsurf::path::EvaluatedPath;
+use bumpsurf::planner::{self, PlanResult};
+use bumpsurf::Error;
 
 /// A control polygon and everything its evaluation found. Figures are in world units;
 /// without a path (an invalid start or goal) they are NaN and the arrays are empty.
 #[pyclass(name = "PathEvaluation", module = "bumpsurf_rs", subclass, frozen)]
 pub struct PyPathEvaluation {
     path: Option<EvaluatedPath>,
-    limits: crate::path::PathLimits,
+    limits: bumpsurf::path::PathLimits,
 }
 
 impl PyPathEvaluation {
-    fn figure(&self, f: impl Fn(&crate::path::Evaluation) -> f64) -> f64 {
+    fn figure(&self, f: impl Fn(&bumpsurf::path::Evaluation) -> f64) -> f64 {
         self.path.as_ref().map_or(f64::NAN, |p| f(&p.evaluation))
     }
 

@@ -4,9 +4,9 @@
 use pyo3::prelude::*;
 use pyo3::types::PyType;
 
-use super::convert::{from_json, to_json};
-use super::errors::guarded;
-use crate::scenario;
+use crate::convert::{from_json, to_json};
+use crate::errors::{guarded, py_error};
+use bumpsurf::scenario;
 
 /// A validated scenario (the JSON file format; `bumpsurf schema` prints its JSON Schema).
 #[pyclass(name = "Scenario", module = "bumpsurf_rs", frozen)]
@@ -29,7 +29,7 @@ impl PyScenario {
     fn load(_cls: &Bound<'_, PyType>, path: std::path::PathBuf) -> PyResult<Self> {
         guarded(|| {
             Ok(PyScenario {
-                inner: scenario::Scenario::load(&path)?,
+                inner: scenario::Scenario::load(&path).map_err(py_error)?,
             })
         })
     }
@@ -39,7 +39,7 @@ impl PyScenario {
     fn from_json(_cls: &Bound<'_, PyType>, text: &str) -> PyResult<Self> {
         guarded(|| {
             Ok(PyScenario {
-                inner: scenario::Scenario::from_json(text)?,
+                inner: scenario::Scenario::from_json(text).map_err(py_error)?,
             })
         })
     }
@@ -51,7 +51,7 @@ impl PyScenario {
         guarded(|| {
             let value = to_json(data, "")?;
             Ok(PyScenario {
-                inner: scenario::Scenario::from_value(value)?,
+                inner: scenario::Scenario::from_value(value).map_err(py_error)?,
             })
         })
     }
@@ -73,7 +73,7 @@ impl PyScenario {
             let mut value = self.inner.to_value();
             merge(&mut value, to_json(changes, "")?);
             Ok(PyScenario {
-                inner: scenario::Scenario::from_value(value)?,
+                inner: scenario::Scenario::from_value(value).map_err(py_error)?,
             })
         })
     }
@@ -175,7 +175,7 @@ pub fn scenario_schema(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
 /// The names of the random world kinds.
 #[pyfunction]
 pub fn random_kinds() -> Vec<&'static str> {
-    crate::experiment::StaticKind::ALL
+    bumpsurf::experiment::StaticKind::ALL
         .iter()
         .map(|k| k.name())
         .collect()

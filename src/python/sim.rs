@@ -5,15 +5,15 @@ use numpy::{PyArray2, PyArray3};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use super::convert::{array1, array2, array3, from_json, matrix, rows};
-use super::errors::{argument_error, detached};
-use super::interrupt::interruptible;
-use super::planner::{plan_result, PyPlanResult};
-use super::scenario::PyScenario;
-use crate::decision::{self, DecisionParams, Mover};
-use crate::experiment;
-use crate::geometry::{Footprint, Pose2};
-use crate::sim::{self, SimResult};
+use crate::convert::{array1, array2, array3, from_json, matrix, rows};
+use crate::errors::{argument_error, detached, py_error};
+use crate::interrupt::interruptible;
+use crate::planner::{plan_result, PyPlanResult};
+use crate::scenario::PyScenario;
+use bumpsurf::decision::{self, DecisionParams, Mover};
+use bumpsurf::experiment;
+use bumpsurf::geometry::{Footprint, Pose2};
+use bumpsurf::sim::{self, SimResult};
 
 fn mover(name: &str, state: (f64, f64, f64, f64), footprint: Footprint) -> PyResult<Mover> {
     let (x, y, theta, speed) = state;
@@ -410,7 +410,7 @@ pub fn simulate_many(
     let results = interruptible(py, move |cancel| {
         runs.into_iter()
             .map(|(s, given)| sim::simulate_cancellable(&s, given, cancel))
-            .collect::<crate::Result<Vec<SimResult>>>()
+            .collect::<bumpsurf::Result<Vec<SimResult>>>()
     })?;
     Ok(results.into_iter().map(PySimResult::new).collect())
 }
@@ -436,9 +436,9 @@ pub fn place_mover(
     both_sides: bool,
     max_turn: f64,
 ) -> PyResult<PyScenario> {
-    let seed = super::errors::int_in("seed", seed, 0, u64::MAX)?;
-    super::errors::guarded(|| {
-        let kind = experiment::MoverKind::from_name(kind)?;
+    let seed = crate::errors::int_in("seed", seed, 0, u64::MAX)?;
+    crate::errors::guarded(|| {
+        let kind = experiment::MoverKind::from_name(kind).map_err(py_error)?;
         for (name, value) in [
             ("at", at),
             ("angle", angle),
@@ -474,7 +474,8 @@ pub fn place_mover(
             ..experiment::Placement::default()
         };
         let inner =
-            experiment::place_on_plan(&scenario.inner, plan.get().result(), kind, placement, seed)?;
+            experiment::place_on_plan(&scenario.inner, plan.get().result(), kind, placement, seed)
+                .map_err(py_error)?;
         Ok(PyScenario { inner })
     })
 }
@@ -487,7 +488,7 @@ pub fn paper_experiment<'py>(
     py: Python<'py>,
     seed: i128,
 ) -> PyResult<(PyScenario, Bound<'py, PyPlanResult>)> {
-    let seed = super::errors::int_in("seed", seed, 0, u64::MAX)?;
+    let seed = crate::errors::int_in("seed", seed, 0, u64::MAX)?;
     let (inner, global) =
         interruptible(py, move |cancel| experiment::paper_experiment(seed, cancel))?;
     Ok((PyScenario { inner }, plan_result(py, global)?))
@@ -509,13 +510,13 @@ pub fn random_scenario(
     static_count: Option<i128>,
     moving: i128,
 ) -> PyResult<PyScenario> {
-    let seed = super::errors::int_in("seed", seed, 0, u64::MAX)?;
+    let seed = crate::errors::int_in("seed", seed, 0, u64::MAX)?;
     let static_count = static_count
-        .map(|n| super::errors::int_in("static_count", n, 0, MAX_RANDOM_OBSTACLES))
+        .map(|n| crate::errors::int_in("static_count", n, 0, MAX_RANDOM_OBSTACLES))
         .transpose()?
         .map(|n| n as usize);
-    let moving = super::errors::int_in("moving", moving, 0, MAX_RANDOM_MOVERS)? as usize;
-    let kind = experiment::StaticKind::from_name(kind)?;
+    let moving = crate::errors::int_in("moving", moving, 0, MAX_RANDOM_MOVERS)? as usize;
+    let kind = experiment::StaticKind::from_name(kind).map_err(py_error)?;
     let (inner, _) = detached(py, move || {
         experiment::random_scenario(kind, seed, static_count, moving)
     })?;

@@ -1,14 +1,14 @@
 //! `bumpsurf_rs.BSplineCurve` and `bumpsurf_rs.BSplineSurface`: batch evaluation of the
 //! library's clamped uniform B-splines on numpy arrays.
 
+use bumpsurf::na::{Point2, Point3};
 use numpy::{PyArray1, PyArray2};
-use parry2d_f64::na::{Point2, Point3};
 use pyo3::prelude::*;
 
-use super::convert::{array1, array2, matrix, rows, values, vector};
-use super::errors::{argument_error, guarded, int_in};
-use crate::spline::{BSplineCurve, BSplineSurface};
-use crate::Error;
+use crate::convert::{array1, array2, matrix, rows, values, vector};
+use crate::errors::{argument_error, guarded, int_in, py_error};
+use bumpsurf::spline::{BSplineCurve, BSplineSurface};
+use bumpsurf::Error;
 
 /// The most points [`PyBSplineCurve::resample`] gives (64 MiB of coordinates).
 const MAX_RESAMPLE: u64 = 1 << 22;
@@ -32,8 +32,7 @@ impl PyBSplineCurve {
                 .into_iter()
                 .map(|r| Point2::new(r[0], r[1]))
                 .collect();
-            let inner =
-                BSplineCurve::new(points, degree).map_err(|e| PyErr::from(Error::from(e)))?;
+            let inner = BSplineCurve::new(points, degree).map_err(|e| py_error(Error::from(e)))?;
             Ok(PyBSplineCurve { inner })
         })
     }
@@ -171,7 +170,7 @@ impl PyBSplineSurface {
                 })
                 .collect();
             let inner = BSplineSurface::new(points, nu, nv, degree_u, degree_v)
-                .map_err(|e| PyErr::from(Error::from(e)))?;
+                .map_err(|e| py_error(Error::from(e)))?;
             Ok(PyBSplineSurface { inner })
         })
     }

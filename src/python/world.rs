@@ -3,15 +3,15 @@
 
 use std::sync::Arc;
 
+use bumpsurf::na::Point2;
 use numpy::{PyArray1, PyArray2, PyArray3};
-use parry2d_f64::na::Point2;
 use pyo3::prelude::*;
 
-use super::convert::{array1, array2, array3, matrix, rows, Matrix};
-use super::errors::{detached, guarded};
-use super::scenario::PyScenario;
-use crate::geometry::Pose2;
-use crate::world;
+use crate::convert::{array1, array2, array3, matrix, rows, Matrix};
+use crate::errors::{detached, guarded};
+use crate::scenario::PyScenario;
+use bumpsurf::geometry::Pose2;
+use bumpsurf::world;
 
 /// The static world of a scenario: obstacles, virtual obstacles closing narrow passages,
 /// the normalisation and the Bump-Surface. Every figure is in world units.
@@ -78,8 +78,8 @@ impl PyWorld {
             .iter()
             .map(|v| {
                 (
-                    crate::cli::side_name(&v.between.0),
-                    crate::cli::side_name(&v.between.1),
+                    bumpsurf::cli::side_name(&v.between.0),
+                    bumpsurf::cli::side_name(&v.between.1),
                     v.gap,
                 )
             })

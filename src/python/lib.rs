@@ -3,6 +3,10 @@
 //! One file per exposed type. Every entry point converts errors through [`errors`] and
 //! catches panics, and every call releases the GIL while it works ([`errors::detached`]); a long one
 //! heeds Ctrl-C too ([`interrupt::interruptible`]).
+//!
+//! The bindings are a crate of their own, on top of `bumpsurf`, so that the extension and
+//! `cargo test` share one compiled library rather than each compiling it with different
+//! features (docs/testing.md, "Running the suite").
 
 mod cli;
 mod convert;
@@ -20,7 +24,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _bumpsurf_rs(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
-    m.add("DEMO_SEED", crate::experiment::DEMO_SEED)?;
+    m.add("DEMO_SEED", bumpsurf::experiment::DEMO_SEED)?;
     errors::register(m)?;
     m.add_function(wrap_pyfunction!(cli::cli_main, m)?)?;
     m.add_class::<scenario::PyScenario>()?;
