@@ -8,14 +8,14 @@ use super::event_data::{SpeedCause, SpeedCommand};
 use super::handoff::{event, Carried, Decision};
 use super::memory::MoverMemory;
 use super::sensing::Perception;
-use super::state::Stepper;
+use super::state::View;
 use crate::decision::Mover;
 use crate::geometry::Pose2;
 use crate::local::{Command, Rate};
 use crate::path::Route;
 use crate::Result;
 
-impl Stepper<'_> {
+impl View<'_, '_> {
     /// A speed command as the event log records it (a detour, never logged as a speed
     /// command, as cruise: the speed it is driven at).
     pub(super) fn logged(&self, command: Command) -> SpeedCommand {
@@ -103,7 +103,7 @@ impl Stepper<'_> {
     /// Where a detour is asked for, or the robot drives on since one was asked for by an
     /// obstacle not yet clear (by `memory`): the obstacle it drives on past, and the
     /// command to drive on along the route, where that keeps clear of every sensed mover
-    /// (see [`Stepper::route_suffices`]), superseding the detour and the speed commands,
+    /// (see [`View::route_suffices`]), superseding the detour and the speed commands,
     /// with its event when it starts; no command otherwise, and while an escape is driven.
     #[allow(clippy::type_complexity)]
     pub(super) fn kept_on_route(

@@ -5,7 +5,7 @@
 use super::contact::{keeps_clear, ContactOptions};
 use super::event::What;
 use super::handoff::{event, Decision};
-use super::state::Stepper;
+use super::state::View;
 use crate::decision::{assess, assess_along_path, Action, Assessment, Encounter, Mover};
 use crate::geometry::Pose2;
 use crate::local::detour::towards_cruise;
@@ -13,7 +13,7 @@ use crate::local::{is_passable, is_pursuer, respond, speed_cannot_help, Command}
 use crate::path::Route;
 use crate::scenario::DecisionMode;
 
-impl Stepper<'_> {
+impl View<'_, '_> {
     /// The decision stage: assesses every obstacle in sensor range and combines the
     /// local planner's commands, with the detour asked for; the memory of every mover,
     /// the events and the assessments as data for the executor.

@@ -8,7 +8,7 @@ use super::event_data::{DetourFailure, Replanned};
 use super::handoff::DetourTaken;
 use super::result::LocalPath;
 use super::sensing::Perception;
-use super::state::Stepper;
+use super::state::View;
 use crate::decision::Mover;
 use crate::ga::GaConfig;
 use crate::geometry::Pose2;
@@ -20,7 +20,7 @@ use crate::path::Route;
 use crate::planner::PlanRequest;
 use crate::Result;
 
-impl Stepper<'_> {
+impl View<'_, '_> {
     /// Plans and splices a detour around `obstacle`'s lane: the route it makes, where it
     /// ends and what it records; `Err(why)` when none is found.
     #[allow(clippy::too_many_arguments, clippy::type_complexity)]
@@ -101,7 +101,8 @@ impl Stepper<'_> {
                 };
                 continue;
             };
-            let detour = Route::from_control_points(&path.control_points, self.route_spacing())?;
+            let detour =
+                Route::from_control_points(&path.control_points, self.env.route_spacing())?;
             let candidate = route.spliced(s, &detour, global, rejoin_s);
             let horizon = (detour.length() + 2.0 * self.env.footprint.length)
                 / self.env.limits.cruise.max(0.1);

@@ -12,13 +12,13 @@
 
 use super::event_data::{Unavoidable, UnavoidableCause};
 use super::handoff::{Guarded, Override};
-use super::state::Stepper;
+use super::state::View;
 use crate::decision::Mover;
 use crate::geometry::Pose2;
 use crate::path::Route;
 use crate::Result;
 
-impl Stepper<'_> {
+impl View<'_, '_> {
     /// How far ahead the ways out are checked (s): long enough for the robot to cross
     /// the sensed disc three times at cruise speed, so that a pursuer has passed.
     pub(super) fn escape_horizon(&self) -> f64 {
@@ -27,7 +27,7 @@ impl Stepper<'_> {
     }
 
     /// The active guard: `a` where it keeps a way out ([`Override::Keep`], or what
-    /// [`Stepper::unblock_guard`] makes of it); else that of the escape being driven,
+    /// [`View::unblock_guard`] makes of it); else that of the escape being driven,
     /// while it stays clear ([`Override::KeepEscape`]); else that of a new escape, which
     /// may bring a new route ([`Override::Escape`]); else standing, with the encounter
     /// flagged `unavoidable` ([`Override::Trapped`]). It reads the state as the executor
@@ -90,7 +90,7 @@ impl Stepper<'_> {
                     },
                 ),
                 None => {
-                    let unavoidable = self.result.unavoidable.is_none().then(|| Unavoidable {
+                    let unavoidable = Some(Unavoidable {
                         t,
                         obstacle: threat.obstacle,
                         within: threat.t,

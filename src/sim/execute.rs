@@ -5,7 +5,7 @@
 
 use super::contact::Touch;
 use super::event::What;
-use super::event_data::{EscapeWhy, ResumeWhy};
+use super::event_data::{EscapeWhy, ResumeWhy, Unavoidable};
 use super::handoff::{event, Carried, Decision, Guarded, Override, ReplanRecord, Sensed};
 use super::result::Outcome;
 use super::sensing::Perception;
@@ -131,6 +131,15 @@ impl Stepper<'_> {
         }
     }
 
+    /// Flags the run's encounter `why` as unavoidable, where it is not flagged yet: the
+    /// first flag stands until it is withdrawn.
+    fn flag_unavoidable(&mut self, t: f64, why: Unavoidable) {
+        if self.result.unavoidable.is_none() {
+            self.record(t, Some(why.obstacle), What::Unavoidable(why.clone()));
+            self.result.unavoidable = Some(why);
+        }
+    }
+
     /// Takes back an `unavoidable` flag once the robot has a way out or an escape again:
     /// the flag says what holds when the contact comes, the events what held before.
     fn withdraw_unavoidable(&mut self, t: f64, why: ResumeWhy) {
@@ -150,8 +159,7 @@ impl Stepper<'_> {
         planned: &mut Route,
     ) -> f64 {
         if let Some(why) = guarded.unavoidable {
-            self.record(t, Some(why.obstacle), What::Unavoidable(why.clone()));
-            self.result.unavoidable = Some(why);
+            self.flag_unavoidable(t, why);
         }
         if let Some((obstacle, released)) = guarded.let_go {
             self.robot.escape = None;
@@ -208,8 +216,7 @@ impl Stepper<'_> {
                 self.robot.escape = None;
                 self.robot.escape_retry = retry;
                 if let Some(why) = unavoidable {
-                    self.record(t, Some(why.obstacle), What::Unavoidable(why.clone()));
-                    self.result.unavoidable = Some(why);
+                    self.flag_unavoidable(t, why);
                 }
                 self.robot.trapped = true;
             }

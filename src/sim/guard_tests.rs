@@ -79,7 +79,7 @@ fn stepper<'a>(scenario: &'a Scenario, world: &'a World, cancel: &'a Cancel) -> 
 /// taken in, as the step takes it in).
 fn known(sim: &mut Stepper<'_>, route: &Route, s: f64, t: f64) -> Vec<(usize, Mover)> {
     let truth = sim.movers_at(t);
-    let sensed = sim.perceive(t, &route.pose_at(s), &truth);
+    let sensed = sim.view().perceive(t, &route.pose_at(s), &truth);
     sim.sensed(sim.robot.last_speed, sensed).known
 }
 
@@ -98,7 +98,7 @@ fn active(
     seen: &[(usize, Mover)],
 ) -> (Override, f64) {
     sim.settle(t, s, v);
-    let guarded = sim.active_guard(a, t, route, s, v, seen).unwrap();
+    let guarded = sim.view().active_guard(a, t, route, s, v, seen).unwrap();
     let over = guarded.over.clone();
     let mut planned = route.clone();
     (over, sim.apply(t, guarded, route, &mut planned))
@@ -113,7 +113,9 @@ fn a_parked_car_within_braking_reach_makes_the_safety_brake_override_the_command
     let mut sim = stepper(&near, &world, &cancel);
     let route = straight();
     let seen = known(&mut sim, &route, 0.0, 0.0);
-    let guarded = sim.passive_guard(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
+    let guarded =
+        sim.view()
+            .passive_guard(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
     assert!(
         matches!(guarded.over, Override::SafetyBrake { obstacle: 0, overridden, .. } if overridden == 1.0),
         "{guarded:?}"
@@ -133,7 +135,9 @@ fn a_parked_car_within_braking_reach_makes_the_safety_brake_override_the_command
     let world = World::new(&far).unwrap();
     let mut sim = stepper(&far, &world, &cancel);
     let seen = known(&mut sim, &route, 0.0, 0.0);
-    let guarded = sim.passive_guard(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
+    let guarded =
+        sim.view()
+            .passive_guard(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
     assert_eq!((guarded.a, &guarded.over), (1.0, &Override::Safe));
     assert!(guarded.unavoidable.is_none());
 }
@@ -299,7 +303,9 @@ fn with_nothing_in_view_every_guard_keeps_the_command() {
     let mut route = straight();
     let seen = known(&mut sim, &route, 1.0, 0.0);
     assert!(seen.is_empty());
-    let guarded = sim.passive_guard(0.5, 0.0, (&route, 1.0), &route.pose_at(1.0), 1.0, &seen);
+    let guarded =
+        sim.view()
+            .passive_guard(0.5, 0.0, (&route, 1.0), &route.pose_at(1.0), 1.0, &seen);
     assert_eq!((guarded.a, &guarded.over), (0.5, &Override::Safe));
     let (over, a) = active(&mut sim, 0.5, 0.0, (&mut route, 1.0), 1.0, &seen);
     assert_eq!((over, a), (Override::Keep, 0.5));
@@ -319,7 +325,10 @@ fn a_robot_behind_a_parked_car_in_a_closed_corridor_waits_after_a_replan_finds_n
     sim.robot.standing_since = Some(0.0);
     let seen = known(&mut sim, &route, 0.5, 2.0);
     sim.settle(2.0, 0.5, 0.0);
-    let guarded = sim.active_guard(0.0, 2.0, &route, 0.5, 0.0, &seen).unwrap();
+    let guarded = sim
+        .view()
+        .active_guard(0.0, 2.0, &route, 0.5, 0.0, &seen)
+        .unwrap();
     assert_eq!(guarded.over, Override::Delay { until: 3.0 }, "{guarded:?}");
     let replan = guarded.replan.as_ref().expect("a replan tried");
     assert!(replan.tried.is_some() && replan.local_path.is_none());
@@ -346,7 +355,10 @@ fn the_trap_rule_waits_the_scenarios_escape_retry_before_the_next_search() {
         let route = straight();
         let seen = known(&mut sim, &route, 8.0, 0.0);
         sim.settle(0.0, 8.0, 1.0);
-        let guarded = sim.active_guard(0.5, 0.0, &route, 8.0, 1.0, &seen).unwrap();
+        let guarded = sim
+            .view()
+            .active_guard(0.5, 0.0, &route, 8.0, 1.0, &seen)
+            .unwrap();
         assert!(
             matches!(guarded.over, Override::Trapped { retry, .. } if retry == expected),
             "{guarded:?}"
@@ -371,7 +383,10 @@ fn a_robot_behind_a_parked_car_between_two_walls_takes_a_new_global_path_around_
     sim.robot.standing_since = Some(0.0);
     let seen = known(&mut sim, &route, 0.5, 2.0);
     sim.settle(2.0, 0.5, 0.0);
-    let guarded = sim.active_guard(0.0, 2.0, &route, 0.5, 0.0, &seen).unwrap();
+    let guarded = sim
+        .view()
+        .active_guard(0.0, 2.0, &route, 0.5, 0.0, &seen)
+        .unwrap();
     let Override::NewRoute { route: new, .. } = &guarded.over else {
         panic!("{guarded:?}");
     };

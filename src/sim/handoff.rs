@@ -121,7 +121,7 @@ pub(super) enum Override {
         manoeuvre: Manoeuvre,
     },
     /// No escape from the threat: the trap rule, standing, and no new search before
-    /// `retry`; `unavoidable` to flag, where the run is not flagged yet.
+    /// `retry`; `unavoidable` to flag (the executor keeps the run's first flag).
     Trapped {
         unavoidable: Option<Unavoidable>,
         retry: f64,
@@ -153,7 +153,7 @@ pub(super) enum Override {
 #[derive(Debug)]
 pub(super) struct Guarded {
     pub(super) a: f64,
-    /// The encounter found unavoidable, where the run is not flagged yet (the passive
+    /// The encounter found unavoidable, for the executor to flag unless the run is (the passive
     /// guard: braking cannot keep a mover off).
     pub(super) unavoidable: Option<Unavoidable>,
     /// The escape driven until now, let go: the mover it was for, and whether the threat

@@ -123,7 +123,7 @@ fn drive(scenario: &Scenario, global: PlanResult, cancel: &Cancel) -> Result<Sim
         sim.result.elapsed_s = started.elapsed().as_secs_f64();
         return Ok(sim.result);
     };
-    let global_route = Route::from_control_points(&path.control_points, sim.route_spacing())?;
+    let global_route = Route::from_control_points(&path.control_points, sim.env.route_spacing())?;
     sim.run(global_route)?;
     sim.result.elapsed_s = started.elapsed().as_secs_f64();
     Ok(sim.result)

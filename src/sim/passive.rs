@@ -7,12 +7,12 @@ use super::event_data::{Unavoidable, UnavoidableCause};
 use super::handoff::{Guarded, Override, Sensed};
 use super::profile::BrakingProfile;
 use super::sensing::Perception;
-use super::state::Stepper;
+use super::state::View;
 use crate::decision::Mover;
 use crate::geometry::Pose2;
 use crate::path::Route;
 
-impl Stepper<'_> {
+impl View<'_, '_> {
     /// What the robot senses at time `t` from `pose` of the movers present (`truth`),
     /// computed once a step: every later stage reads it, none senses again.
     pub(super) fn perceive(&self, t: f64, pose: &Pose2, truth: &[Option<Mover>]) -> Sensed {
@@ -100,7 +100,7 @@ impl Stepper<'_> {
         let active = when_braking.is_some_and(|(j, _)| from_behind(j))
             && self.way_out_after(a, route, s, v, sensed);
         let unavoidable = when_braking
-            .filter(|_| !active && self.result.unavoidable.is_none())
+            .filter(|_| !active)
             .map(|(j, when)| Unavoidable {
                 t,
                 obstacle: j,

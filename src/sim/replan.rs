@@ -12,7 +12,7 @@ use super::event::What;
 use super::event_data::{GlobalPathFailure, Replanned};
 use super::handoff::{event, ReplanRecord};
 use super::result::LocalPath;
-use super::state::{Replan, Stepper};
+use super::state::{Replan, View};
 use crate::decision::Mover;
 use crate::geometry::Pose2;
 use crate::path::Route;
@@ -21,7 +21,7 @@ use crate::scenario::{Pose, StaticObstacle};
 use crate::world::World;
 use crate::Result;
 
-impl Stepper<'_> {
+impl View<'_, '_> {
     /// Whether mover `m` stands, for the replan (see [`super::settings::RunSettings::mover_stands`]).
     pub(super) fn stands(&self, m: &Mover) -> bool {
         self.env.settings.mover_stands(m)
@@ -152,7 +152,7 @@ impl Stepper<'_> {
             record.events.push(event(t, Some(around[0]), None, what));
             return Ok((Some(record), None));
         };
-        let new = Route::from_control_points(&path.control_points, self.route_spacing())?;
+        let new = Route::from_control_points(&path.control_points, self.env.route_spacing())?;
         if !stuck
             && new.length() > self.env.settings.replan.longer_before_stuck * (route.length() - s)
         {

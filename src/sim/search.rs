@@ -8,7 +8,7 @@ use super::event_data::Manoeuvre;
 use super::manoeuvre::{shifted, turned_out, Policy, Ramp, Shift, SpeedPlan};
 use super::profile::SpeedProfile;
 use super::settings::HOLDS_IN_LENGTHS;
-use super::state::{Escape, Lane, Stepper};
+use super::state::{Escape, Lane, View};
 use crate::decision::Mover;
 use crate::path::Route;
 
@@ -21,7 +21,7 @@ pub(super) enum ShiftPolicy {
     PullOver(f64),
 }
 
-/// The motions an escape search tries (see [`Stepper::find_escape`]): speed policies on
+/// The motions an escape search tries (see [`View::find_escape`]): speed policies on
 /// the route and on its shifts, and the speeds at which to turn out and stand.
 pub(super) struct Motions {
     pub(super) on_route: Vec<Policy>,
@@ -32,7 +32,7 @@ pub(super) struct Motions {
     pub(super) turn_out: Vec<f64>,
 }
 
-impl Stepper<'_> {
+impl View<'_, '_> {
     /// The escapes from a threat, in order: on the route, driving on and standing
     /// first (one of the two was a way out a step ago), then faster, slower, standing a
     /// while, and keeping pace with each sensed mover going the robot's way (a little
@@ -175,7 +175,7 @@ impl Stepper<'_> {
             .find(|(i, _)| *i == threat)
             .map(|(_, m)| pose.heading().perp(&(m.pose.position() - pose.position())))
             .unwrap_or(0.0);
-        let spacing = self.route_spacing();
+        let spacing = self.env.route_spacing();
         // shifts: the gentle lanes at the policies of `on_shift`, then the sharp ones
         // standing where turned furthest out or at the full offset, or swerving on
         // without slowing down (past what stands in the way while a mover follows close

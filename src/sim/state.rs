@@ -21,13 +21,23 @@ use crate::scenario::Scenario;
 use crate::world::World;
 
 /// One run: the world's part it reads ([`Env`]), the robot's state ([`RobotState`]) and
-/// the record ([`SimResult`]). The stages of a step (docs/method.md §4) are `&self`
-/// methods, each in its own file, that return what they decided as data; only the
-/// executor (`execute.rs`) changes the robot's state and the record.
+/// the record ([`SimResult`]). Its own methods are the loop of steps (`step.rs`) and the
+/// executor (`execute.rs`), the only code that changes the robot's state and the record;
+/// the stages of a step (docs/method.md §4) are functions of a [`View`].
 pub(super) struct Stepper<'a> {
     pub(super) env: Env<'a>,
     pub(super) robot: RobotState,
     pub(super) result: SimResult,
+}
+
+/// What the stages of a step read: the world and the robot's state, borrowed together,
+/// never mutably and without the record. Each stage (perception, decision, the guards,
+/// escape, replan, detour) is a method of it in its own file and returns what it decided
+/// as data, for the executor to apply.
+#[derive(Clone, Copy)]
+pub(super) struct View<'s, 'a> {
+    pub(super) env: &'s Env<'a>,
+    pub(super) robot: &'s RobotState,
 }
 
 /// The world's part of a run, read-only from its first step to its last: the scenario,
@@ -46,6 +56,13 @@ pub(super) struct Env<'a> {
     pub(super) settings: RunSettings,
 }
 
+impl Env<'_> {
+    /// The arc spacing of the routes the robot drives (`sim.route_spacing`).
+    pub(super) fn route_spacing(&self) -> f64 {
+        self.settings.route_spacing * self.footprint.width.min(self.footprint.length)
+    }
+}
+
 /// The robot's own state between two steps: what it drives and what it remembers.
 /// Changed only by the executor (`execute.rs`).
 #[derive(Debug, Clone)]
@@ -58,7 +75,7 @@ pub(super) struct RobotState {
     /// The robot's speed at the current step.
     pub(super) last_speed: f64,
     /// The obstacle a detour was asked for and not needed, the route keeping clear of
-    /// every sensed mover (see [`Stepper::route_suffices`]): the robot drives on along it
+    /// every sensed mover (see [`View::route_suffices`]): the robot drives on along it
     /// while that holds and the obstacle is not clear.
     pub(super) route_kept: Option<usize>,
     /// The mover the passive-safety check brakes for, while it does.
@@ -81,6 +98,14 @@ pub(super) struct RobotState {
 }
 
 impl<'a> Stepper<'a> {
+    /// The stages' view of the run as it stands.
+    pub(super) fn view(&self) -> View<'_, 'a> {
+        View {
+            env: &self.env,
+            robot: &self.robot,
+        }
+    }
+
     /// A run of `scenario` in `world` along `global`, before its first step: every
     /// setting read from the scenario in one place.
     pub(super) fn new(

@@ -20,11 +20,6 @@ use crate::scenario::MAX_SIM_STEPS;
 use crate::{Error, Result};
 
 impl Stepper<'_> {
-    /// The arc spacing of the routes the robot drives (`sim.route_spacing`).
-    pub(super) fn route_spacing(&self) -> f64 {
-        self.env.settings.route_spacing * self.env.footprint.width.min(self.env.footprint.length)
-    }
-
     /// The run: a step after another until the goal, a contact or the time limit.
     pub(super) fn run(&mut self, global: Route) -> Result<()> {
         let t_max = self.t_max(&global)?;
@@ -59,16 +54,20 @@ impl Stepper<'_> {
     ) -> Result<f64> {
         let pose = route.pose_at(s);
         // contact is checked on the true movers, decided on the sensed ones
-        let sensed = self.perceive(t, &pose, truth);
+        let sensed = self.view().perceive(t, &pose, truth);
         let seen = self.sensed(v, sensed);
-        let decision = self.decide(t, (route, s), &pose, v, &seen.movers);
-        let carried = self.carry_out(&decision, t, s, &pose, &seen, route, planned)?;
+        let decision = self.view().decide(t, (route, s), &pose, v, &seen.movers);
+        let carried = self
+            .view()
+            .carry_out(&decision, t, s, &pose, &seen, route, planned)?;
         let a = self.acceleration(carried.command, v);
         self.carry(t, s, decision, carried, route);
-        let passive = self.passive_guard(a, t, (route, s), &pose, v, &seen.known);
+        let passive = self
+            .view()
+            .passive_guard(a, t, (route, s), &pose, v, &seen.known);
         let a = self.apply(t, passive, route, planned);
         self.settle(t, s, v);
-        let active = self.active_guard(a, t, route, s, v, &seen.known)?;
+        let active = self.view().active_guard(a, t, route, s, v, &seen.known)?;
         Ok(self.apply(t, active, route, planned))
     }
 
@@ -83,7 +82,7 @@ impl Stepper<'_> {
         a: f64,
     ) -> Option<(f64, f64, f64)> {
         // the same kinematics as the safety check's: the speed stops at its bounds
-        let profile = self.profile(s, v, a);
+        let profile = self.view().profile(s, v, a);
         // a step that reaches the goal ends there: the run is over at that moment
         let step = goal_within(&profile, route.length(), self.env.scenario.sim.dt);
         // Between two steps as well: no contact may slip through a coarse dt.

@@ -8,13 +8,13 @@ use super::handoff::{Guarded, Override, ReplanRecord};
 use super::manoeuvre::{Policy, Shift, SpeedPlan};
 use super::profile::SpeedProfile;
 use super::search::Motions;
-use super::state::{Escape, Stepper};
+use super::state::{Escape, View};
 use crate::decision::Mover;
 use crate::local::is_passable;
 use crate::path::Route;
 use crate::Result;
 
-impl Stepper<'_> {
+impl View<'_, '_> {
     /// The unblock guard: `a` ([`Override::Keep`]), unless the robot has stood for
     /// `sim.standing.stuck_time` with no threat and `a` would not get it going (it brakes, or it
     /// would drive into a mover that stands, which the safety brake does not allow): then
@@ -133,7 +133,7 @@ impl Stepper<'_> {
     }
 
     /// Where a new global path around the standing `blocker` is found (see
-    /// [`Stepper::replanned`]): [`Override::NewRoute`], the acceleration to drive it at
+    /// [`View::replanned`]): [`Override::NewRoute`], the acceleration to drive it at
     /// cruise speed where that keeps clear (else `a`: the robot stands on the new route
     /// until it does). No override without a new path; what the replan tried, either way.
     #[allow(clippy::too_many_arguments)]

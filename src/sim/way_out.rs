@@ -5,13 +5,13 @@
 
 use super::contact::{first_contact, first_contact_while_moving, Hit};
 use super::manoeuvre::{Policy, SpeedPlan};
-use super::state::Stepper;
+use super::state::View;
 use crate::decision::Mover;
 use crate::path::Route;
 
-impl Stepper<'_> {
+impl View<'_, '_> {
     /// Whether the robot, driving `route` from arc `s` at speed `v` towards cruise speed,
-    /// keeps a way out (see [`Stepper::active_guard`]): what a new route must not take
+    /// keeps a way out (see [`View::active_guard`]): what a new route must not take
     /// away where the present one has it.
     pub(super) fn keeps_way_out(
         &self,
@@ -40,7 +40,7 @@ impl Stepper<'_> {
         self.no_way_out(a, route, s, v, sensed, gap).is_none()
     }
 
-    /// Whether an escape from `threat` exists on `route` (see [`Stepper::find_escape`]).
+    /// Whether an escape from `threat` exists on `route` (see [`View::find_escape`]).
     pub(super) fn has_escape(
         &self,
         t: f64,
@@ -81,7 +81,7 @@ impl Stepper<'_> {
     }
 
     /// Whether the robot may take `plan` from arc `s` at speed `v`: it keeps clear (see
-    /// [`Stepper::clear`]); and where a sensed mover is a recorded one, whose velocity is
+    /// [`View::clear`]); and where a sensed mover is a recorded one, whose velocity is
     /// an estimate (not the paper's Assumption 5), passive safety also holds after its
     /// first step (braking to rest from there touches no mover while moving) unless
     /// braking now already cannot keep it. A prediction that may be wrong does not
