@@ -30,7 +30,10 @@ from pathlib import Path
 from typing import Any
 
 import bumpsurf_rs as bs
+import numpy as np
+import shapely
 from bumpsurf_rs.study.encounters import STUDY_SETTINGS, add_movers, judge, random_world
+from bumpsurf_rs.study.escapes import mover_polygons, quadratic_bspline_poses, rectangles
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "python"))
 from motion_oracle import assert_drivable_run  # noqa: E402
@@ -45,6 +48,35 @@ TRIALS_PER_WORLD = 10
 
 def scaled(robot: dict[str, Any], factor: float) -> dict[str, float]:
     return {k: float(robot[k]) * factor for k in SIZE_FIELDS}
+
+
+#: the sampling of the braking replay (s)
+BRAKE_DT = 0.005
+
+
+def hit_braking_at_once(scenario: bs.Scenario, plan: bs.PlanResult) -> bool:
+    """Whether the robot, braking at ``max_decel`` from its very first step along its
+    global path, is touched by a mover before it comes to rest: replayed with shapely from
+    the scenario file and the path's control points, sharing no code with the core. Such
+    a trial leaves no way to be at rest when touched (the most the trap rule can do), so
+    it is counted apart."""
+    robot = dict(scenario.robot)
+    v0, decel = float(robot["speed"]), float(robot["max_decel"])
+    times = np.arange(0.0, v0 / decel, BRAKE_DT)  # every sample with the robot moving
+    travelled = v0 * times - 0.5 * decel * times**2
+    path = quadratic_bspline_poses(np.asarray(plan.control_points), spacing=0.005)
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path[:, :2], axis=0).T))])
+    poses = np.column_stack(
+        [np.interp(travelled, arc, path[:, c]) for c in range(2)]
+        + [np.interp(travelled, arc, np.unwrap(path[:, 2]))]
+    )
+    braking = rectangles(poses, robot)
+    for m in scenario.moving_obstacles:
+        movers = mover_polygons(dict(m), robot, times)
+        present = np.array([p is not None for p in movers])
+        if shapely.intersects(braking[present], movers[present]).any():
+            return True
+    return False
 
 
 def world_runs(world: int) -> list[dict[str, Any]]:
@@ -84,7 +116,9 @@ def world_runs(world: int) -> list[dict[str, Any]]:
                 "contacts_moving": len(judged.contacts_moving),
                 "contacts_standing": len(judged.contacts_standing),
                 "unavoidable": run.unavoidable is not None,
-                "hit_at_start": any(
+                "hit_at_start": hit_braking_at_once(scenario, plan),
+                # the core's own view of it, for comparison
+                "flagged_at_start": any(
                     e["kind"] == "unavoidable"
                     and e["t"] == 0.0
                     and e["cause"] == "braking_hit_while_moving"
@@ -111,7 +145,7 @@ def main() -> int:
             late = sum(1 for r in moving if not r["hit_at_start"])
             print(
                 f"{len(rows)} runs, {len(moving)} with a contact while moving, {late} of them "
-                "not already unavoidable braking from the first step",
+                "not already hit braking from the first step",
                 file=sys.stderr,
             )
     rows = rows[: args.runs]
@@ -119,7 +153,7 @@ def main() -> int:
         args.out.write_text("".join(json.dumps(r, sort_keys=True) + "\n" for r in rows))
     simulated = [r for r in rows if r["outcome"] != "no_path"]
     # a mover placed (then sped up) so close that braking from the first step is hit while
-    # moving gives no chance: counted apart
+    # moving (hit_braking_at_once) gives no chance: counted apart
     at_start = [r for r in simulated if r["contacts_moving"] and r["hit_at_start"]]
     moving = [r for r in simulated if r["contacts_moving"] and not r["hit_at_start"]]
     standing = [r for r in simulated if r["contacts_standing"] and not r["contacts_moving"]]
@@ -130,7 +164,7 @@ def main() -> int:
         print("motion oracle:", json.dumps(r, sort_keys=True))
     print(
         f"{len(rows)} runs, {len(simulated)} simulated: {len(moving)} with a contact while "
-        f"moving (and {len(at_start)} already unavoidable braking from the first step), "
+        f"moving (and {len(at_start)} hit braking from the very first step), "
         f"{len(standing)} only standing, "
         f"{sum(r['outcome'] == 'reached_goal' for r in simulated)} reached the goal, "
         f"{sum(r['unavoidable'] for r in simulated)} flagged unavoidable, "

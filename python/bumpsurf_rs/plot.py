@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.animation import FuncAnimation, PillowWriter
+from matplotlib.animation import FuncAnimation
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Polygon
@@ -263,10 +263,12 @@ def convergence(plan: bs.PlanResult | Mapping[str, Any]) -> Figure:
     return fig
 
 
-def _scene(ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any]) -> Callable[[int], None]:
+def _scene(
+    ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any]
+) -> tuple[Callable[[int], None], list[Any]]:
     """Draws the still parts of a simulation picture (world, global path) once and
     returns `show(k)`, which moves the robot, its sensor circle and the obstacles to
-    step `k` and reveals the detours planned by then."""
+    step `k` and reveals the detours planned by then, with the artists it changes."""
     _draw_world(ax, w)
     tr = d["trajectory"]
     g = np.asarray(d["global_path"]["poses"], dtype=float)
@@ -323,7 +325,9 @@ def _scene(ax: Any, w: bs.World, scenario: bs.Scenario, d: dict[str, Any]) -> Ca
                 patch.set_xy(corners[j])
         title.set_text(f"t = {t:.2f} s")
 
-    return show
+    moving = [a for _, line, lane in detours for a in (line, lane)]
+    moving += [robot, sensor, *(m[2] for m in movers), *(a[3] for a in areas), title]
+    return show, moving
 
 
 #: The legend of every simulation picture.
@@ -354,7 +358,8 @@ def snapshots(
     fig = Figure(figsize=(5 * cols, 5 * rows))
     axes = fig.subplots(rows, cols, squeeze=False)
     for ax, when in zip(axes.ravel(), times, strict=False):
-        _scene(ax, w, scenario, d)(int(np.clip(np.searchsorted(t, when), 0, len(t) - 1)))
+        show, _ = _scene(ax, w, scenario, d)
+        show(int(np.clip(np.searchsorted(t, when), 0, len(t) - 1)))
     for ax in axes.ravel()[len(times) :]:
         ax.axis("off")
     fig.legend(*_key(*SCENE_KEY), loc="lower center", ncol=5, fontsize="small", frameon=False)
@@ -374,22 +379,55 @@ def animate(
     an MP4 when the file name ends in .mp4 and ffmpeg is present. Returns the file."""
     d = _as_dict(sim)
     w = bs.World(scenario)
-    fig = Figure(figsize=(6, 6))
+    fig = Figure(figsize=(6, 6), dpi=dpi)
     ax = fig.subplots()
     n = len(d["trajectory"]["t"])
     step = max(1, math.ceil(n / max_frames))
     frames = list(range(0, n, step))
-    show = _scene(ax, w, scenario, d)
+    show, moving = _scene(ax, w, scenario, d)
     ax.set_axis_off()  # ticks and labels are most of the drawing time of a frame
     fig.legend(*_key(*SCENE_KEY), loc="lower center", ncol=3, fontsize="x-small", frameon=False)
     fig.subplots_adjust(left=0.02, right=0.98, bottom=0.14, top=0.93)
-    anim = FuncAnimation(fig, show, frames=frames)
     out = Path(path)
     if out.suffix == ".mp4":
-        anim.save(out, fps=fps, dpi=dpi)
-    else:
-        anim.save(out, writer=PillowWriter(fps=fps), dpi=dpi)
+        FuncAnimation(fig, show, frames=frames).save(out, fps=fps, dpi=dpi)
+        return out
+    _save_gif(fig, ax, show, moving, frames, out, fps)
     return out
+
+
+def _save_gif(
+    fig: Figure,
+    ax: Any,
+    show: Callable[[int], None],
+    moving: list[Any],
+    frames: list[int],
+    out: Path,
+    fps: int,
+) -> None:
+    """Writes the frames as a GIF: the still parts (world, path, legend) are drawn once,
+    and each frame draws only what moves over them (blitting), in one palette, the
+    first frame's."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    canvas = FigureCanvasAgg(fig)
+    for artist in moving:
+        artist.set_animated(True)  # left out of the still background
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    images = []
+    for k in frames:
+        canvas.restore_region(background)
+        show(k)
+        for artist in moving:
+            ax.draw_artist(artist)
+        images.append(Image.fromarray(np.array(canvas.buffer_rgba())))
+    first = images[0].convert("RGB").quantize(colors=256)
+    paletted = [first] + [im.convert("RGB").quantize(palette=first) for im in images[1:]]
+    paletted[0].save(
+        out, save_all=True, append_images=paletted[1:], duration=round(1000 / fps), loop=0
+    )
 
 
 def save(fig: Figure, path: str | Path, dpi: int = 110) -> Path:

@@ -31,15 +31,15 @@ COLLISION_SHARE = {kind: 0.02 for kind in WORLD_KINDS}
 
 
 @pytest.mark.parametrize(
-    ("worlds_per_kind", "least_runs"),
+    ("worlds_per_kind", "trials_per_world", "least_runs"),
     [
-        # the first world of each kind: every assertion, on a tenth of the trials
-        pytest.param(1, 30, id="quick"),
-        pytest.param(WORLDS_PER_KIND, 300, id="full", marks=pytest.mark.long),
+        # the first world of each kind, its first 5 trials: every assertion, on 20 trials
+        pytest.param(1, 5, 18, id="quick"),
+        pytest.param(WORLDS_PER_KIND, TRIALS_PER_WORLD, 300, id="full", marks=pytest.mark.long),
     ],
 )
 def test_the_robot_never_moves_into_a_mover_and_escapes_where_it_can(
-    worlds_per_kind: int, least_runs: int
+    worlds_per_kind: int, trials_per_world: int, least_runs: int
 ) -> None:
     tally: Counter[str] = Counter()
     moving, unflagged, escapable = [], [], []
@@ -50,7 +50,7 @@ def test_the_robot_never_moves_into_a_mover_and_escapes_where_it_can(
             if not plan.feasible:
                 tally["no global path"] += 1
                 continue
-            for trial in range(TRIALS_PER_WORLD):
+            for trial in range(trials_per_world):
                 seed = 1000 * world_seed + trial
                 scenario, kinds = add_movers(base, plan, seed)
                 assert len(kinds) >= 2, (kind, world_seed, seed, kinds)

@@ -1,5 +1,5 @@
 """Studies (``bumpsurf_rs.study``, docs/studies.md): the spec's errors, the Wilson bound
-against scipy's, the rows of a 120-trial study on the local backend and on Ray, and a
+against scipy's, the rows of a 60-trial study on the local backend and on Ray, and a
 study killed mid-run and resumed."""
 
 from __future__ import annotations
@@ -157,17 +157,17 @@ def test_simulate_many_gives_what_simulate_gives() -> None:
 
 @pytest.fixture(scope="module")
 def local_run(tmp_path_factory: pytest.TempPathFactory) -> study.StudyRun:
-    """The 120-trial study on the local process pool, its default chunks."""
+    """The 60-trial study on the local process pool, its default chunks."""
     out = tmp_path_factory.mktemp("local")
     return study.run_study(SMALL, out, workers=2, progress=False)
 
 
 def test_a_study_writes_one_row_per_trial_judged_by_shapely(local_run: study.StudyRun) -> None:
     table = local_run.table
-    assert table.num_rows == 120 and local_run.ran == 120
+    assert table.num_rows == 60 and local_run.ran == 60
     assert table.column_names == [name for name, _ in study.columns(study.load_spec(SMALL))]
     rows = table.to_pylist()
-    assert [r["trial_id"] for r in rows] == list(range(120))
+    assert [r["trial_id"] for r in rows] == list(range(60))
     assert {r["decision.mode"] for r in rows} == {"paper", "path_aware"}
     assert {r["judged_by"] for r in rows} == {"shapely"}
     runs = [r for r in rows if r["outcome"] != "no_path"]
@@ -178,7 +178,7 @@ def test_a_study_writes_one_row_per_trial_judged_by_shapely(local_run: study.Stu
         assert r["reached_goal"] == (r["time_to_goal"] is not None)
         if r["reached_goal"] and r["free_time_to_goal"] is not None:
             assert r["time_lost"] == pytest.approx(r["time_to_goal"] - r["free_time_to_goal"])
-    assert "| all | 120 |" in local_run.summary
+    assert "| all | 60 |" in local_run.summary
 
 
 def test_the_files_hold_the_rows_and_the_summary(local_run: study.StudyRun, tmp_path: Path) -> None:
@@ -237,7 +237,7 @@ def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_
     os.killpg(running.pid, signal.SIGKILL)  # the command and its workers, mid-run
     running.wait()
     kept = StudyFolder(out, study.load_spec(SMALL)).done_ids()
-    assert 20 <= len(kept) < 60, len(kept)
+    assert 10 <= len(kept) < 60, len(kept)  # two parts of a world (5 trials) or more
     assert not (out / "trials.parquet").exists()
 
     resumed = subprocess.run(command, capture_output=True, text=True, timeout=1800)
