@@ -22,7 +22,7 @@ const FP: Footprint = Footprint::new(0.5, 0.25, 0.075);
 
 fn example(name: &str) -> Scenario {
     Scenario::load(format!(
-        "{}/scenarios/{name}.json",
+        "{}/../scenarios/{name}.json",
         env!("CARGO_MANIFEST_DIR")
     ))
     .unwrap()

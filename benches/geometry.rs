@@ -10,7 +10,7 @@ use bumpsurf::world::World;
 fn paper_like() -> World {
     let s = Scenario::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/paper_like.json"
+        "/../scenarios/paper_like.json"
     ))
     .unwrap();
     World::new(&s).unwrap()

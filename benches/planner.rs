@@ -16,7 +16,7 @@ use bumpsurf::world::World;
 fn paper_like() -> Scenario {
     Scenario::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/paper_like.json"
+        "/../scenarios/paper_like.json"
     ))
     .unwrap()
 }

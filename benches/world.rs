@@ -9,7 +9,7 @@ use bumpsurf::world::{BumpSurface, World};
 fn build(c: &mut Criterion) {
     let mut s = Scenario::load(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/scenarios/paper_like.json"
+        "/../scenarios/paper_like.json"
     ))
     .unwrap();
     s.planner.grid = 128;

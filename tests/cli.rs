@@ -17,8 +17,9 @@ fn validate_accepts_a_good_file_and_rejects_a_bad_one_with_exit_2() {
     assert!(ok.status.success());
     assert!(String::from_utf8_lossy(&ok.stdout).contains("valid scenario"));
 
-    let dir = std::env::temp_dir().join(format!("bumpsurf-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    // removed when the test ends
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     let bad = dir.join("bad.json");
     let text = std::fs::read_to_string("scenarios/paper_like.json")
         .unwrap()
@@ -51,7 +52,8 @@ fn schema_is_json_with_the_top_level_keys() {
 
 #[test]
 fn plan_writes_the_result_as_json() {
-    let out_file = std::env::temp_dir().join(format!("bumpsurf-plan-{}.json", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let out_file = tmp.path().join("plan.json");
     let out = bumpsurf(&[
         "plan",
         "scenarios/crossing.json",
@@ -99,7 +101,8 @@ fn a_bad_override_is_exit_2() {
 
 #[test]
 fn demo_reproduces_the_papers_experiment_and_writes_its_files() {
-    let dir = std::env::temp_dir().join(format!("bumpsurf-demo-{}", std::process::id()));
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("demo");
     let out = bumpsurf(&["demo", "--out", dir.to_str().unwrap()]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{stdout}");
@@ -130,8 +133,9 @@ fn demo_reproduces_the_papers_experiment_and_writes_its_files() {
 
 #[test]
 fn scenario_random_is_seeded_and_places_movers_on_the_path() {
-    let dir = std::env::temp_dir().join(format!("bumpsurf-random-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    // removed when the test ends
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     let file = |name: &str| dir.join(name).to_str().unwrap().to_string();
     let (a, b) = (file("a.json"), file("b.json"));
     for out in [&a, &b] {
@@ -181,8 +185,9 @@ fn a_usage_error_is_one_line_and_exit_2_and_help_is_exit_0() {
 
 #[test]
 fn import_writes_a_valid_scenario_and_names_a_bad_line() {
-    let dir = std::env::temp_dir().join(format!("bumpsurf-import-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    // removed when the test ends
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     let out = dir.join("den.json");
     let ok = bumpsurf(&[
         "import",
@@ -322,8 +327,9 @@ fn a_negative_or_extreme_number_is_refused_by_the_options_rule() {
         assert_eq!(stderr.lines().count(), 1, "{stderr}");
         assert!(stderr.contains(want), "{args:?}: {stderr}");
     }
-    let dir = std::env::temp_dir().join(format!("bumpsurf-cell-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    // removed when the test ends
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().to_path_buf();
     let out = dir.join("den.json");
     let tiny = bumpsurf(&[
         "import",

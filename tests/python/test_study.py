@@ -259,6 +259,6 @@ def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_
 def test_a_folder_of_another_study_is_refused(tmp_path: Path) -> None:
     spec = study.load_spec(SMALL)
     study.run_study(spec, tmp_path, limit=1, workers=1, progress=False)
-    other = study.StudySpec.from_dict(small_spec(trials_per_world=5))
+    other = study.StudySpec.from_dict(small_spec(trials_per_world=3))
     with pytest.raises(bs.ArgumentError, match=r"^out: .* another spec"):
         study.run_study(other, tmp_path, limit=1, workers=1, progress=False)
