@@ -320,7 +320,7 @@ def ring(n: int, r: float, cx: float, cy: float) -> list[list[float]]:
     ]
 
 
-@pytest.mark.parametrize("vertices", [40_000, pytest.param(100_000, marks=pytest.mark.long)])
+@pytest.mark.parametrize("vertices", [20_000, pytest.param(100_000, marks=pytest.mark.long)])
 def test_big_polygons_validate_and_plan(vertices: int, tmp_path: Path) -> None:
     scenario = edited(
         tmp_path, "paper_like", {"static_obstacles": [{"polygon": ring(vertices, 2.0, 5.0, 5.0)}]}

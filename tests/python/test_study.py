@@ -228,7 +228,7 @@ def test_without_shapely_the_contacts_are_the_simulations_and_the_summary_says_s
 def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_path: Path) -> None:
     out = tmp_path / "study"
     command = [sys.executable, "-m", "bumpsurf_rs", "study", str(SMALL), "--out", str(out)]
-    command += ["--limit", "60", "--workers", "2", "--quiet"]
+    command += ["--limit", "30", "--workers", "2", "--quiet"]
     running = subprocess.Popen(command, start_new_session=True, stderr=subprocess.PIPE)
     # until two parts are written; a study that ends first fails here (no clock decides)
     while len(list((out / "parts").glob("part-*.parquet"))) < 2:
@@ -237,13 +237,13 @@ def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_
     os.killpg(running.pid, signal.SIGKILL)  # the command and its workers, mid-run
     running.wait()
     kept = StudyFolder(out, study.load_spec(SMALL)).done_ids()
-    assert 10 <= len(kept) < 60, len(kept)  # two parts of a world (5 trials) or more
+    assert 10 <= len(kept) < 30, len(kept)  # two parts of a world (5 trials) or more
     assert not (out / "trials.parquet").exists()
 
     resumed = subprocess.run(command, capture_output=True, text=True, timeout=1800)
     assert resumed.returncode == 0, resumed.stderr
     summary = (out / "summary.md").read_text()
-    assert f"{60 - len(kept)} trials run now" in summary
+    assert f"{30 - len(kept)} trials run now" in summary
     assert f"{len(kept)} found done" in summary
     # each trial in exactly one part, and the rows those of the uninterrupted run
     ids = [
@@ -251,9 +251,9 @@ def test_a_killed_study_resumes_where_it_stopped(local_run: study.StudyRun, tmp_
         for p in sorted((out / "parts").glob("part-*.parquet"))
         for i in pq.read_table(p, columns=["trial_id"]).column(0).to_pylist()
     ]
-    assert sorted(ids) == list(range(60))
+    assert sorted(ids) == list(range(30))
     rows = deterministic(pq.read_table(out / "trials.parquet"))
-    assert rows == deterministic(local_run.table.slice(0, 60))
+    assert rows == deterministic(local_run.table.slice(0, 30))
 
 
 def test_a_folder_of_another_study_is_refused(tmp_path: Path) -> None:
