@@ -62,11 +62,23 @@ def test_scenario_from_dict_refuses_or_accepts(data: dict[str, Any]) -> None:
         assert bs.Scenario.from_json(scenario.to_json()) == scenario
 
 
+#: The resampling counts tried: small ones, the cap (2**22) and just past it, and any
+#: other integer outside the band up to the cap, where each answer costs seconds (a
+#: random draw lands there often enough to make the test's time vary tenfold).
+MAX_RESAMPLE = 2**22
+resample_n = st.one_of(
+    st.integers(-3, 10_000),
+    st.sampled_from([MAX_RESAMPLE, MAX_RESAMPLE + 1, 2**31, 2**63, 10**30, -(2**63) - 1]),
+    st.integers(min_value=MAX_RESAMPLE + 1, max_value=2**70),
+    st.integers(min_value=-(2**70), max_value=-4),
+)
+
+
 @PROPERTY
 @given(
     points=columns(2, low=-100.0, high=100.0),
     degree=any_int,
-    n=any_int,
+    n=resample_n,
     s=arrays(1, 1, max_side=20, low=-0.5, high=1.5),
 )
 def test_curve_refuses_or_answers(points: np.ndarray, degree: int, n: int, s: np.ndarray) -> None:

@@ -31,14 +31,14 @@ def test_commonroad_runs_end_and_report_every_contact(path: Path, mode: str) -> 
 
 
 @pytest.mark.parametrize(
-    "every", [pytest.param(100, id="quick"), pytest.param(25, id="full", marks=pytest.mark.long)]
+    "every", [pytest.param(200, id="quick"), pytest.param(25, id="full", marks=pytest.mark.long)]
 )
 @pytest.mark.parametrize("route", ["along", "across"])
 @pytest.mark.parametrize("name", ETHUCY)
 def test_pedestrian_runs_touch_no_walker_while_moving_but_one_that_appears_too_late(
     name: str, route: str, every: int
 ) -> None:
-    """From every 25 s of the recording (every 100 s in the quick run): the only contacts
+    """From every 25 s of the recording (every 200 s in the quick run): the only contacts
     while the robot moves are with pedestrians who enter the data within the robot's
     stopping time of the contact (a rule on the recording: no sensor sees them earlier)."""
     for offset in range(0, 326, every):
