@@ -411,7 +411,7 @@ def _save_gif(
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from PIL import Image
 
-    canvas = FigureCanvasAgg(fig)
+    canvas: Any = FigureCanvasAgg(fig)  # its drawing methods are untyped
     for artist in moving:
         artist.set_animated(True)  # left out of the still background
     canvas.draw()
