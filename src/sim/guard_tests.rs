@@ -12,7 +12,7 @@ use super::event::What;
 
 use super::escape::starts_where_it_stands;
 use super::event_data::{EscapeWhy, EventKind, UnavoidableCause};
-use super::handoff::Override;
+use super::handoff::{Guarded, Override};
 use super::state::Stepper;
 use crate::cancel::Cancel;
 use crate::decision::Mover;
@@ -312,6 +312,17 @@ fn with_nothing_in_view_every_guard_keeps_the_command() {
     assert!(sim.result.events.is_empty());
 }
 
+/// The active guard of a robot that has stood since `t = 0` at arc 0.5 of `route`,
+/// asked at `t = 2` with the command to stay.
+fn standing_guard(sim: &mut Stepper<'_>, route: &Route) -> Guarded {
+    sim.robot.standing_since = Some(0.0);
+    let seen = known(sim, route, 0.5, 2.0);
+    sim.settle(2.0, 0.5, 0.0);
+    sim.view()
+        .active_guard(0.0, 2.0, route, 0.5, 0.0, &seen)
+        .unwrap()
+}
+
 #[test]
 fn a_robot_behind_a_parked_car_in_a_closed_corridor_waits_after_a_replan_finds_no_way_round() {
     // too narrow to shift past the car and no other way to the goal: the replan is
@@ -322,13 +333,7 @@ fn a_robot_behind_a_parked_car_in_a_closed_corridor_waits_after_a_replan_finds_n
     let (world, cancel) = (World::new(&s).unwrap(), Cancel::new());
     let mut sim = stepper(&s, &world, &cancel);
     let mut route = straight();
-    sim.robot.standing_since = Some(0.0);
-    let seen = known(&mut sim, &route, 0.5, 2.0);
-    sim.settle(2.0, 0.5, 0.0);
-    let guarded = sim
-        .view()
-        .active_guard(0.0, 2.0, &route, 0.5, 0.0, &seen)
-        .unwrap();
+    let guarded = standing_guard(&mut sim, &route);
     assert_eq!(guarded.over, Override::Delay { until: 3.0 }, "{guarded:?}");
     let replan = guarded.replan.as_ref().expect("a replan tried");
     assert!(replan.tried.is_some() && replan.local_path.is_none());
@@ -380,13 +385,7 @@ fn a_robot_behind_a_parked_car_between_two_walls_takes_a_new_global_path_around_
     let (world, cancel) = (World::new(&s).unwrap(), Cancel::new());
     let mut sim = stepper(&s, &world, &cancel);
     let mut route = straight();
-    sim.robot.standing_since = Some(0.0);
-    let seen = known(&mut sim, &route, 0.5, 2.0);
-    sim.settle(2.0, 0.5, 0.0);
-    let guarded = sim
-        .view()
-        .active_guard(0.0, 2.0, &route, 0.5, 0.0, &seen)
-        .unwrap();
+    let guarded = standing_guard(&mut sim, &route);
     let Override::NewRoute { route: new, .. } = &guarded.over else {
         panic!("{guarded:?}");
     };
