@@ -416,15 +416,15 @@ def _save_gif(
         artist.set_animated(True)  # left out of the still background
     canvas.draw()
     background = canvas.copy_from_bbox(fig.bbox)
-    images = []
+    paletted: list[Image.Image] = []
     for k in frames:
         canvas.restore_region(background)
         show(k)
         for artist in moving:
             ax.draw_artist(artist)
-        images.append(Image.fromarray(np.array(canvas.buffer_rgba())))
-    first = images[0].convert("RGB").quantize(colors=256)
-    paletted = [first] + [im.convert("RGB").quantize(palette=first) for im in images[1:]]
+        image = Image.fromarray(np.array(canvas.buffer_rgba())).convert("RGB")
+        # each frame in the first one's palette, as it is drawn
+        paletted.append(image.quantize(palette=paletted[0]) if paletted else image.quantize(256))
     paletted[0].save(
         out, save_all=True, append_images=paletted[1:], duration=round(1000 / fps), loop=0
     )

@@ -90,7 +90,7 @@ impl View<'_, '_> {
                     },
                 ),
                 None => {
-                    let unavoidable = Some(Unavoidable {
+                    let unavoidable = Unavoidable {
                         t,
                         obstacle: threat.obstacle,
                         within: threat.t,
@@ -100,7 +100,7 @@ impl View<'_, '_> {
                                 * self.env.footprint.width,
                             max_speed: self.env.limits.max_speed,
                         },
-                    });
+                    };
                     // the trap rule (docs/method.md §4.4): where no escape exists, stand, so
                     // that a contact that cannot be avoided finds the robot at rest or as
                     // slow as braking at once makes it

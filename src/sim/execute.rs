@@ -215,9 +215,7 @@ impl Stepper<'_> {
             Override::Trapped { unavoidable, retry } => {
                 self.robot.escape = None;
                 self.robot.escape_retry = retry;
-                if let Some(why) = unavoidable {
-                    self.flag_unavoidable(t, why);
-                }
+                self.flag_unavoidable(t, unavoidable);
                 self.robot.trapped = true;
             }
             Override::Delay { until } => self.robot.escape_retry = until,

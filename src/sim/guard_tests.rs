@@ -218,7 +218,7 @@ fn trapped_between_a_parked_car_and_a_faster_mover_behind_the_robot_stands() {
         let seen = known(&mut sim, &route, 8.0, 0.0);
         let (over, a) = active(&mut sim, 0.5, 0.0, (&mut route, 8.0), 1.0, &seen);
         assert!(
-            matches!(over, Override::Trapped { unavoidable: Some(_), retry } if retry > 0.0),
+            matches!(over, Override::Trapped { retry, .. } if retry > 0.0),
             "{over:?}"
         );
         assert_eq!(a, -2.0, "scale {scale}");

@@ -123,7 +123,7 @@ pub(super) enum Override {
     /// No escape from the threat: the trap rule, standing, and no new search before
     /// `retry`; `unavoidable` to flag (the executor keeps the run's first flag).
     Trapped {
-        unavoidable: Option<Unavoidable>,
+        unavoidable: Unavoidable,
         retry: f64,
     },
     /// A threat before the next search may start: the robot stands if it is trapped.
