@@ -50,8 +50,8 @@ def scaled(robot: dict[str, Any], factor: float) -> dict[str, float]:
     return {k: float(robot[k]) * factor for k in SIZE_FIELDS}
 
 
-#: the sampling of the braking replay (s)
-BRAKE_DT = 0.005
+#: the sampling of the braking replay (s); the last instant before rest is sampled too
+BRAKE_DT = 0.001
 
 
 def hit_braking_at_once(scenario: bs.Scenario, plan: bs.PlanResult) -> bool:
@@ -59,10 +59,14 @@ def hit_braking_at_once(scenario: bs.Scenario, plan: bs.PlanResult) -> bool:
     global path, is touched by a mover before it comes to rest: replayed with shapely from
     the scenario file and the path's control points, sharing no code with the core. Such
     a trial leaves no way to be at rest when touched (the most the trap rule can do), so
-    it is counted apart."""
+    it is counted apart. Sampled every millisecond and at the instant before rest: a
+    mover from behind may reach a robot that brakes from 1 m/s a few milliseconds before
+    it stands."""
     robot = dict(scenario.robot)
     v0, decel = float(robot["speed"]), float(robot["max_decel"])
-    times = np.arange(0.0, v0 / decel, BRAKE_DT)  # every sample with the robot moving
+    rest = v0 / decel
+    # every sample with the robot moving, up to the instant before it comes to rest
+    times = np.append(np.arange(0.0, rest, BRAKE_DT), rest * (1.0 - 1e-9))
     travelled = v0 * times - 0.5 * decel * times**2
     path = quadratic_bspline_poses(np.asarray(plan.control_points), spacing=0.005)
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(path[:, :2], axis=0).T))])

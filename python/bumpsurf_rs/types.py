@@ -362,7 +362,7 @@ class EscapeEvent(_EventBase):
     sharp: bool | None
     side: Literal["left", "right"] | None
     over: float | None
-    why: Literal["threat", "unblock"]
+    why: Literal["threat", "unblock", "trap"]
     stood: float | None
 
 

@@ -12,7 +12,7 @@
 
 use super::event_data::{Unavoidable, UnavoidableCause};
 use super::handoff::{Guarded, Override};
-use super::state::View;
+use super::state::{Purpose, View};
 use crate::decision::Mover;
 use crate::geometry::Pose2;
 use crate::path::Route;
@@ -51,19 +51,32 @@ impl View<'_, '_> {
         };
         let threat = self.no_way_out(a, route, s, v, sensed, release_gap);
         let mut let_go = None;
+        // the trap rule's motion driven until now, tried first if the robot is trapped again
+        let mut trap_driven = None;
         if let Some(e) = &self.robot.escape {
             let plan = e.policy.plan(s, v, t, &self.env.limits);
             // kept while a threat lasts, or until the robot that it got going is past
             // what blocked it (or stands again, where it pulled over short of it: what
-            // gets it past is looked for again); and only while it keeps clear
+            // gets it past is looked for again); and only while it keeps clear (the
+            // trap rule's motion: while every contact on it finds the robot at rest,
+            // until the next search)
             let stood_again = self
                 .robot
                 .standing_since
                 .is_some_and(|since| t - since >= self.env.settings.standing.stuck_time);
-            let needed = threat.is_some() || (e.unblocks && s < e.back && !stood_again);
-            let kept = self.takes(route, s, v, &plan, sensed);
+            let unblocking = e.purpose == Purpose::Unblock && s < e.back && !stood_again;
+            let needed = threat.is_some() || unblocking;
+            let kept = match e.purpose {
+                Purpose::Trap => {
+                    t < self.robot.escape_retry && self.rests_when_touched(route, &plan, sensed)
+                }
+                Purpose::Threat | Purpose::Unblock => self.takes(route, s, v, &plan, sensed),
+            };
             if needed && kept {
                 return Ok(Guarded::of(plan.first_step(dt), Override::KeepEscape));
+            }
+            if needed && e.purpose == Purpose::Trap {
+                trap_driven = Some(e.clone());
             }
             let_go = Some((e.obstacle, threat.is_none()));
         }
@@ -103,9 +116,27 @@ impl View<'_, '_> {
                     };
                     // the trap rule (docs/method.md §4.4): where no escape exists, stand, so
                     // that a contact that cannot be avoided finds the robot at rest or as
-                    // slow as braking at once makes it
+                    // slow as braking at once makes it; where braking now can be touched
+                    // while the robot moves, the motion on which every contact finds it at
+                    // rest, if one does
                     let retry = t + self.env.settings.escape.retry;
-                    Guarded::of(self.stand(a), Override::Trapped { unavoidable, retry })
+                    let motion =
+                        self.trap_motion(t, (route, s), v, sensed, threat.obstacle, trap_driven);
+                    let a = motion
+                        .as_ref()
+                        .map_or(self.stand(a), |(_, plan)| plan.first_step(dt));
+                    let motion = motion.map(|(escape, _)| escape);
+                    if motion.is_some() && motion == self.robot.escape {
+                        let_go = None; // the same motion: driven on, not taken anew
+                    }
+                    Guarded::of(
+                        a,
+                        Override::Trapped {
+                            unavoidable,
+                            retry,
+                            motion,
+                        },
+                    )
                 }
             }
         };

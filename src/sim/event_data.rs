@@ -273,6 +273,9 @@ pub enum EscapeWhy {
         /// How long it stood (s).
         stood: Option<f64>,
     },
+    /// No escape keeps clear, and braking now can be touched while the robot moves:
+    /// the trap rule's motion, on which every contact finds it at rest.
+    Trap,
 }
 
 /// Why the robot resumed (besides the speed commands, which carry their own cause).

@@ -153,6 +153,7 @@ fn escape_fields(policy: &Policy, manoeuvre: &Manoeuvre, why: &EscapeWhy) -> Val
     let (why, stood) = match *why {
         EscapeWhy::Threat => ("threat", None),
         EscapeWhy::Unblock { stood } => ("unblock", stood),
+        EscapeWhy::Trap => ("trap", None),
     };
     json!({
         "policy": name, "speed": speed, "resume_at": resume_at.and_then(finite),

@@ -70,6 +70,11 @@ impl Event {
                     EscapeWhy::Unblock { stood: None } => {
                         format!("slowing down behind it: {what}")
                     }
+                    EscapeWhy::Trap => {
+                        format!(
+                            "no escape keeps clear; any contact finds the robot at rest: {what}"
+                        )
+                    }
                 }
             }
             What::Replan(r) => replan_text(r),

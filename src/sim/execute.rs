@@ -5,7 +5,7 @@
 
 use super::contact::Touch;
 use super::event::What;
-use super::event_data::{EscapeWhy, ResumeWhy, Unavoidable};
+use super::event_data::{EscapeWhy, Manoeuvre, ResumeWhy, Unavoidable};
 use super::handoff::{event, Carried, Decision, Guarded, Override, ReplanRecord, Sensed};
 use super::result::Outcome;
 use super::sensing::Perception;
@@ -212,11 +212,22 @@ impl Stepper<'_> {
                 self.record(t, Some(escape.obstacle), what);
                 self.robot.escape = Some(escape);
             }
-            Override::Trapped { unavoidable, retry } => {
-                self.robot.escape = None;
+            Override::Trapped {
+                unavoidable,
+                retry,
+                motion,
+            } => {
                 self.robot.escape_retry = retry;
                 self.flag_unavoidable(t, unavoidable);
                 self.robot.trapped = true;
+                if let Some(m) = motion
+                    .as_ref()
+                    .filter(|m| self.robot.escape.as_ref() != Some(*m))
+                {
+                    let what = m.what(Manoeuvre::Race, EscapeWhy::Trap);
+                    self.record(t, Some(m.obstacle), what);
+                }
+                self.robot.escape = motion;
             }
             Override::Delay { until } => self.robot.escape_retry = until,
             Override::Unblock {

@@ -2,7 +2,7 @@
 //! route, movers placed by hand), without a whole run, by the override it returns and
 //! what the executor makes of it: the passive-safety brake and its release, the escape
 //! from a mover behind and its keeping, an escape that a new mover closes, the trap rule
-//! and its wait (with the scenario's retry), the unblocking of a robot that stands behind
+//! and its wait (with the scenario's retry) and its motion where braking cannot end at rest, the unblocking of a robot that stands behind
 //! a parked car, the delay where a closed corridor leaves no way round, nothing in view,
 //! and the route an escape puts in place starting where the robot stands.
 
@@ -13,7 +13,8 @@ use super::event::What;
 use super::escape::starts_where_it_stands;
 use super::event_data::{EscapeWhy, EventKind, UnavoidableCause};
 use super::handoff::{Guarded, Override};
-use super::state::Stepper;
+use super::manoeuvre::Policy;
+use super::state::{Purpose, Stepper};
 use crate::cancel::Cancel;
 use crate::decision::Mover;
 use crate::path::Route;
@@ -251,7 +252,11 @@ fn a_robot_that_stood_behind_a_parked_car_drives_around_it() {
         matches!(over, Override::Unblock { blocker: 0, stood: Some(stood), .. } if stood == 2.0),
         "{over:?}"
     );
-    assert!(sim.robot.escape.as_ref().is_some_and(|e| e.unblocks));
+    assert!(sim
+        .robot
+        .escape
+        .as_ref()
+        .is_some_and(|e| e.purpose == Purpose::Unblock));
     let escape = sim.result.events.last().expect("an escape event");
     assert!(
         matches!(
@@ -403,4 +408,101 @@ fn a_robot_behind_a_parked_car_between_two_walls_takes_a_new_global_path_around_
     assert!(sim.robot.memory[0].planned_around);
     assert_eq!(sim.result.local_paths.len(), 1);
     assert_eq!(kinds(&sim), [EventKind::Replan]);
+}
+
+/// The guards of the steps from `t` at arc `s` at speed `v`, for `steps` steps, as the
+/// step runs them (the passive guard then the active one, each applied) with the
+/// command `a` decided every step: the last step's active override and acceleration,
+/// and the time, arc and speed after the steps.
+fn drive_guarded(
+    sim: &mut Stepper<'_>,
+    route: &mut Route,
+    (t, s, v): (f64, f64, f64),
+    a: f64,
+    steps: usize,
+) -> ((Override, f64), (f64, f64, f64)) {
+    let (mut t, mut s, mut v) = (t, s, v);
+    let mut planned = route.clone();
+    let mut last = (Override::Keep, a);
+    for _ in 0..steps {
+        let seen = known(sim, route, s, t);
+        let pose = route.pose_at(s);
+        let passive = sim.view().passive_guard(a, t, (route, s), &pose, v, &seen);
+        let a = sim.apply(t, passive, route, &mut planned);
+        sim.settle(t, s, v);
+        let guarded = sim.view().active_guard(a, t, route, s, v, &seen).unwrap();
+        let over = guarded.over.clone();
+        let a = sim.apply(t, guarded, route, &mut planned);
+        last = (over, a);
+        let dt = sim.env.scenario.sim.dt;
+        (s, v) = sim.view().profile(s, v, a).at(dt);
+        t += dt;
+    }
+    (last, (t, s, v))
+}
+
+#[test]
+fn a_robot_past_the_point_where_braking_ends_at_rest_races_on_and_stands_further_on() {
+    // a corridor too narrow to leave: the robot races a pursuer slower than its top
+    // speed; a faster mover appears behind at 0.3 s, so no escape keeps clear. Where
+    // braking would then be touched by the pursuer while the robot moves, the trap rule
+    // races on and stands where any contact finds it at rest; where braking still ends
+    // at rest (a slower pursuer further back), the rule stands.
+    for (pursuer, committed) in [((8.8, 1.6), true), ((8.6, 1.5), false)] {
+        let pursuer = mover(pursuer.0, 6.0, 0.0, pursuer.1, 0.0);
+        let faster = mover(3.5, 6.0, 0.0, 2.6, 0.3);
+        let s = world_json(1.0, Some(0.6), &[pursuer, faster]);
+        let (world, cancel) = (World::new(&s).unwrap(), Cancel::new());
+        let mut sim = stepper(&s, &world, &cancel);
+        let mut route = straight();
+        let ((over, _), at) = drive_guarded(&mut sim, &mut route, (0.0, 8.0, 1.0), 0.0, 6);
+        assert_eq!(over, Override::KeepEscape, "racing the pursuer");
+        assert_eq!(kinds(&sim)[0], EventKind::Escape);
+        let ((over, a), at) = drive_guarded(&mut sim, &mut route, at, 0.0, 1);
+        assert!(sim.result.unavoidable.is_some());
+        if !committed {
+            assert!(
+                matches!(over, Override::Trapped { motion: None, .. }),
+                "{over:?}"
+            );
+            assert_eq!((a, &sim.robot.escape), (-2.0, &None));
+            continue;
+        }
+        let Override::Trapped {
+            motion: Some(m), ..
+        } = &over
+        else {
+            panic!("{over:?}");
+        };
+        assert!(
+            matches!(m.policy, Policy::PullOver { stop_at, .. } if stop_at > at.1),
+            "{m:?}"
+        );
+        assert!(a > 0.0, "races on at {a}");
+        let last = sim
+            .result
+            .events
+            .last()
+            .expect("the trap rule's motion, logged");
+        assert!(
+            matches!(
+                last.what,
+                What::Escape {
+                    why: EscapeWhy::Trap,
+                    ..
+                }
+            ),
+            "{:?}",
+            last.what
+        );
+        // driven on, not taken anew
+        let events = sim.result.events.len();
+        let ((over, _), _) = drive_guarded(&mut sim, &mut route, at, 0.0, 1);
+        assert_eq!(over, Override::KeepEscape);
+        let escapes = sim.result.events[events..]
+            .iter()
+            .filter(|e| matches!(e.what, What::Escape { .. }))
+            .count();
+        assert_eq!(escapes, 0);
+    }
 }

@@ -120,11 +120,14 @@ pub(super) enum Override {
         route: Option<Route>,
         manoeuvre: Manoeuvre,
     },
-    /// No escape from the threat: the trap rule, standing, and no new search before
-    /// `retry`; `unavoidable` to flag (the executor keeps the run's first flag).
+    /// No escape from the threat: the trap rule, standing (or driving `motion`, on
+    /// which every contact finds the robot at rest, where braking now can be touched
+    /// while it moves), and no new search before `retry`; `unavoidable` to flag (the
+    /// executor keeps the run's first flag).
     Trapped {
         unavoidable: Unavoidable,
         retry: f64,
+        motion: Option<Escape>,
     },
     /// A threat before the next search may start: the robot stands if it is trapped.
     Wait,

@@ -8,7 +8,7 @@ use super::event_data::Manoeuvre;
 use super::manoeuvre::{shifted, turned_out, Policy, Ramp, Shift, SpeedPlan};
 use super::profile::SpeedProfile;
 use super::settings::HOLDS_IN_LENGTHS;
-use super::state::{Escape, Lane, View};
+use super::state::{Escape, Lane, Purpose, View};
 use crate::decision::Mover;
 use crate::path::Route;
 
@@ -132,7 +132,7 @@ impl View<'_, '_> {
             policy,
             obstacle: threat,
             back,
-            unblocks: false,
+            purpose: Purpose::Threat,
             lane: None,
         };
         let try_policy = |route: &Route, policy: Policy| {

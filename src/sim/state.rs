@@ -164,8 +164,8 @@ pub(super) struct Escape {
     /// The arc where a shifted route is back on the route it left (where it started,
     /// for an escape on the route itself).
     pub(super) back: f64,
-    /// Whether it gets a robot that stood in its way going again (kept until `back`).
-    pub(super) unblocks: bool,
+    /// What it is for, which says how long it is kept.
+    pub(super) purpose: Purpose,
     /// The shifted lane it drives, if it left its route.
     pub(super) lane: Option<Lane>,
 }
@@ -179,6 +179,20 @@ impl Escape {
             why,
         }
     }
+}
+
+/// What an escape is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Purpose {
+    /// A mover would leave the robot no way out: kept while the threat lasts and the
+    /// escape keeps clear.
+    Threat,
+    /// It gets a robot that stood in its way going again: kept until `back` as well.
+    Unblock,
+    /// No escape keeps clear and braking now can be touched while the robot moves: the
+    /// trap rule's motion (docs/method.md §4.4), on which every contact finds the robot
+    /// at rest; kept while that holds, until the next search.
+    Trap,
 }
 
 /// A route shifted sideways and back: the route it left, where, and how.

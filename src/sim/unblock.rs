@@ -8,7 +8,7 @@ use super::handoff::{Guarded, Override, ReplanRecord};
 use super::manoeuvre::{Policy, Shift, SpeedPlan};
 use super::profile::SpeedProfile;
 use super::search::Motions;
-use super::state::{Escape, View};
+use super::state::{Escape, Purpose, View};
 use crate::decision::Mover;
 use crate::local::is_passable;
 use crate::path::Route;
@@ -111,7 +111,7 @@ impl View<'_, '_> {
                 Guarded::of(a, Override::Delay { until })
             }
             Some((mut escape, plan, route, manoeuvre)) => {
-                escape.unblocks = true;
+                escape.purpose = Purpose::Unblock;
                 if route.is_none() && escape.back <= s {
                     // driving on along the route: for as far as the sensor reaches
                     escape.back = s + self.env.scenario.robot.sensor_range;
@@ -168,7 +168,7 @@ impl View<'_, '_> {
                 policy,
                 obstacle: blocker,
                 back: s + self.env.scenario.robot.sensor_range,
-                unblocks: true,
+                purpose: Purpose::Unblock,
                 lane: None,
             };
             let over = Override::NewRoute {
