@@ -96,6 +96,11 @@ def compare(old: Path, new: Path) -> int:
         return {r["label"]: r for r in map(json.loads, lines)}
 
     a, b = load(old), load(new)
+    # a column the old record does not have is new, not changed: left out
+    added = sorted({k for r in b.values() for k in r} - {k for r in a.values() for k in r})
+    if added:
+        print("new columns, left out: " + ", ".join(added))
+        b = {label: {k: v for k, v in r.items() if k not in added} for label, r in b.items()}
     differ = 0
     for label in sorted(set(a) | set(b)):
         if a.get(label) != b.get(label):

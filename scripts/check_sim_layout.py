@@ -1,5 +1,6 @@
 """The layout of ``src/sim`` (docs/method.md §4): no file over 400 lines of code (its
-``#[cfg(test)]`` module apart, comments and blank lines not counted), and the files
+``#[cfg(test)]`` module apart, and files that are test modules themselves, declared
+``#[cfg(test)] mod NAME;`` in ``mod.rs``; comments and blank lines not counted), and the files
 import one another (``use super::NAME``, ``super::NAME::`` paths) without a cycle;
 ``mod.rs``, which declares them, imports from them and is imported by none.
 
@@ -55,10 +56,11 @@ def cycle(graph: dict[str, set[str]]) -> list[str] | None:
 def main() -> int:
     root = Path(sys.argv[1] if len(sys.argv) > 1 else Path(__file__).parents[1] / "src" / "sim")
     files = {p.stem: p.read_text() for p in root.glob("*.rs") if p.name != "mod.rs"}
+    tests = set(re.findall(r"#\[cfg\(test\)\]\s*mod (\w+);", (root / "mod.rs").read_text()))
     problems = [
         f"{name}.rs: {n} lines of code, over {LIMIT}"
         for name, text in sorted(files.items())
-        if (n := code_lines(text)) > LIMIT
+        if name not in tests and (n := code_lines(text)) > LIMIT
     ]
     graph = {name: imports(text, set(files)) - {name} for name, text in files.items()}
     if found := cycle(graph):

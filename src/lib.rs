@@ -62,6 +62,7 @@ pub mod planner;
 pub mod scenario;
 pub mod sim;
 pub mod spline;
+pub mod traffic;
 pub mod world;
 
 pub use error::{Error, Result};

@@ -27,6 +27,7 @@ __all__ = [
     "EventKind",
     "FloatArray",
     "GoalEvent",
+    "IdmDict",
     "MovingObstacleDict",
     "PlannerDict",
     "PoseDict",
@@ -38,11 +39,13 @@ __all__ = [
     "SafetyBrakeEvent",
     "ScenarioDict",
     "SimDict",
+    "SocialForceDict",
     "SpeedEvent",
     "SpeedWhy",
     "StandingDict",
     "StaticObstacleDict",
     "TimeoutEvent",
+    "TrafficDict",
     "TrackColumns",
     "TrajectoryColumns",
     "TrajectoryPointDict",
@@ -93,9 +96,35 @@ class TrajectoryPointDict(TypedDict):
     speed: NotRequired[float]
 
 
+class IdmDict(TypedDict, total=False):
+    """The Intelligent Driver Model's parameters (docs/method.md §4.6), each optional."""
+
+    max_accel: float
+    comfortable_decel: float
+    max_decel: float
+    time_headway: float
+    min_gap: float
+    exponent: float
+
+
+class SocialForceDict(TypedDict, total=False):
+    """The social force model's parameters (docs/method.md §4.6), each optional."""
+
+    relaxation: float
+    strength: float
+    range: float
+    step_time: float
+    obstacle_strength: float
+    obstacle_range: float
+    view_angle: float
+    behind_weight: float
+    max_speed_factor: float
+    lookahead: float
+
+
 class MovingObstacleDict(TypedDict):
     """A constant-velocity mover has ``x, y, theta, speed, t0``; a recorded one has
-    ``trajectory`` instead."""
+    ``trajectory`` instead. ``behaviour`` is left out for ``replay``."""
 
     x: NotRequired[float]
     y: NotRequired[float]
@@ -107,6 +136,9 @@ class MovingObstacleDict(TypedDict):
     length: float | None
     width: float | None
     rear_overhang: float | None
+    behaviour: NotRequired[Literal["replay", "idm", "social_force"]]
+    idm: NotRequired[IdmDict]
+    social_force: NotRequired[SocialForceDict]
 
 
 class PlannerDict(TypedDict):
@@ -189,6 +221,11 @@ class ReplanTunablesDict(TypedDict):
     least_room: float
 
 
+class TrafficDict(TypedDict):
+    idm: IdmDict
+    social_force: SocialForceDict
+
+
 class SimDict(TypedDict):
     dt: float
     t_max: float | None
@@ -197,6 +234,7 @@ class SimDict(TypedDict):
     escape: EscapeTunablesDict
     detour: DetourTunablesDict
     replan: ReplanTunablesDict
+    traffic: TrafficDict
 
 
 class ScenarioDict(TypedDict, total=False):

@@ -12,7 +12,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Pose2;
 use crate::path::EvaluatedPath;
-use crate::scenario::{MovingObstacle, Robot};
+use crate::scenario::{Behaviour, MovingObstacle, Robot};
 use crate::world::World;
 use crate::{Error, Result};
 
@@ -216,6 +216,9 @@ fn mover(x: f64, y: f64, theta: f64, speed: f64) -> MovingObstacle {
         rear_overhang: None,
         max_accel: None,
         trajectory: None,
+        behaviour: Behaviour::Replay,
+        idm: None,
+        social_force: None,
     }
 }
 

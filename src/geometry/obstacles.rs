@@ -8,7 +8,7 @@
 //! Distances are exact separation distances between convex shapes (GJK on polygons):
 //! overlapping shapes are at distance 0, and penetration depth is never reported.
 
-use parry2d_f64::bounding_volume::Aabb;
+use parry2d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry2d_f64::na::{Isometry2, Point2};
 use parry2d_f64::partitioning::BvhNode;
 use parry2d_f64::query::{self, PointQuery};
@@ -155,6 +155,37 @@ impl ObstacleSet {
                 },
             )
             .map(|(_, d)| d)
+    }
+
+    /// The nearest point of every piece within `cutoff` of `shape` at `pose`, with the
+    /// shape's own nearest point (the same point twice where they touch or overlap).
+    pub fn nearest_points_within(
+        &self,
+        pose: &Isometry2<f64>,
+        shape: &dyn Shape,
+        cutoff: f64,
+    ) -> Vec<(Point2<f64>, Point2<f64>)> {
+        let Some(compound) = self.compound.as_ref() else {
+            return Vec::new();
+        };
+        let aabb = shape.compute_aabb(pose).loosened(cutoff);
+        let parts = compound.shapes();
+        let identity = Isometry2::identity();
+        compound
+            .bvh()
+            .intersect_aabb(&aabb)
+            .filter_map(|leaf| {
+                let (_, piece) = &parts[leaf as usize];
+                match query::closest_points(&identity, piece.as_ref(), pose, shape, cutoff) {
+                    Ok(query::ClosestPoints::WithinMargin(a, b)) => Some((a, b)),
+                    Ok(query::ClosestPoints::Intersecting) => {
+                        let c = pose.translation.vector.into();
+                        Some((c, c))
+                    }
+                    _ => None,
+                }
+            })
+            .collect()
     }
 
     /// Whether `point` lies inside (or on) some obstacle.

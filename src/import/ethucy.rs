@@ -29,9 +29,7 @@ pub const SECONDS_PER_FRAME: f64 = 0.04;
 /// Side of a pedestrian's square footprint (metres): shoulder width with a little room.
 pub const PEDESTRIAN_SIZE: f64 = 0.5;
 
-/// How fast a pedestrian's velocity may change (m/s²): a walker at 1.5 m/s stops or turns
-/// aside within about a second.
-pub const PEDESTRIAN_ACCEL: f64 = 1.5;
+pub use crate::scenario::PEDESTRIAN_ACCEL;
 
 /// How far the world reaches beyond the tracks, the start and the goal (metres).
 pub const MARGIN: f64 = 2.0;

@@ -14,11 +14,13 @@
 //! for other tools as a JSON Schema by [`json_schema`].
 
 mod schema;
+mod traffic;
 mod tunables;
 mod types;
 mod validate;
 
 pub use schema::json_schema;
+pub use traffic::{Behaviour, IdmFields, SocialForceFields, TrafficTunables, PEDESTRIAN_ACCEL};
 pub use tunables::{DetourTunables, EscapeTunables, ReplanTunables, Standing};
 pub use types::{
     DecisionConfig, DecisionMode, InitKind, MovingObstacle, PlannerConfig, PlannerMode, Pose,

@@ -5,6 +5,7 @@
 //! in one place (the `default_*` functions and the `Default` impls) so that the Rust
 //! values, the serde defaults and the schema's `default` keywords cannot drift apart.
 
+use super::traffic::{Behaviour, IdmFields, SocialForceFields, TrafficTunables};
 use super::tunables::{DetourTunables, EscapeTunables, ReplanTunables, Standing};
 use crate::geometry::Footprint;
 use schemars::JsonSchema;
@@ -200,6 +201,12 @@ pub struct MovingObstacle {
     pub max_accel: Option<f64>,
     /// The recorded motion, or `None` for a constant-velocity mover.
     pub trajectory: Option<Vec<TrajectoryPoint>>,
+    /// How it moves: replayed, or reacting to the road users around it.
+    pub behaviour: Behaviour,
+    /// Its own Intelligent Driver Model parameters (an `idm` mover's), over `sim.traffic`'s.
+    pub idm: Option<IdmFields>,
+    /// Its own social force parameters (a `social_force` mover's), over `sim.traffic`'s.
+    pub social_force: Option<SocialForceFields>,
 }
 
 /// One recorded pose of a mover.
@@ -276,6 +283,25 @@ pub struct MovingObstacleFields {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(length(min = 2))]
     pub trajectory: Option<Vec<TrajectoryPoint>>,
+    /// How it moves (docs/method.md §4.6): `replay` (its constant velocity or its
+    /// recording, blind to the robot), `idm` (its path's geometry, its speed by the
+    /// Intelligent Driver Model against whoever is ahead in its lane, the robot included)
+    /// or `social_force` (a pedestrian drawn along its recording and pushed off the robot,
+    /// the others and the obstacles). Default `replay`.
+    #[serde(default, skip_serializing_if = "is_replay")]
+    pub behaviour: Behaviour,
+    /// Its own Intelligent Driver Model parameters, field by field over `sim.traffic.idm`;
+    /// only for an `idm` mover. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub idm: Option<IdmFields>,
+    /// Its own social force parameters, field by field over `sim.traffic.social_force`;
+    /// only for a `social_force` mover. Default: none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub social_force: Option<SocialForceFields>,
+}
+
+fn is_replay(b: &Behaviour) -> bool {
+    *b == Behaviour::Replay
 }
 
 impl TryFrom<MovingObstacleFields> for MovingObstacle {
@@ -283,12 +309,13 @@ impl TryFrom<MovingObstacleFields> for MovingObstacle {
 
     fn try_from(f: MovingObstacleFields) -> Result<Self, String> {
         let shape = (f.length, f.width, f.rear_overhang);
-        match f.trajectory {
+        let reaction = (f.behaviour, f.idm, f.social_force);
+        let mover = match f.trajectory {
             None => {
                 let need = |v: Option<f64>, name: &str| {
                     v.ok_or_else(|| format!("missing field `{name}` (or give a `trajectory`)"))
                 };
-                Ok(MovingObstacle {
+                MovingObstacle {
                     x: need(f.x, "x")?,
                     y: need(f.y, "y")?,
                     theta: need(f.theta, "theta")?,
@@ -299,7 +326,10 @@ impl TryFrom<MovingObstacleFields> for MovingObstacle {
                     rear_overhang: shape.2,
                     max_accel: f.max_accel,
                     trajectory: None,
-                })
+                    behaviour: Behaviour::Replay,
+                    idm: None,
+                    social_force: None,
+                }
             }
             Some(points) => {
                 let given = [
@@ -314,12 +344,18 @@ impl TryFrom<MovingObstacleFields> for MovingObstacle {
                         "`{name}` is for a constant-velocity mover: give it or `trajectory`, not both"
                     ));
                 }
-                Ok(MovingObstacle {
+                MovingObstacle {
                     max_accel: f.max_accel,
                     ..MovingObstacle::recorded(points, shape)
-                })
+                }
             }
-        }
+        };
+        Ok(MovingObstacle {
+            behaviour: reaction.0,
+            idm: reaction.1,
+            social_force: reaction.2,
+            ..mover
+        })
     }
 }
 
@@ -338,6 +374,9 @@ impl From<MovingObstacle> for MovingObstacleFields {
             rear_overhang: m.rear_overhang,
             max_accel: m.max_accel,
             trajectory: m.trajectory,
+            behaviour: m.behaviour,
+            idm: m.idm,
+            social_force: m.social_force,
         }
     }
 }
@@ -387,6 +426,9 @@ impl MovingObstacle {
             rear_overhang,
             max_accel: None,
             trajectory: Some(points),
+            behaviour: Behaviour::Replay,
+            idm: None,
+            social_force: None,
         }
     }
 
@@ -403,6 +445,13 @@ impl MovingObstacle {
     /// Its rear overhang: its own if given, else the robot's (Assumption 4).
     pub fn rear_overhang_or(&self, robot: &Robot) -> f64 {
         self.rear_overhang.unwrap_or(robot.rear_overhang)
+    }
+
+    /// Whether it keeps its velocity by definition (the paper's Assumption 5): a
+    /// constant-velocity mover replayed. A recorded one's velocity changes, and a
+    /// reactive one's depends on the robot: the robot estimates theirs.
+    pub fn keeps_velocity(&self) -> bool {
+        self.trajectory.is_none() && self.behaviour == Behaviour::Replay
     }
 
     /// How fast its velocity may depart from the sensed one (0 unless given).
@@ -655,6 +704,8 @@ pub struct SimConfig {
     pub detour: DetourTunables,
     /// The new global path's search (docs/method.md §4.4).
     pub replan: ReplanTunables,
+    /// The reactive movers' parameters, for all of them (docs/method.md §4.6).
+    pub traffic: TrafficTunables,
 }
 
 impl Default for SimConfig {
@@ -667,6 +718,7 @@ impl Default for SimConfig {
             escape: EscapeTunables::default(),
             detour: DetourTunables::default(),
             replan: ReplanTunables::default(),
+            traffic: TrafficTunables::default(),
         }
     }
 }

@@ -209,6 +209,7 @@ fn check_moving_obstacle(
     if let Some(width) = obstacle.width {
         positive(&field("width"), width)?;
     }
+    super::traffic::check_reaction(at, obstacle)?;
     let length = obstacle.length_or(robot);
     match obstacle.rear_overhang {
         Some(rear_overhang) => {
@@ -417,6 +418,8 @@ fn check_sim(sim: &SimConfig) -> Result<()> {
     non_negative("sim.escape.way_out_gap", sim.escape.way_out_gap)?;
     non_negative("sim.detour.retry", sim.detour.retry)?;
     positive("sim.replan.room_kept", sim.replan.room_kept)?;
+    super::traffic::check_idm("sim.traffic.idm", &sim.traffic.idm)?;
+    super::traffic::check_social_force("sim.traffic.social_force", &sim.traffic.social_force)?;
     let offsets = sim.escape.offsets.len();
     require(
         offsets > 0,
@@ -455,7 +458,12 @@ fn within(path: &str, value: usize, min: usize, max: usize) -> Result<()> {
 }
 
 /// `path: must be <requirement>, got <value>` unless the rule `holds`.
-fn require(holds: bool, path: &str, requirement: impl Display, value: impl Display) -> Result<()> {
+pub(super) fn require(
+    holds: bool,
+    path: &str,
+    requirement: impl Display,
+    value: impl Display,
+) -> Result<()> {
     if holds {
         Ok(())
     } else {
@@ -468,21 +476,21 @@ fn require(holds: bool, path: &str, requirement: impl Display, value: impl Displ
 
 /// NaN and infinities pass no comparison meaningfully, so they get their own message and
 /// are checked before any other rule on the same number.
-fn finite(path: &str, value: f64) -> Result<()> {
+pub(super) fn finite(path: &str, value: f64) -> Result<()> {
     require(value.is_finite(), path, "a finite number", value)
 }
 
-fn positive(path: &str, value: f64) -> Result<()> {
+pub(super) fn positive(path: &str, value: f64) -> Result<()> {
     finite(path, value)?;
     require(value > 0.0, path, "> 0", value)
 }
 
-fn non_negative(path: &str, value: f64) -> Result<()> {
+pub(super) fn non_negative(path: &str, value: f64) -> Result<()> {
     finite(path, value)?;
     require(value >= 0.0, path, ">= 0", value)
 }
 
-fn probability(path: &str, value: f64) -> Result<()> {
+pub(super) fn probability(path: &str, value: f64) -> Result<()> {
     finite(path, value)?;
     require((0.0..=1.0).contains(&value), path, "in [0, 1]", value)
 }

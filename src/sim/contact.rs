@@ -22,12 +22,11 @@
 use parry2d_f64::na::Vector2;
 use parry2d_f64::query;
 
-use super::motion::mover_pose;
 use super::profile::{BrakingProfile, SpeedProfile};
+use super::traffic::TruthInStep;
 use crate::decision::Mover;
 use crate::geometry::{Footprint, Pose2};
 use crate::path::Route;
-use crate::scenario::MovingObstacle;
 use crate::world::World;
 
 /// Conservative-advancement iterations along one profile at most.
@@ -272,15 +271,14 @@ pub fn first_contact_with<P: SpeedProfile>(
 /// The query of the truth, between two steps: the first moment within a step from
 /// time `t0`, along `profile` (its first `options.horizon` seconds: `dt`, or less when
 /// the goal comes first), at which the robot may come within `options.margin` of a
-/// static obstacle or of a mover as it truly moves (the scenario's `movers`, their
-/// `shapes`), found by conservative advancement: a separation `d` cannot close faster
+/// static obstacle or of a mover as it truly moves (`truth`: replayed or reacting), found by conservative advancement: a separation `d` cannot close faster
 /// than the robot's points move (at most `v (1 + κ r)`, `r` its reach) plus the mover's
 /// speed, so the next `d / rate` is free of contact. `None` when the whole step is.
 /// The robot moves as the profile says, the same kinematics as the step's.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn contact_in_step(
     world: &World,
-    (movers, shapes): (&[MovingObstacle], &[Footprint]),
+    truth: TruthInStep<'_>,
     route: &Route,
     footprint: &Footprint,
     t0: f64,
@@ -311,22 +309,22 @@ pub(crate) fn contact_in_step(
             step = step.min(d / robot_rate);
         }
         let (iso, cuboid) = (fp.isometry(&pose), fp.cuboid());
-        for (i, m) in movers.iter().enumerate() {
-            let Some(mp) = mover_pose(m, t0 + tau) else {
+        for (i, m) in truth.specs.iter().enumerate() {
+            let Some(mp) = truth.pose(i, t0 + tau) else {
                 // Not there yet: free until it appears.
                 if m.t0 > t0 + tau {
                     step = step.min(m.t0 - (t0 + tau));
                 }
                 continue;
             };
-            let shape = &shapes[i];
+            let shape = &truth.shapes[i];
             let d = query::distance(&iso, &cuboid, &shape.isometry(&mp), &shape.cuboid())
                 .unwrap_or(f64::INFINITY)
                 - margin;
             if d <= 0.0 {
                 return Some(contact_at(tau));
             }
-            let rate = robot_rate + m.speed;
+            let rate = robot_rate + truth.speed_bound(i, t0, dt);
             if rate > 0.0 {
                 step = step.min(d / rate);
             }

@@ -39,6 +39,7 @@ pub mod sensing;
 mod settings;
 mod state;
 mod step;
+mod traffic;
 mod trap;
 mod unblock;
 mod way_out;

@@ -57,7 +57,7 @@ impl View<'_, '_> {
         let movers = &self.env.scenario.moving_obstacles;
         let still: Vec<&(usize, Mover)> = sensed
             .iter()
-            .filter(|(i, m)| movers[*i].trajectory.is_none() && self.stands(m))
+            .filter(|(i, m)| movers[*i].keeps_velocity() && self.stands(m))
             .collect();
         let around: Vec<usize> = still.iter().map(|(i, _)| *i).collect();
         let length = self.env.footprint.length;

@@ -5,7 +5,8 @@
 //!
 //! A constant-velocity mover (the paper's Assumption 5) is sensed as it is: a finite
 //! difference of a straight constant-speed motion is that velocity, and reading it exactly
-//! keeps those runs as they were. A recorded mover's velocity is the finite difference of
+//! keeps those runs as they were. A recorded or reactive mover's velocity (docs/method.md
+//! §4.6: the robot is not told how a reactive one reacts) is the finite difference of
 //! its sensed positions over the last [`WINDOW`] steps it has been in sensor range (fewer
 //! right after it is first seen; none on the first step, where it counts as standing); its
 //! heading is that velocity's direction, or its sensed orientation when it stands still.
@@ -55,8 +56,8 @@ impl Sensor {
     }
 
     /// What the robot at `robot` senses at time `t` of the movers whose true state is
-    /// `truth` (`None` where a mover is absent): each recorded mover's present pose with
-    /// its estimated velocity; constant-velocity movers as they are. A mover out of range
+    /// `truth` (`None` where a mover is absent): each recorded or reactive mover's present
+    /// pose with its estimated velocity; constant-velocity movers as they are. A mover out of range
     /// is forgotten (its estimate starts again when it comes back).
     pub fn sense(
         &mut self,
@@ -71,7 +72,7 @@ impl Sensor {
             .zip(&mut self.history)
             .map(|((m, spec), history)| {
                 let m = (*m)?;
-                if spec.trajectory.is_none() {
+                if spec.keeps_velocity() {
                     return Some(m.with_accel_bound(spec.accel_bound()));
                 }
                 let here = m.pose.position();

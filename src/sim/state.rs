@@ -11,6 +11,7 @@ use super::memory::MoverMemory;
 use super::result::SimResult;
 use super::sensing::Sensor;
 use super::settings::RunSettings;
+use super::traffic::Traffic;
 use crate::cancel::Cancel;
 use crate::decision::DecisionParams;
 use crate::geometry::Footprint;
@@ -27,6 +28,8 @@ use crate::world::World;
 pub(super) struct Stepper<'a> {
     pub(super) env: Env<'a>,
     pub(super) robot: RobotState,
+    /// The movers as they truly move: the world's state besides the time.
+    pub(super) traffic: Traffic,
     pub(super) result: SimResult,
 }
 
@@ -149,6 +152,7 @@ impl<'a> Stepper<'a> {
         Stepper {
             env,
             robot,
+            traffic: Traffic::new(scenario),
             result: SimResult::before_start(global, n),
         }
     }

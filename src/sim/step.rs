@@ -4,19 +4,22 @@
 //! the passive-safety guard (`passive.rs`), decision (`decide.rs`), its execution as a
 //! route (`carry_out.rs`), active avoidance (`escape.rs`, `unblock.rs`); the executor
 //! (`execute.rs`) applies each; then the speed is integrated, and between two steps
-//! conservative advancement looks for a contact a coarse step would skip.
+//! conservative advancement looks for a contact a coarse step would skip; the reactive
+//! movers choose their motion at each step's start (`traffic.rs`).
 
 use super::contact::{contact_in_step, touches, ContactOptions};
 use super::event::What;
 use super::handoff::event;
-use super::motion::mover_pose;
 use super::profile::BrakingProfile;
 use super::result::Outcome;
 use super::state::Stepper;
+use super::traffic::TruthInStep;
 use crate::decision::Mover;
+use crate::geometry::Pose2;
 use crate::local::Command;
 use crate::path::Route;
 use crate::scenario::MAX_SIM_STEPS;
+use crate::traffic::RoadUser;
 use crate::{Error, Result};
 
 impl Stepper<'_> {
@@ -32,11 +35,13 @@ impl Stepper<'_> {
             let Some(truth) = self.observe(t, (&route, s), v, &global, t_max) else {
                 break;
             };
+            self.react(t, route.pose_at(s), v);
             let a = self.step(t, (&mut route, s), v, &truth, &mut planned)?;
             let Some(next) = self.integrate(t, (&route, s), v, a) else {
                 break;
             };
             (s, v, t) = next;
+            self.traffic.advance(t, &self.env.scenario.moving_obstacles);
         }
         Ok(())
     }
@@ -87,10 +92,11 @@ impl Stepper<'_> {
         let step = goal_within(&profile, route.length(), self.env.scenario.sim.dt);
         // Between two steps as well: no contact may slip through a coarse dt.
         let (world, footprint) = (self.env.world, &self.env.footprint);
-        let truth = (
-            &self.env.scenario.moving_obstacles[..],
-            &self.env.shapes[..],
-        );
+        let truth = TruthInStep {
+            traffic: &self.traffic,
+            specs: &self.env.scenario.moving_obstacles,
+            shapes: &self.env.shapes,
+        };
         let options = ContactOptions::within(step, 0.0);
         if let Some(contact) = contact_in_step(world, truth, route, footprint, t, &profile, options)
         {
@@ -183,13 +189,32 @@ impl Stepper<'_> {
         }
     }
 
-    /// The movers present at `t`, as they truly are.
+    /// The movers present at `t` (within the step under way), as they truly are.
     pub(super) fn movers_at(&self, t: f64) -> Vec<Option<Mover>> {
         let movers = &self.env.scenario.moving_obstacles;
         let shapes = &self.env.shapes;
-        (movers.iter().zip(shapes))
-            .map(|(m, shape)| mover_pose(m, t).map(|p| Mover::new(p, m.speed, *shape)))
+        (movers.iter().zip(shapes).enumerate())
+            .map(|(i, (m, shape))| {
+                let (pose, speed) = self.traffic.pose_at(i, m, t)?;
+                Some(Mover::new(pose, speed, *shape))
+            })
             .collect()
+    }
+
+    /// The reactive movers choose their accelerations for the step from `t`, seeing the
+    /// robot at `pose` at speed `v` where it is (docs/method.md §4.6).
+    fn react(&mut self, t: f64, pose: Pose2, v: f64) {
+        let robot = RoadUser {
+            pose,
+            footprint: self.env.footprint,
+            velocity: pose.heading() * v,
+        };
+        let truth = (
+            &self.env.scenario.moving_obstacles[..],
+            &self.env.shapes[..],
+        );
+        let dt = self.env.scenario.sim.dt;
+        self.traffic.choose(t, truth, robot, self.env.world, dt);
     }
 }
 

@@ -26,6 +26,9 @@ __all__ = [
     "mover_polygon",
     "mover_pose",
     "rectangle",
+    "reactive_bounds",
+    "reactive_limits",
+    "reacts",
     "shapely_collisions",
     "simulation_contacts",
 ]
@@ -105,25 +108,133 @@ def mover_polygon(m: Mapping[str, Any], robot: Mapping[str, Any], t: float) -> A
     return rectangle(x, y, th, length, width, overhang)
 
 
+def reacts(m: Mapping[str, Any]) -> bool:
+    """Whether a mover reacts to the road users around it (docs/method.md §4.6): its pose
+    then depends on the run, not on the file alone."""
+    return bool(m.get("behaviour", "replay") != "replay")
+
+
+def driven_polygon(
+    m: Mapping[str, Any], robot: Mapping[str, Any], track: Mapping[str, Any], t: float
+) -> Any | None:
+    """A reactive mover's rectangle at time ``t`` from the run's record of it (its pose
+    at every step it was present, and at a contact), or None where the record has no
+    sample at ``t``: it was absent then."""
+    times = np.asarray(track["t"])
+    k = int(np.searchsorted(times, t - 1e-9))
+    if k >= len(times) or abs(times[k] - t) > 1e-9:
+        return None
+    length = m.get("length") or robot["length"]
+    width = m.get("width") or robot["width"]
+    overhang = m.get("rear_overhang")
+    overhang = robot["rear_overhang"] if overhang is None else overhang
+    x, y, th = (float(track[c][k]) for c in ("x", "y", "theta"))
+    return rectangle(x, y, th, length, width, overhang)
+
+
 def shapely_collisions(scenario: bs.Scenario, result: bs.SimResult) -> list[tuple[float, int]]:
     """(t, obstacle) of every step where the robot's rectangle (the scenario's robot) meets
-    a moving obstacle's or a static obstacle's (index -1)."""
+    a moving obstacle's or a static obstacle's (index -1). A replayed mover is placed from
+    the file's numbers; a reactive one, whose motion depends on the run, from the run's
+    record of it (checked against its limits by :func:`reactive_limits`)."""
     from shapely.geometry import Polygon
 
     tr = result.trajectory
     robot = dict(scenario.robot)
     statics = [Polygon(o["polygon"]) for o in scenario.static_obstacles]
     movers = [dict(m) for m in scenario.moving_obstacles]
+    tracks = result.obstacles
     hits = []
     for t, x, y, th in zip(tr["t"], tr["x"], tr["y"], tr["theta"], strict=True):
         fp = footprint_polygon(np.array([x, y, th]), robot)
         if any(fp.intersects(s) for s in statics):
             hits.append((float(t), -1))
         for i, m in enumerate(movers):
-            poly = mover_polygon(m, robot, float(t))
+            if reacts(m):
+                poly = driven_polygon(m, robot, tracks[i], float(t))
+            else:
+                poly = mover_polygon(m, robot, float(t))
             if poly is not None and fp.intersects(poly):
                 hits.append((float(t), i))
     return hits
+
+
+#: the slack of the limit checks: the record's rounding, and the pose at a contact,
+#: recorded between two steps
+LIMIT_SLACK = 1e-6
+
+
+def reactive_bounds(scenario: bs.Scenario, i: int) -> tuple[float, float]:
+    """The fastest mover ``i`` may go and the hardest it may accelerate (either way), from
+    the file and the documented defaults (docs/method.md §4.6): an IDM driver at most its
+    desired speed (its constant speed, or its recording's fastest leg) and its
+    ``max_accel`` or ``max_decel``, whichever is larger; a social force pedestrian at most
+    ``max_speed_factor`` (1.3) times that and its ``max_accel`` (1.5 where the file gives
+    none)."""
+    m: dict[str, Any] = dict(scenario.moving_obstacles[i])
+    robot: dict[str, Any] = dict(scenario.robot)
+    sim: dict[str, Any] = dict(scenario.sim)
+    traffic: dict[str, Any] = sim.get("traffic") or {}
+    kind = m.get("behaviour", "replay")
+    fastest = float(m["speed"]) if "trajectory" not in m else _fastest_leg(m["trajectory"])
+
+    def pick(name: str, default: float) -> float:
+        own = (m.get(kind) or {}).get(name)
+        if own is not None:
+            return float(own)
+        shared = (traffic.get(kind) or {}).get(name)
+        return float(shared) if shared is not None else default
+
+    if kind == "idm":
+        accel = max(pick("max_accel", robot["max_accel"]), pick("max_decel", robot["max_decel"]))
+        return fastest, accel
+    factor = pick("max_speed_factor", 1.3)
+    return factor * fastest, float(m.get("max_accel") or 1.5)
+
+
+def _fastest_leg(points: list[Any]) -> float:
+    legs = [
+        math.hypot(b["x"] - a["x"], b["y"] - a["y"]) / (b["t"] - a["t"])
+        for a, b in zip(points, points[1:], strict=False)
+    ]
+    return max(legs, default=0.0)
+
+
+def reactive_limits(scenario: bs.Scenario, result: bs.SimResult) -> list[str]:
+    """Every place where a reactive mover's record breaks its limits
+    (:func:`reactive_bounds`): faster than its speed bound between two samples (a jump is
+    that), or a change of velocity between two legs beyond its acceleration bound. Empty
+    when each stayed within them."""
+    problems = []
+    for i, m in enumerate(scenario.moving_obstacles):
+        if not reacts(dict(m)):
+            continue
+        speed_bound, accel_bound = reactive_bounds(scenario, i)
+        track = result.obstacles[i]
+        t = np.asarray(track["t"])
+        p = np.column_stack([track["x"], track["y"]])
+        if len(t) < 2:
+            continue
+        dt = np.diff(t)
+        keep = dt > 1e-9
+        v = np.diff(p, axis=0)[keep] / dt[keep, None]
+        mid = 0.5 * (t[1:] + t[:-1])[keep]
+        speeds = np.hypot(v[:, 0], v[:, 1])
+        worst = int(np.argmax(speeds))
+        if speeds[worst] > speed_bound * (1 + LIMIT_SLACK) + LIMIT_SLACK:
+            problems.append(
+                f"mover {i} at t = {mid[worst]:.3f}: speed {speeds[worst]:.4f} "
+                f"over {speed_bound:.4f}"
+            )
+        if len(v) >= 2:
+            accel = np.hypot(*(np.diff(v, axis=0) / np.diff(mid)[:, None]).T)
+            worst = int(np.argmax(accel))
+            if accel[worst] > accel_bound * (1 + 1e-3) + LIMIT_SLACK:
+                problems.append(
+                    f"mover {i} at t = {mid[worst]:.3f}: acceleration {accel[worst]:.4f} "
+                    f"over {accel_bound:.4f}"
+                )
+    return problems
 
 
 def simulation_contacts(result: bs.SimResult) -> list[tuple[float, int]]:

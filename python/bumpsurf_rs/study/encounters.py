@@ -43,6 +43,9 @@ __all__ = [
 ]
 
 MoverKind = Literal["crossing", "head_on", "overtaking", "from_behind", "slow_ahead", "stationary"]
+#: how a mover moves (docs/method.md §4.6): replayed blind to the robot, or reacting
+Behaviour = Literal["replay", "idm", "social_force"]
+BEHAVIOURS: tuple[Behaviour, ...] = ("replay", "idm", "social_force")
 
 WORLD_KINDS = ("sparse", "cluttered", "nonconvex", "nonsquare")
 MOVER_KINDS: tuple[MoverKind, ...] = (
@@ -148,6 +151,17 @@ def add_movers(
                 asked,
             )
     return scenario, placed
+
+
+def with_behaviour(scenario: bs.Scenario, behaviour: Behaviour) -> bs.Scenario:
+    """`scenario` with every mover moving by `behaviour` (the scenario as it is for
+    ``replay``, the movers' default)."""
+    if behaviour == "replay":
+        return scenario
+    d = scenario.to_dict()
+    for m in d["moving_obstacles"]:
+        m["behaviour"] = behaviour
+    return bs.Scenario.from_dict(d)
 
 
 @dataclass

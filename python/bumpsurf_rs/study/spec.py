@@ -22,7 +22,13 @@ from pathlib import Path
 from typing import Any, cast
 
 import bumpsurf_rs as bs
-from bumpsurf_rs.study.encounters import MOVER_KINDS, MoverKind, placement_seed
+from bumpsurf_rs.study.encounters import (
+    BEHAVIOURS,
+    MOVER_KINDS,
+    Behaviour,
+    MoverKind,
+    placement_seed,
+)
 
 __all__ = ["Movers", "SpecError", "StudySpec", "Trial", "Worlds", "load_spec"]
 
@@ -37,6 +43,8 @@ MAX_GRID_POINTS = 100_000
 #: the largest seed the study derives (world, trial and placement seeds): they are stored
 #: in int64 columns and given to the core as unsigned 64-bit seeds
 MAX_SEED = 2**63 - 1
+#: the grid's one field that is not the scenario's: how every mover of a trial moves
+BEHAVIOUR_PATH = "movers.behaviour"
 
 
 class SpecError(bs.ScenarioError):
@@ -60,10 +68,12 @@ class Worlds:
 @dataclass(frozen=True)
 class Movers:
     """The movers of each trial: a number drawn from ``count`` (inclusive), each of a kind
-    drawn from ``kinds`` (a kind listed twice is drawn twice as often)."""
+    drawn from ``kinds`` (a kind listed twice is drawn twice as often), every one moving by
+    ``behaviour`` (or, where the grid sweeps ``movers.behaviour``, by its value)."""
 
     count: tuple[int, int] = (2, 4)
     kinds: tuple[MoverKind, ...] = MOVER_KINDS
+    behaviour: Behaviour = "replay"
 
 
 @dataclass(frozen=True)
@@ -134,8 +144,13 @@ class StudySpec:
 
     def changes(self, grid_index: int) -> list[dict[str, Any]]:
         """What a trial of parameter set ``grid_index`` merges into its random world: the
-        spec's ``[scenario]``, then the grid point."""
-        return [dict(self.scenario), nest(self.params(grid_index))]
+        spec's ``[scenario]``, then the grid point (its scenario fields)."""
+        return [dict(self.scenario), nest(_scenario_params(self.params(grid_index)))]
+
+    def behaviour(self, grid_index: int) -> Behaviour:
+        """How the movers of a trial of parameter set ``grid_index`` move."""
+        swept = self.params(grid_index).get(BEHAVIOUR_PATH)
+        return cast(Behaviour, swept) if swept is not None else self.movers.behaviour
 
     def to_dict(self) -> dict[str, Any]:
         """The spec as plain values (what :meth:`from_dict` reads back, and what a study's
@@ -151,7 +166,16 @@ class StudySpec:
                 "kind_stride": self.worlds.kind_stride,
                 "static_count": self.worlds.static_count,
             },
-            "movers": {"count": list(self.movers.count), "kinds": list(self.movers.kinds)},
+            "movers": {
+                "count": list(self.movers.count),
+                "kinds": list(self.movers.kinds),
+                # where the grid sweeps it, the grid says it
+                **(
+                    {}
+                    if any(path == BEHAVIOUR_PATH for path, _ in self.grid)
+                    else {"behaviour": self.movers.behaviour}
+                ),
+            },
             "scenario": json.loads(json.dumps(self.scenario)),
             "grid": {path: list(values) for path, values in self.grid},
         }
@@ -304,7 +328,7 @@ def _parse(data: Mapping[str, Any]) -> StudySpec:
         static_count = _int("worlds.static_count", static_count, 0, 10_000)
     worlds = Worlds(kinds, count, seed, stride, static_count)
 
-    m = _fields("movers", top.get("movers", {}), ("count", "kinds"))
+    m = _fields("movers", top.get("movers", {}), ("count", "kinds", "behaviour"))
     raw_count = m.get("count", [2, 4])
     if isinstance(raw_count, int) and not isinstance(raw_count, bool):
         raw_count = [raw_count, raw_count]
@@ -313,7 +337,12 @@ def _parse(data: Mapping[str, Any]) -> StudySpec:
     lo = _int("movers.count[0]", raw_count[0], 0, MAX_MOVERS)
     hi = _int("movers.count[1]", raw_count[1], lo, MAX_MOVERS)
     mover_kinds = _names("movers.kinds", m.get("kinds", list(MOVER_KINDS)), MOVER_KINDS)
-    movers = Movers((lo, hi), cast(tuple[MoverKind, ...], mover_kinds))
+    behaviour = m.get("behaviour", "replay")
+    if behaviour not in BEHAVIOURS:
+        raise SpecError(
+            f"movers.behaviour: must be one of {', '.join(BEHAVIOURS)}, got {behaviour!r}"
+        )
+    movers = Movers((lo, hi), cast(tuple[MoverKind, ...], mover_kinds), behaviour)
     _check_seeds(worlds, trials, movers)
 
     raw_scenario = top.get("scenario", {})
@@ -328,6 +357,14 @@ def _parse(data: Mapping[str, Any]) -> StudySpec:
         if not isinstance(values, list) or not values:
             raise SpecError(f"grid.{path}: must be a non-empty list of values, got {values!r}")
         _column_type(f"grid.{path}", values)
+        if path == BEHAVIOUR_PATH:
+            if "behaviour" in m:
+                raise SpecError(f"grid.{path}: is also set in [movers]; set it in one place")
+            for i, v in enumerate(values):
+                if v not in BEHAVIOURS:
+                    raise SpecError(
+                        f"grid.{path}[{i}]: must be one of {', '.join(BEHAVIOURS)}, got {v!r}"
+                    )
         if path in scenario_fields:
             raise SpecError(f"grid.{path}: is also set in [scenario]; set it in one place")
         grid.append((path, tuple(values)))
@@ -349,6 +386,11 @@ def _parse(data: Mapping[str, Any]) -> StudySpec:
     )
     _check_fields(spec, scenario_fields)
     return spec
+
+
+def _scenario_params(params: Mapping[str, Any]) -> dict[str, Any]:
+    """A grid point's scenario fields: all but ``movers.behaviour``."""
+    return {k: v for k, v in params.items() if k != BEHAVIOUR_PATH}
 
 
 def _check_seeds(worlds: Worlds, trials: int, movers: Movers) -> None:
@@ -400,6 +442,8 @@ def _check_fields(spec: StudySpec, scenario_fields: Mapping[str, Any]) -> None:
     except bs.BumpsurfError as e:
         raise SpecError(f"scenario: {e}") from e
     for path, values in spec.grid:
+        if path == BEHAVIOUR_PATH:
+            continue  # not a scenario field: checked when read
         for i, value in enumerate(values):
             try:
                 template.replace(nest({path: value}))
@@ -409,6 +453,6 @@ def _check_fields(spec: StudySpec, scenario_fields: Mapping[str, Any]) -> None:
     # every parameter set, with the [scenario] fields merged in
     for g in range(spec.grid_points):
         try:
-            template.replace(nest(spec.params(g)))
+            template.replace(nest(_scenario_params(spec.params(g))))
         except bs.BumpsurfError as e:
             raise SpecError(f"grid: the parameter set {spec.params(g)}: {e}") from e

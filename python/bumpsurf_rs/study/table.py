@@ -28,6 +28,8 @@ IDENTITY = (
 OUTCOME = (
     ("mover_kinds", "list<string>"),
     ("movers", "int64"),
+    ("mover_behaviour", "string"),
+    ("mover_limits_broken", "int64"),
     ("outcome", "string"),
     ("reached_goal", "bool"),
     ("collided", "bool"),

@@ -16,8 +16,14 @@ from collections.abc import Iterator, Sequence
 from typing import Any, Literal
 
 import bumpsurf_rs as bs
-from bumpsurf_rs.study.contacts import have_shapely
-from bumpsurf_rs.study.encounters import PlacementFailed, add_movers, judge, random_world
+from bumpsurf_rs.study.contacts import have_shapely, reactive_limits, reacts
+from bumpsurf_rs.study.encounters import (
+    PlacementFailed,
+    add_movers,
+    judge,
+    random_world,
+    with_behaviour,
+)
 from bumpsurf_rs.study.escapes import escape_existed, flagged_before
 from bumpsurf_rs.study.spec import StudySpec, Trial
 
@@ -78,12 +84,14 @@ def _escapes(
     """For a run with a contact: whether the ``unavoidable`` flag was raised before it,
     and whether the replay judge (:mod:`bumpsurf_rs.study.escapes`, shapely) finds an
     escape knowing the movers the robot had sensed by then, or in hindsight. Null
-    without a contact; the escapes null without shapely, and for a contact with a static
-    obstacle (the replay judges encounters with movers)."""
+    without a contact; the escapes null without shapely, for a contact with a static
+    obstacle (the replay judges encounters with movers), and with a reactive mover in the
+    trial (how it would have moved had the robot moved otherwise is not in the record)."""
     if not contacts:
         return {"flagged_before": None, "escape_known": None, "escape_hindsight": None}
     (t, obstacle), _ = contacts[0]
-    replay = judged_by == "shapely" and obstacle >= 0
+    replayed = not any(reacts(dict(m)) for m in scenario.moving_obstacles)
+    replay = judged_by == "shapely" and obstacle >= 0 and replayed
     return {
         "flagged_before": flagged_before(run, t),
         "escape_known": (
@@ -99,6 +107,7 @@ def _not_run(
     path: dict[str, Any],
     judged_by: str,
     kinds: list[str] | None = None,
+    behaviour: str = "replay",
 ) -> dict[str, Any]:
     """The row of a trial that was not simulated (an outcome of :data:`NOT_RUN`)."""
     return {
@@ -106,6 +115,7 @@ def _not_run(
         **path,
         "mover_kinds": kinds or [],
         "movers": len(kinds or []),
+        "mover_behaviour": behaviour,
         "outcome": outcome,
         "reached_goal": False,
         "collided": False,
@@ -131,7 +141,10 @@ def _run_world(
     except bs.ScenarioError:
         # the spec was checked on one world; this one refuses the parameter set
         none = {"plan_status": None, "plan_feasible": None, "plan_length": None}
-        return [_not_run(t, "world_refused", none, judged_by) for t in trials]
+        return [
+            _not_run(t, "world_refused", none, judged_by, behaviour=spec.behaviour(t.grid_index))
+            for t in trials
+        ]
     plan = bs.plan(base)
     path = {
         "plan_status": plan.status,
@@ -140,16 +153,22 @@ def _run_world(
         "plan_time_s": plan.elapsed_s,
     }
     if not plan.feasible:
-        return [_not_run(t, "no_path", path, judged_by) for t in trials]
+        return [
+            _not_run(t, "no_path", path, judged_by, behaviour=spec.behaviour(t.grid_index))
+            for t in trials
+        ]
     placed, placing, failed = [], [], {}
     for t in trials:
         started = time.perf_counter()
         try:
-            placed.append(
-                (t, add_movers(base, plan, t.trial_seed, spec.movers.count, spec.movers.kinds))
+            scenario, kinds = add_movers(
+                base, plan, t.trial_seed, spec.movers.count, spec.movers.kinds
             )
+            placed.append((t, (with_behaviour(scenario, spec.behaviour(t.grid_index)), kinds)))
         except PlacementFailed as e:
-            failed[t.trial_id] = _not_run(t, "placement_failed", path, judged_by, e.placed)
+            failed[t.trial_id] = _not_run(
+                t, "placement_failed", path, judged_by, e.placed, spec.behaviour(t.grid_index)
+            )
             continue
         placing.append(time.perf_counter() - started)
     free, *runs = bs.simulate_many([base, *(s for _, (s, _) in placed)], [plan] * (len(placed) + 1))
@@ -174,6 +193,12 @@ def _run_world(
                 **path,
                 "mover_kinds": kinds,
                 "movers": len(kinds),
+                "mover_behaviour": spec.behaviour(t.grid_index),
+                "mover_limits_broken": (
+                    len(reactive_limits(scenario, run))
+                    if any(reacts(dict(m)) for m in scenario.moving_obstacles)
+                    else None
+                ),
                 "outcome": run.outcome,
                 "reached_goal": run.reached_goal,
                 "collided": run.collided,
