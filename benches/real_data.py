@@ -2,7 +2,7 @@
 
     pip install ".[bench,commonroad]"
     python benches/real_data.py [--den 290] [--streets 100] [--ompl 100] [--ompl-budget 10]
-                                [--seed 0] [--out out/real_data]
+                                [--seed 0] [--traffic replay reactive] [--out out/real_data]
 
 1. **MovingAI grids.** On ``den312d`` the first ``--den`` problems in a seeded shuffle (all
    290 by default) and on each street map a seeded sample of ``--streets`` problems
@@ -18,7 +18,9 @@
    (``compare_ompl.plan_ompl``), and compared on the problems BIT* solves.
 2. **Recorded traffic and pedestrians.** Every CommonRoad file and, on both ETH/UCY files,
    both robot routes (with the walkers' flow and across it) from every 25 s of the
-   recording, simulated in both decision modes; every contact found again by the shapely
+   recording, simulated in both decision modes, with the movers replayed and reacting
+   (``--traffic``: the cars as IDM drivers along their recorded paths, the walkers by the
+   social force model, docs/method.md §4.6); every contact found again by the shapely
    oracle from the recorded trajectories and told apart by the robot's speed (moving /
    stopped / at t = 0); goal rate and what the decision algorithm did (events by kind).
 
@@ -130,26 +132,36 @@ def grid_study(args: argparse.Namespace) -> list[dict[str, Any]]:
     return rows
 
 
-def run_study() -> list[Run]:
+#: the reactive behaviour of each source's movers (docs/method.md §4.6)
+REACTIVE = {"commonroad": "idm", "ethucy": "social_force"}
+
+
+def run_study(traffic: list[str]) -> list[Run]:
+    """Every run, for each of ``traffic`` (``replay``, ``reactive``: the recorded cars as
+    IDM drivers along their recorded paths, the walkers by the social force model)."""
     runs = []
-    for path in COMMONROAD:
-        scenario = bs.io.from_commonroad(path)
-        for mode in ("paper", "path_aware"):
-            runs.append(simulate_checked(scenario, path.stem, mode))
-            print(summary(runs[-1]), flush=True)
-    for name in ETHUCY:
-        for route in ETHUCY_ROUTES[name]:
-            for offset in ETHUCY_OFFSETS:
-                scenario = ethucy_scenario(name, route, offset)
-                for mode in ("paper", "path_aware"):
-                    runs.append(simulate_checked(scenario, f"{name} {route} {offset:.0f}s", mode))
-                    print(summary(runs[-1]), flush=True)
+    for kind in traffic:
+        cars = "replay" if kind == "replay" else REACTIVE["commonroad"]
+        walkers = "replay" if kind == "replay" else REACTIVE["ethucy"]
+        for path in COMMONROAD:
+            scenario = bs.io.from_commonroad(path)
+            for mode in ("paper", "path_aware"):
+                runs.append(simulate_checked(scenario, path.stem, mode, cars))
+                print(summary(runs[-1]), flush=True)
+        for name in ETHUCY:
+            for route in ETHUCY_ROUTES[name]:
+                for offset in ETHUCY_OFFSETS:
+                    scenario = ethucy_scenario(name, route, offset)
+                    label = f"{name} {route} {offset:.0f}s"
+                    for mode in ("paper", "path_aware"):
+                        runs.append(simulate_checked(scenario, label, mode, walkers))
+                        print(summary(runs[-1]), flush=True)
     return runs
 
 
 def summary(r: Run) -> str:
     return (
-        f"{r.label:32s} {r.mode:10s} {r.outcome:13s} moving {r.contacts_moving} "
+        f"{r.label:32s} {r.mode:10s} {r.behaviour:12s} {r.outcome:13s} moving {r.contacts_moving} "
         f"(appeared too late {len(r.appeared_too_late)}) "
         f"stopped {len(r.contacts_stopped)} at-start {len(r.contacts_at_start)} "
         f"unavoidable {'yes' if r.unavoidable else 'no'}"
@@ -190,16 +202,16 @@ def grid_table(rows: list[dict[str, Any]]) -> str:
 
 def run_table(runs: list[Run]) -> str:
     out = [
-        "| runs | mode | simulated to the end | goal reached | contact while moving "
+        "| runs | mode | movers | simulated to the end | goal reached | contact while moving "
         "| of which the mover appeared too late to stop | while stopped | at t = 0 "
         "| flagged unavoidable | events (most frequent) |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
-    groups: dict[tuple[str, str], list[Run]] = {}
+    groups: dict[tuple[str, str, str], list[Run]] = {}
     for r in runs:
         key = r.label.split()[0]
-        groups.setdefault((key, r.mode), []).append(r)
-    for (key, mode), rs in groups.items():
+        groups.setdefault((key, r.mode, r.behaviour), []).append(r)
+    for (key, mode, behaviour), rs in groups.items():
         events: Counter[str] = Counter()
         for r in rs:
             events.update(r.events)
@@ -215,7 +227,7 @@ def run_table(runs: list[Run]) -> str:
             sum(r.unavoidable is not None for r in rs),
         ]
         cells = " | ".join(str(c) for c in counts)
-        out.append(f"| {key} ({len(rs)}) | {mode} | {cells} | {top} |")
+        out.append(f"| {key} ({len(rs)}) | {mode} | {behaviour} | {cells} | {top} |")
     return "\n".join(out)
 
 
@@ -228,6 +240,13 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0, help="the sample's seed")
     parser.add_argument("--skip-grids", action="store_true", help="only the simulated runs")
     parser.add_argument("--skip-runs", action="store_true", help="only the grid problems")
+    parser.add_argument(
+        "--traffic",
+        nargs="+",
+        choices=("replay", "reactive"),
+        default=["replay", "reactive"],
+        help="the movers replayed, reacting (IDM cars, social force walkers), or both",
+    )
     parser.add_argument("--out", type=Path, default=Path("out/real_data"))
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
@@ -241,15 +260,27 @@ def main() -> None:
             w.writerows(rows)
         report += ["## MovingAI grids", "", grid_table(rows), ""]
     if not args.skip_runs:
-        runs = run_study()
+        runs = run_study(args.traffic)
         with open(args.out / "runs.csv", "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["label", "mode", "outcome", "moving", "stopped", "at_start", "unavoidable"])
+            w.writerow(
+                [
+                    "label",
+                    "mode",
+                    "movers",
+                    "outcome",
+                    "moving",
+                    "stopped",
+                    "at_start",
+                    "unavoidable",
+                ]
+            )
             for r in runs:
                 w.writerow(
                     [
                         r.label,
                         r.mode,
+                        r.behaviour,
                         r.outcome,
                         r.contacts_moving,
                         r.contacts_stopped,

@@ -18,8 +18,22 @@ use crate::world::World;
 /// ten ranges the repulsion is below e⁻¹⁰ of its strength.
 const FELT_WITHIN: f64 = 10.0;
 
-/// Below this speed a pedestrian keeps its heading (its velocity has none to give).
-const NO_HEADING_BELOW: f64 = 1e-3;
+/// Below this fraction of its fastest recorded speed a pedestrian keeps its heading: its
+/// body does not spin with the small velocities of standing and sidestepping (its corners
+/// would sweep into whoever it stands beside).
+const TURNS_ABOVE: f64 = 0.1;
+
+/// How fast a pedestrian's body turns towards where it walks (rad/s): about round in a
+/// second, so that its heading, like its position, never jumps.
+const TURN_RATE: f64 = std::f64::consts::PI;
+
+/// `from` turned towards `to` by at most `turn` (radians), the shorter way round.
+fn turned(from: f64, to: f64, turn: f64) -> f64 {
+    let d =
+        (to - from + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+    let turn = turn.max(0.0);
+    from + d.clamp(-turn, turn)
+}
 
 /// The movers' truth during one step, as the contact checks between two steps read it.
 #[derive(Clone, Copy)]
@@ -86,6 +100,10 @@ struct Walker {
     a: Vector2<f64>,
     /// Its size (the larger side): within it of its recording's end, it leaves.
     size: f64,
+    /// The speed below which it keeps its heading.
+    turns_above: f64,
+    /// The heading it turns towards over the step (where it walks at the step's end).
+    facing: f64,
     gone: bool,
 }
 
@@ -110,11 +128,7 @@ impl Walker {
     fn at(&self, t: f64) -> (Point2<f64>, Vector2<f64>, f64) {
         let tau = t - self.t;
         let vel = self.vel + self.a * tau;
-        let heading = if vel.norm() > NO_HEADING_BELOW {
-            vel.y.atan2(vel.x)
-        } else {
-            self.heading
-        };
+        let heading = turned(self.heading, self.facing, TURN_RATE * tau);
         (
             self.p + self.vel * tau + 0.5 * self.a * tau * tau,
             vel,
@@ -261,6 +275,8 @@ impl Truth {
                 Truth::Walker(Walker {
                     appears: m.t0,
                     size: shape.length.max(shape.width),
+                    turns_above: TURNS_ABOVE * m.speed,
+                    facing: start.theta,
                     path,
                     params,
                     lookahead,
@@ -286,7 +302,7 @@ impl Driver {
         let reach =
             p.desired_gap(v, v) + v * v / (2.0 * p.comfortable_decel) + 3.0 * footprint.length;
         let ahead = leader(&self.path, (s, v), footprint, others, reach);
-        let desired = self.path.desired_speed(t);
+        let desired = self.path.wanted_speed(s, t, self.appears);
         (self.s, self.v, self.t) = (s, v, t);
         self.a = p.acceleration(v, desired, ahead);
     }
@@ -310,7 +326,6 @@ impl Walker {
         let target = self
             .path
             .pose_at(self.path.replayed_arc(t + self.lookahead, spec.t0));
-        let cap = self.params.max_speed_factor * spec.speed;
         let mut desired = (target.position() - p) / self.lookahead;
         if desired.norm() > spec.speed {
             desired *= spec.speed / desired.norm();
@@ -365,14 +380,21 @@ impl Walker {
         let a = prm.acceleration((p, vel), desired, &near, &walls);
         // the velocity the step ends at, capped, and the constant acceleration that gets
         // there, within the bound
-        let next = prm.next_velocity(vel, a, dt, cap.max(f64::MIN_POSITIVE));
+        let next = prm.next_velocity(vel, a, dt, spec.speed.max(f64::MIN_POSITIVE));
         let mut held = (next - vel) / dt;
         if held.norm() > prm.max_accel {
             held *= prm.max_accel / held.norm();
         }
         // a pedestrian does not walk into a body it sees: where it could not stop after
         // this step before touching a road user (each going on at its velocity), it brakes
-        if !stops_clear((p, vel, held), dt, prm.max_accel, footprint, others) {
+        let motion = (p, vel, held, heading);
+        if !stops_clear(
+            motion,
+            dt,
+            (prm.max_accel, self.turns_above),
+            footprint,
+            others,
+        ) {
             let speed = vel.norm();
             held = if speed > 0.0 {
                 -vel / speed * prm.max_accel.min(speed / dt)
@@ -381,6 +403,12 @@ impl Walker {
             };
         }
         self.a = held;
+        let end = vel + held * dt;
+        self.facing = if end.norm() > self.turns_above {
+            end.y.atan2(end.x)
+        } else {
+            heading
+        };
     }
 }
 
@@ -388,9 +416,9 @@ impl Walker {
 /// `a` and then braking at `max_accel` to rest, touches none of `others`, each going on at
 /// its velocity (sampled every half step; the pedestrian's heading along its motion).
 fn stops_clear(
-    (p, vel, a): (Point2<f64>, Vector2<f64>, Vector2<f64>),
+    (p, vel, a, heading): (Point2<f64>, Vector2<f64>, Vector2<f64>, f64),
     dt: f64,
-    max_accel: f64,
+    (max_accel, turns_above): (f64, f64),
     footprint: &Footprint,
     others: &[RoadUser],
 ) -> bool {
@@ -409,20 +437,14 @@ fn stops_clear(
     if near.is_empty() {
         return true;
     }
-    let heading_of = |v: Vector2<f64>| {
-        if v.norm() > NO_HEADING_BELOW {
-            v.y.atan2(v.x)
-        } else {
-            0.0
-        }
-    };
     let braking = if v1.norm() > 0.0 {
         -v1 / v1.norm() * max_accel
     } else {
         Vector2::zeros()
     };
     let samples = ((dt + stop) / (0.5 * dt)).ceil() as usize;
-    (0..=samples).all(|k| {
+    let mut facing = heading;
+    for k in 0..=samples {
         let tau = (k as f64 * 0.5 * dt).min(dt + stop);
         let (q, v) = if tau <= dt {
             (p + vel * tau + a * (0.5 * tau * tau), vel + a * tau)
@@ -430,20 +452,23 @@ fn stops_clear(
             let u = tau - dt;
             (p1 + v1 * u + braking * (0.5 * u * u), v1 + braking * u)
         };
-        let me = Pose2::new(q.x, q.y, heading_of(v));
+        // its heading as it turns (see `TURNS_ABOVE`, `TURN_RATE`)
+        if v.norm() > turns_above {
+            facing = turned(facing, v.y.atan2(v.x), TURN_RATE * 0.5 * dt);
+        }
+        let me = Pose2::new(q.x, q.y, facing);
         let (iso, cuboid) = (footprint.isometry(&me), footprint.cuboid());
-        near.iter().all(|o| {
+        let touches = near.iter().any(|o| {
             let at = o.pose.position() + o.velocity * tau;
             let pose = Pose2::new(at.x, at.y, o.pose.theta);
-            parry2d_f64::query::distance(
-                &iso,
-                &cuboid,
-                &o.footprint.isometry(&pose),
-                &o.footprint.cuboid(),
-            )
-            .is_ok_and(|d| d > 0.0)
-        })
-    })
+            let other = (o.footprint.isometry(&pose), o.footprint.cuboid());
+            parry2d_f64::query::distance(&iso, &cuboid, &other.0, &other.1).is_ok_and(|d| d <= 0.0)
+        });
+        if touches {
+            return false;
+        }
+    }
+    true
 }
 
 #[cfg(test)]

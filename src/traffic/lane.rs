@@ -101,6 +101,27 @@ impl MoverPath {
         }
     }
 
+    /// The speed a driver at arc `s` at time `t` wants: the recording's at `t` while the
+    /// driver keeps up with it (see [`MoverPath::desired_speed`]); where it lags behind
+    /// (it was held up), the speed the recording had where the driver is (on the leg at
+    /// `s` that moves, the first after a recorded stop there), so that a recorded stop
+    /// or the recording's end does not leave it standing short of where the recording
+    /// stood.
+    pub fn wanted_speed(&self, s: f64, t: f64, t0: f64) -> f64 {
+        let MoverPath::Recorded { points, arcs } = self else {
+            return self.desired_speed(t);
+        };
+        if s >= self.replayed_arc(t, t0) - 1e-9 {
+            return self.desired_speed(t);
+        }
+        // the first leg that moves and ends beyond s
+        (1..points.len())
+            .find(|&j| arcs[j] > s && arcs[j] > arcs[j - 1])
+            .map_or(0.0, |j| {
+                (arcs[j] - arcs[j - 1]) / (points[j].t - points[j - 1].t)
+            })
+    }
+
     /// The arc the recording is at at time `t` (a line's at its constant speed from its
     /// start time `t0`).
     pub fn replayed_arc(&self, t: f64, t0: f64) -> f64 {
@@ -166,6 +187,24 @@ mod tests {
         assert_eq!(path.replayed_arc(0.5, 0.0), 1.5);
         assert_eq!(path.replayed_arc(3.0, 0.0), 5.0);
         assert_eq!(path.replayed_arc(9.0, 0.0), 7.0);
+        // keeping up, the recording's speed then; held up, the recording's where it is
+        assert_eq!(path.wanted_speed(1.5, 0.5, 0.0), 3.0);
+        assert_eq!(
+            path.wanted_speed(2.0, 1.5, 0.0),
+            3.0,
+            "lagging: not its stop yet"
+        );
+        assert_eq!(path.wanted_speed(3.0, 1.5, 0.0), 0.0, "on time at the stop");
+        assert_eq!(
+            path.wanted_speed(3.0, 2.5, 0.0),
+            2.0,
+            "where it stopped, on again"
+        );
+        assert_eq!(
+            path.wanted_speed(6.0, 9.0, 0.0),
+            2.0,
+            "after the end, to its end"
+        );
     }
 
     #[test]

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import bumpsurf_rs as bs
 import numpy as np
+from bumpsurf_rs.study.contacts import reactive_limits
 from test_sim import shapely_collisions
 
 DATA = Path(__file__).resolve().parents[2] / "data"
@@ -42,6 +43,8 @@ class Run:
     label: str
     mode: str
     outcome: str
+    #: how the movers moved: ``replay`` or the reactive behaviour (docs/method.md §4.6)
+    behaviour: str
     reached_goal: bool
     reported_collision: bool
     contacts_moving: list[tuple[float, int]] = field(default_factory=list)
@@ -64,14 +67,31 @@ def ethucy_scenario(name: str, route: str, time_offset: float) -> bs.Scenario:
     return bs.io.from_ethucy(DATA / "ethucy" / f"{name}.txt", start, goal, time_offset=time_offset)
 
 
-def simulate_checked(scenario: bs.Scenario, label: str, mode: str) -> Run:
-    """Simulates ``scenario`` in decision mode ``mode`` and checks it with the oracle."""
-    s = scenario.replace({"decision": {"mode": mode}})
+def reacting(scenario: bs.Scenario, behaviour: str) -> bs.Scenario:
+    """``scenario`` with every mover moving by ``behaviour`` (``replay``: as it is)."""
+    if behaviour == "replay":
+        return scenario
+    d = scenario.to_dict()
+    for m in d["moving_obstacles"]:
+        m["behaviour"] = behaviour
+    return bs.Scenario.from_dict(d)
+
+
+def simulate_checked(
+    scenario: bs.Scenario, label: str, mode: str, behaviour: str = "replay"
+) -> Run:
+    """Simulates ``scenario`` in decision mode ``mode``, its movers moving by
+    ``behaviour``, and checks it with the oracle (a reactive mover on its record, within
+    its limits)."""
+    s = reacting(scenario, behaviour).replace({"decision": {"mode": mode}})
     r = bs.simulate(s)
     tr = r.trajectory
+    broken = reactive_limits(s, r)
+    assert not broken, f"{label} {mode}: {broken[:3]}"
     run = Run(
         label=label,
         mode=mode,
+        behaviour=behaviour,
         outcome=r.outcome,
         reached_goal=r.reached_goal,
         reported_collision=r.collided,

@@ -30,6 +30,18 @@ def test_commonroad_runs_end_and_report_every_contact(path: Path, mode: str) -> 
     assert run.contacts_moving == []
 
 
+@pytest.mark.parametrize("mode", ["paper", "path_aware"])
+@pytest.mark.parametrize("path", COMMONROAD, ids=[p.stem for p in COMMONROAD])
+def test_among_reactive_cars_the_robot_reaches_its_goal_untouched(path: Path, mode: str) -> None:
+    """The recorded cars as IDM drivers along their recorded paths (docs/method.md §4.6):
+    no car drives into the robot any more (with replay, one does on US101 once the robot
+    stops), each stays within its limits (``simulate_checked``), and the robot gets there."""
+    pytest.importorskip("commonroad")
+    run = simulate_checked(bs.io.from_commonroad(path), path.stem, mode, "idm")
+    assert run.outcome == "reached_goal", run
+    assert run.contacts_moving == run.contacts_stopped == run.contacts_at_start == []
+
+
 @pytest.mark.parametrize(
     "every", [pytest.param(200, id="quick"), pytest.param(25, id="full", marks=pytest.mark.long)]
 )

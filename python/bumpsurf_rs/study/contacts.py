@@ -17,6 +17,7 @@ from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 import bumpsurf_rs as bs
 
@@ -200,14 +201,58 @@ def _fastest_leg(points: list[Any]) -> float:
     return max(legs, default=0.0)
 
 
+def _path_of(m: Mapping[str, Any], until: float) -> NDArray[np.float64]:
+    """The points of the path a driver keeps, from the file: its recording's positions, or
+    its line from where it appears, long enough for ``until`` seconds."""
+    points = m.get("trajectory")
+    if points is not None:
+        return np.array([[p["x"], p["y"]] for p in points], dtype=np.float64)
+    reach = m["speed"] * max(until - m.get("t0", 0.0), 0.0) + 1.0
+    x, y, th = m["x"], m["y"], m["theta"]
+    return np.array([[x, y], [x + reach * math.cos(th), y + reach * math.sin(th)]])
+
+
+def _arcs_along(path: NDArray[np.float64], p: NDArray[np.float64], ahead: float) -> Any:
+    """Each of the positions ``p`` projected onto the polyline ``path``, in order: its arc
+    length and its distance from the path. Each is projected onto the legs from the last
+    one's arc to ``ahead`` beyond it; where a recording folds back on itself, a position
+    lies on several legs, and the driver is on the one whose arc is nearest to where its
+    last two samples carry it on."""
+    a, b = path[:-1], path[1:]
+    legs = np.hypot(*(b - a).T)
+    starts = np.concatenate([[0.0], np.cumsum(legs)])[:-1]
+    arcs, off = np.empty(len(p)), np.empty(len(p))
+    tol = 1e-9 * max(float(np.ptp(path)), 1.0)
+    last = before = 0.0
+    for k, q in enumerate(p):
+        window = (starts + legs >= last - tol) & (starts <= last + ahead + tol)
+        d = b[window] - a[window]
+        n2 = np.maximum((d * d).sum(axis=1), 1e-300)
+        f = np.clip(((q - a[window]) * d).sum(axis=1) / n2, 0.0, 1.0)
+        foot = a[window] + f[:, None] * d
+        dist = np.hypot(*(q - foot).T)
+        arc = starts[window] + f * legs[window]
+        dist = np.where(arc >= last - tol, dist, np.inf)
+        nearest = dist <= dist.min() + tol
+        expected = last + (last - before if k >= 2 else 0.0)
+        j = int(np.flatnonzero(nearest)[np.argmin(np.abs(arc[nearest] - expected))])
+        before, last = last, arc[j]
+        arcs[k], off[k] = arc[j], dist[j]
+    return arcs, off
+
+
 def reactive_limits(scenario: bs.Scenario, result: bs.SimResult) -> list[str]:
     """Every place where a reactive mover's record breaks its limits
-    (:func:`reactive_bounds`): faster than its speed bound between two samples (a jump is
-    that), or a change of velocity between two legs beyond its acceleration bound. Empty
-    when each stayed within them."""
+    (:func:`reactive_bounds`). An IDM driver chooses only its speed along its path: its
+    record must stay on the file's path (no jump off it), never go back along it, never
+    faster than its bound, and change its speed along it by at most its acceleration
+    bound (the turns are the recording's own). A pedestrian moves freely: between two
+    samples no faster than its bound, and between two legs no change of velocity beyond
+    its acceleration bound. Empty when each stayed within them."""
     problems = []
     for i, m in enumerate(scenario.moving_obstacles):
-        if not reacts(dict(m)):
+        md: dict[str, Any] = dict(m)
+        if not reacts(md):
             continue
         speed_bound, accel_bound = reactive_bounds(scenario, i)
         track = result.obstacles[i]
@@ -217,17 +262,34 @@ def reactive_limits(scenario: bs.Scenario, result: bs.SimResult) -> list[str]:
             continue
         dt = np.diff(t)
         keep = dt > 1e-9
-        v = np.diff(p, axis=0)[keep] / dt[keep, None]
         mid = 0.5 * (t[1:] + t[:-1])[keep]
-        speeds = np.hypot(v[:, 0], v[:, 1])
+        if md.get("behaviour") == "idm":
+            step = float(dt.max())
+            arcs, off = _arcs_along(_path_of(md, float(t[-1])), p, 2.0 * speed_bound * step)
+            scale = max(float(np.ptp(p)), 1.0)
+            if off.max() > 1e-6 * scale:
+                k = int(np.argmax(off))
+                problems.append(f"mover {i} at t = {t[k]:.3f}: {off[k]:.3g} off its path")
+            speeds = np.diff(arcs)[keep] / dt[keep]
+            if speeds.min() < -1e-6 * scale / step:
+                k = int(np.argmin(speeds))
+                problems.append(f"mover {i} at t = {mid[k]:.3f}: back along its path")
+            accel = np.abs(np.diff(speeds)) / np.diff(mid) if len(speeds) >= 2 else np.zeros(0)
+        else:
+            v = np.diff(p, axis=0)[keep] / dt[keep, None]
+            speeds = np.hypot(v[:, 0], v[:, 1])
+            accel = (
+                np.hypot(*(np.diff(v, axis=0) / np.diff(mid)[:, None]).T)
+                if len(v) >= 2
+                else np.zeros(0)
+            )
         worst = int(np.argmax(speeds))
         if speeds[worst] > speed_bound * (1 + LIMIT_SLACK) + LIMIT_SLACK:
             problems.append(
                 f"mover {i} at t = {mid[worst]:.3f}: speed {speeds[worst]:.4f} "
                 f"over {speed_bound:.4f}"
             )
-        if len(v) >= 2:
-            accel = np.hypot(*(np.diff(v, axis=0) / np.diff(mid)[:, None]).T)
+        if len(accel):
             worst = int(np.argmax(accel))
             if accel[worst] > accel_bound * (1 + 1e-3) + LIMIT_SLACK:
                 problems.append(
