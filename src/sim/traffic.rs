@@ -414,7 +414,8 @@ impl Walker {
 
 /// Whether a pedestrian (`footprint`) at `p` moving at `vel`, after a step of `dt` at
 /// `a` and then braking at `max_accel` to rest, touches none of `others`, each going on at
-/// its velocity (sampled every half step; the pedestrian's heading along its motion).
+/// its velocity or standing where it is (sampled every half step; the pedestrian's
+/// heading along its motion).
 fn stops_clear(
     (p, vel, a, heading): (Point2<f64>, Vector2<f64>, Vector2<f64>, f64),
     dt: f64,
@@ -458,11 +459,16 @@ fn stops_clear(
         }
         let me = Pose2::new(q.x, q.y, facing);
         let (iso, cuboid) = (footprint.isometry(&me), footprint.cuboid());
+        // each other going on at its velocity, or standing where it is (it may stop: a
+        // robot that brakes in front of the pedestrian does not get out of its way)
         let touches = near.iter().any(|o| {
-            let at = o.pose.position() + o.velocity * tau;
-            let pose = Pose2::new(at.x, at.y, o.pose.theta);
-            let other = (o.footprint.isometry(&pose), o.footprint.cuboid());
-            parry2d_f64::query::distance(&iso, &cuboid, &other.0, &other.1).is_ok_and(|d| d <= 0.0)
+            [o.velocity * tau, Vector2::zeros()].iter().any(|moved| {
+                let at = o.pose.position() + moved;
+                let pose = Pose2::new(at.x, at.y, o.pose.theta);
+                let other = (o.footprint.isometry(&pose), o.footprint.cuboid());
+                parry2d_f64::query::distance(&iso, &cuboid, &other.0, &other.1)
+                    .is_ok_and(|d| d <= 0.0)
+            })
         });
         if touches {
             return false;
