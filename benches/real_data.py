@@ -2,7 +2,7 @@
 
     pip install ".[bench,commonroad]"
     python benches/real_data.py [--den 290] [--streets 100] [--ompl 100] [--ompl-budget 10]
-                                [--seed 0] [--traffic replay reactive] [--out out/real_data]
+                                [--seed 0] [--traffic replay [reactive]] [--out out/real_data]
 
 1. **MovingAI grids.** On ``den312d`` the first ``--den`` problems in a seeded shuffle (all
    290 by default) and on each street map a seeded sample of ``--streets`` problems
@@ -244,8 +244,9 @@ def main() -> None:
         "--traffic",
         nargs="+",
         choices=("replay", "reactive"),
-        default=["replay", "reactive"],
-        help="the movers replayed, reacting (IDM cars, social force walkers), or both",
+        default=["replay"],
+        help="the movers replayed (the default), reacting (IDM cars, social force walkers), "
+        "or both",
     )
     parser.add_argument("--out", type=Path, default=Path("out/real_data"))
     args = parser.parse_args()
