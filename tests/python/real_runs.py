@@ -13,6 +13,7 @@ from pathlib import Path
 import bumpsurf_rs as bs
 import numpy as np
 from bumpsurf_rs.study.contacts import reactive_limits
+from bumpsurf_rs.study.encounters import Behaviour, with_behaviour
 from test_sim import shapely_collisions
 
 DATA = Path(__file__).resolve().parents[2] / "data"
@@ -67,23 +68,13 @@ def ethucy_scenario(name: str, route: str, time_offset: float) -> bs.Scenario:
     return bs.io.from_ethucy(DATA / "ethucy" / f"{name}.txt", start, goal, time_offset=time_offset)
 
 
-def reacting(scenario: bs.Scenario, behaviour: str) -> bs.Scenario:
-    """``scenario`` with every mover moving by ``behaviour`` (``replay``: as it is)."""
-    if behaviour == "replay":
-        return scenario
-    d = scenario.to_dict()
-    for m in d["moving_obstacles"]:
-        m["behaviour"] = behaviour
-    return bs.Scenario.from_dict(d)
-
-
 def simulate_checked(
-    scenario: bs.Scenario, label: str, mode: str, behaviour: str = "replay"
+    scenario: bs.Scenario, label: str, mode: str, behaviour: Behaviour = "replay"
 ) -> Run:
     """Simulates ``scenario`` in decision mode ``mode``, its movers moving by
     ``behaviour``, and checks it with the oracle (a reactive mover on its record, within
     its limits)."""
-    s = reacting(scenario, behaviour).replace({"decision": {"mode": mode}})
+    s = with_behaviour(scenario, behaviour).replace({"decision": {"mode": mode}})
     r = bs.simulate(s)
     tr = r.trajectory
     broken = reactive_limits(s, r)

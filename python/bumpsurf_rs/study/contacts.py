@@ -101,12 +101,18 @@ def mover_polygon(m: Mapping[str, Any], robot: Mapping[str, Any], t: float) -> A
     pose = mover_pose(m, t)
     if pose is None:
         return None
-    x, y, th = pose
-    length = m.get("length") or robot["length"]
-    width = m.get("width") or robot["width"]
+    return rectangle(*pose, *_mover_shape(m, robot))
+
+
+def _mover_shape(m: Mapping[str, Any], robot: Mapping[str, Any]) -> tuple[float, float, float]:
+    """A mover's length, width and rear overhang: its own where the file gives them, else
+    the robot's (Assumption 4)."""
     overhang = m.get("rear_overhang")
-    overhang = robot["rear_overhang"] if overhang is None else overhang
-    return rectangle(x, y, th, length, width, overhang)
+    return (
+        m.get("length") or robot["length"],
+        m.get("width") or robot["width"],
+        robot["rear_overhang"] if overhang is None else overhang,
+    )
 
 
 def reacts(m: Mapping[str, Any]) -> bool:
@@ -125,12 +131,8 @@ def driven_polygon(
     k = int(np.searchsorted(times, t - 1e-9))
     if k >= len(times) or abs(times[k] - t) > 1e-9:
         return None
-    length = m.get("length") or robot["length"]
-    width = m.get("width") or robot["width"]
-    overhang = m.get("rear_overhang")
-    overhang = robot["rear_overhang"] if overhang is None else overhang
     x, y, th = (float(track[c][k]) for c in ("x", "y", "theta"))
-    return rectangle(x, y, th, length, width, overhang)
+    return rectangle(x, y, th, *_mover_shape(m, robot))
 
 
 def shapely_collisions(scenario: bs.Scenario, result: bs.SimResult) -> list[tuple[float, int]]:
