@@ -19,7 +19,7 @@ use crate::geometry::Pose2;
 use crate::local::Command;
 use crate::path::Route;
 use crate::scenario::MAX_SIM_STEPS;
-use crate::traffic::RoadUser;
+use crate::traffic::{RoadUser, Role};
 use crate::{Error, Result};
 
 impl Stepper<'_> {
@@ -208,6 +208,7 @@ impl Stepper<'_> {
             pose,
             footprint: self.env.footprint,
             velocity: pose.heading() * v,
+            role: Role::Robot,
         };
         let truth = (
             &self.env.scenario.moving_obstacles[..],

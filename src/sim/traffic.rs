@@ -11,7 +11,7 @@ use super::motion::mover_pose;
 use crate::geometry::{Footprint, Pose2};
 use crate::na::{Point2, Vector2};
 use crate::scenario::{Behaviour, MovingObstacle, Robot, Scenario, TrafficTunables};
-use crate::traffic::{leader, IdmParams, MoverPath, Other, RoadUser, SocialForceParams};
+use crate::traffic::{leader, IdmParams, MoverPath, Other, RoadUser, Role, SocialForceParams};
 use crate::world::World;
 
 /// How far (in the model's ranges) a pedestrian feels a road user or an obstacle: beyond
@@ -59,6 +59,8 @@ impl TruthInStep<'_> {
 #[derive(Debug, Clone)]
 pub(super) struct Traffic {
     movers: Vec<Truth>,
+    /// Each mover's role for a driver: parked (it never moves) or on its way.
+    roles: Vec<Role>,
 }
 
 /// One mover's truth.
@@ -148,7 +150,13 @@ impl Traffic {
             .iter()
             .map(|m| Truth::of(m, tunables, robot))
             .collect();
-        Traffic { movers }
+        let roles = (scenario.moving_obstacles.iter())
+            .map(|m| match MoverPath::of(m).never_moves() {
+                true => Role::Parked,
+                false => Role::Mover,
+            })
+            .collect();
+        Traffic { movers, roles }
     }
 
     /// Mover `i`'s pose and speed at `t`, within the step under way (`None` where it is
@@ -207,6 +215,7 @@ impl Traffic {
                     pose,
                     footprint: shapes[i],
                     velocity: pose.heading() * speed,
+                    role: self.roles[i],
                 })
             })
             .collect();
@@ -515,6 +524,7 @@ mod tests {
             pose: robot,
             footprint: s.robot.footprint(),
             velocity: Vector2::zeros(),
+            role: Role::Robot,
         };
         let (mut traffic, dt) = (Traffic::new(s), s.sim.dt);
         let mut least = vec![f64::INFINITY; shapes.len()];

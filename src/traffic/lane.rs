@@ -44,6 +44,15 @@ impl MoverPath {
         }
     }
 
+    /// Whether it never moves: a line at speed 0, or a recording that stays where it
+    /// starts.
+    pub fn never_moves(&self) -> bool {
+        match self {
+            MoverPath::Line { speed, .. } => *speed == 0.0,
+            MoverPath::Recorded { .. } => self.length() == 0.0,
+        }
+    }
+
     /// Its length (infinite for a line).
     pub fn length(&self) -> f64 {
         match self {

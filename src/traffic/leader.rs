@@ -2,6 +2,12 @@
 //! rectangle would touch, driven on along its path with the others where they are now.
 //! The lane is the rectangle's sweep: a road user crossing it counts as much as one
 //! driving in it, and one beside it does not.
+//!
+//! A driver follows the robot whatever its heading, and another mover unless that mover
+//! comes the other way or never moves: the movers of a study share their lines in both
+//! directions, as a road's two lanes do, and a parked car stands at the kerb. Without
+//! that, two drivers meeting head-on on one line, or a driver behind a parked car, stand
+//! forever, and the robot with them (docs/method.md §4.6).
 
 use parry2d_f64::query;
 
@@ -19,6 +25,33 @@ pub struct RoadUser {
     pub footprint: Footprint,
     /// Its velocity.
     pub velocity: Vector2<f64>,
+    /// Who it is, which decides whether a driver follows it.
+    pub role: Role,
+}
+
+/// Who a road user is, for a driver choosing whom to follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// The robot: followed whatever its heading.
+    Robot,
+    /// A mover on its way: followed unless it comes the other way.
+    Mover,
+    /// A mover that never moves (a line at speed 0, or a recording that stays put): not
+    /// followed.
+    Parked,
+}
+
+/// The cosine beyond which another mover's heading counts as coming the other way: more
+/// than 135° from the driver's.
+const ONCOMING_COS: f64 = -std::f64::consts::FRAC_1_SQRT_2;
+
+/// Whether a driver heading along `heading` (a unit vector) follows `other`.
+fn follows(heading: Vector2<f64>, other: &RoadUser) -> bool {
+    match other.role {
+        Role::Robot => true,
+        Role::Mover => other.pose.heading().dot(&heading) >= ONCOMING_COS,
+        Role::Parked => false,
+    }
 }
 
 /// The sampling of the sweep, in the driver's lengths; the first touch is then found by
@@ -30,7 +63,8 @@ const REFINE: f64 = 1e-3;
 /// moving at `v`, within `reach` along the path: the gap to it (how far the driver can
 /// drive on before its rectangle touches it) and the approach rate (`v` less the other's
 /// velocity along the path there). `None` with nobody in the lane within `reach`. A road
-/// user the driver touches already is at gap 0.
+/// user the driver touches already is at gap 0. Only the road users it follows count
+/// (see the module's note).
 pub fn leader(
     path: &MoverPath,
     (s, v): (f64, f64),
@@ -38,11 +72,12 @@ pub fn leader(
     others: &[RoadUser],
     reach: f64,
 ) -> Option<Leader> {
-    let here = path.pose_at(s).position();
+    let (here, heading) = (path.pose_at(s).position(), path.pose_at(s).heading());
     let reach = reach.min(path.length() - s).max(0.0);
     let extent = footprint.length + footprint.width;
     let near: Vec<&RoadUser> = others
         .iter()
+        .filter(|o| follows(heading, o))
         .filter(|o| {
             let size = o.footprint.length + o.footprint.width;
             (o.pose.position() - here).norm() <= reach + extent + size
@@ -118,6 +153,7 @@ mod tests {
             pose: Pose2::new(x, y, theta),
             footprint: CAR,
             velocity: Vector2::new(theta.cos(), theta.sin()) * speed,
+            role: Role::Mover,
         }
     }
 
@@ -155,5 +191,25 @@ mod tests {
         let touching = user(3.5, 0.0, 0.0, 0.0); // its rear at 2.5, the front at 3
         let l = leader(&line(), (0.0, 3.0), &CAR, &[touching], 50.0).unwrap();
         assert_eq!(l.gap, 0.0);
+    }
+
+    #[test]
+    fn a_driver_follows_the_robot_any_way_round_and_no_oncoming_or_parked_mover() {
+        let (oncoming, parked) = (user(30.0, 0.0, 3.0, 4.0), user(30.0, 0.0, 0.0, 0.0));
+        let parked = RoadUser {
+            role: Role::Parked,
+            ..parked
+        };
+        assert_eq!(leader(&line(), (0.0, 10.0), &CAR, &[oncoming], 100.0), None);
+        assert_eq!(leader(&line(), (0.0, 10.0), &CAR, &[parked], 100.0), None);
+        let robot = RoadUser {
+            role: Role::Robot,
+            ..oncoming
+        };
+        let l = leader(&line(), (0.0, 10.0), &CAR, &[robot], 100.0).unwrap();
+        assert!(l.gap > 20.0 && l.gap < 26.0, "{}", l.gap);
+        // 90° off is crossing, not oncoming: followed
+        let across = user(30.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0);
+        assert!(leader(&line(), (0.0, 10.0), &CAR, &[across], 100.0).is_some());
     }
 }

@@ -11,5 +11,5 @@ pub mod social_force;
 
 pub use idm::{IdmParams, Leader};
 pub use lane::MoverPath;
-pub use leader::{leader, RoadUser};
+pub use leader::{leader, RoadUser, Role};
 pub use social_force::{Other, SocialForceParams};
