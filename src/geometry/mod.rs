@@ -7,6 +7,7 @@ pub mod distance_field;
 pub mod footprint;
 pub mod obstacles;
 pub mod polygon;
+pub mod separation;
 #[cfg(test)]
 pub(crate) mod test_shapes;
 
@@ -14,6 +15,7 @@ pub use bounds::Bounds;
 pub use distance_field::DistanceField;
 pub use footprint::{DiscCover, Footprint, Pose2};
 pub use obstacles::{DecompositionError, ObstacleSet};
+pub use separation::rect_distance;
 
 use parry2d_f64::na::{Point2, Vector2};
 

@@ -25,7 +25,7 @@ use parry2d_f64::query;
 use super::profile::{BrakingProfile, SpeedProfile};
 use super::traffic::TruthInStep;
 use crate::decision::Mover;
-use crate::geometry::{Footprint, Pose2};
+use crate::geometry::{rect_distance, Footprint, Pose2};
 use crate::path::Route;
 use crate::world::World;
 
@@ -195,13 +195,12 @@ pub fn first_contact_with<P: SpeedProfile>(
         let iso = footprint.isometry(&route.pose_at(s.min(route.length())));
         let mut step = f64::INFINITY;
         for (i, m) in sensed {
-            let gap = query::distance(
+            let gap = rect_distance(
                 &iso,
                 &cuboid,
                 &m.footprint.isometry(&predicted(m, tau)),
                 &m.footprint.cuboid(),
-            )
-            .unwrap_or(f64::INFINITY);
+            );
             // the prediction's widening, and the fastest it widens before `moving_until`
             let a = if uncertain { m.accel_bound } else { 0.0 };
             let (widening, widening_rate) = (0.5 * a * tau * tau, a * moving_until);
@@ -318,9 +317,7 @@ pub(crate) fn contact_in_step(
                 continue;
             };
             let shape = &truth.shapes[i];
-            let d = query::distance(&iso, &cuboid, &shape.isometry(&mp), &shape.cuboid())
-                .unwrap_or(f64::INFINITY)
-                - margin;
+            let d = rect_distance(&iso, &cuboid, &shape.isometry(&mp), &shape.cuboid()) - margin;
             if d <= 0.0 {
                 return Some(contact_at(tau));
             }
@@ -361,7 +358,7 @@ pub(crate) fn touches(
     for (i, m) in movers.iter().enumerate() {
         let Some(m) = m else { continue };
         let other = (m.footprint.isometry(&m.pose), m.footprint.cuboid());
-        let d = query::distance(&iso, &cuboid, &other.0, &other.1).unwrap_or(f64::INFINITY);
+        let d = rect_distance(&iso, &cuboid, &other.0, &other.1);
         touch.separation = touch.separation.min(d);
         if d <= 0.0 {
             touch.contact = Some(Some(i));
@@ -397,13 +394,12 @@ pub(crate) fn keeps_clear(
         let d = obstacle.speed * t;
         let o = &obstacle.pose;
         let o_pose = Pose2::new(o.x + d * o.theta.cos(), o.y + d * o.theta.sin(), o.theta);
-        let distance = query::distance(
+        let distance = rect_distance(
             &footprint.isometry(&pose),
             &cuboid,
             &obstacle.footprint.isometry(&o_pose),
             &other,
-        )
-        .unwrap_or(0.0);
+        );
         distance >= margin
     })
 }

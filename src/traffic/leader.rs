@@ -9,11 +9,10 @@
 //! that, two drivers meeting head-on on one line, or a driver behind a parked car, stand
 //! forever, and the robot with them (docs/method.md §4.6).
 
-use parry2d_f64::query;
 
 use super::idm::Leader;
 use super::lane::MoverPath;
-use crate::geometry::{Footprint, Pose2};
+use crate::geometry::{rect_distance, Footprint, Pose2};
 use crate::na::Vector2;
 
 /// Another road user as a driver sees it now.
@@ -90,13 +89,12 @@ pub fn leader(
         let pose = path.pose_at(arc);
         let (iso, cuboid) = (footprint.isometry(&pose), footprint.cuboid());
         near.iter().position(|o| {
-            let d = query::distance(
+            let d = rect_distance(
                 &iso,
                 &cuboid,
                 &o.footprint.isometry(&o.pose),
                 &o.footprint.cuboid(),
-            )
-            .unwrap_or(f64::INFINITY);
+            );
             d <= 0.0
         })
     };
