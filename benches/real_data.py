@@ -163,7 +163,8 @@ def summary(r: Run) -> str:
     return (
         f"{r.label:32s} {r.mode:10s} {r.behaviour:12s} {r.outcome:13s} moving {r.contacts_moving} "
         f"(appeared too late {len(r.appeared_too_late)}) "
-        f"stopped {len(r.contacts_stopped)} at-start {len(r.contacts_at_start)} "
+        f"stopped {len(r.contacts_stopped)} (appeared too late {len(r.stopped_appeared_too_late)}) "
+        f"at-start {len(r.contacts_at_start)} "
         f"unavoidable {'yes' if r.unavoidable else 'no'}"
     )
 
@@ -203,9 +204,10 @@ def grid_table(rows: list[dict[str, Any]]) -> str:
 def run_table(runs: list[Run]) -> str:
     out = [
         "| runs | mode | movers | simulated to the end | goal reached | contact while moving "
-        "| of which the mover appeared too late to stop | while stopped | at t = 0 "
+        "| of which the mover appeared too late to stop | while stopped "
+        "| of which a reacting mover appeared too late to stop itself | at t = 0 "
         "| flagged unavoidable | events (most frequent) |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     groups: dict[tuple[str, str, str], list[Run]] = {}
     for r in runs:
@@ -223,6 +225,7 @@ def run_table(runs: list[Run]) -> str:
             sum(bool(r.contacts_moving) for r in rs),
             sum(bool(r.appeared_too_late) for r in rs),
             sum(bool(r.contacts_stopped) for r in rs),
+            sum(bool(r.stopped_appeared_too_late) for r in rs),
             sum(bool(r.contacts_at_start) for r in rs),
             sum(r.unavoidable is not None for r in rs),
         ]

@@ -408,22 +408,55 @@ impl Walker {
         };
         // a pedestrian does not walk, or turn its body, into a body it sees: where it
         // could not stop after this step before touching a road user (each going on at
-        // its velocity, or standing), it brakes, its body held where it faces
-        if !stops_clear(
-            (p, vel, held),
-            (heading, self.facing),
-            dt,
-            (prm.max_accel, self.turns_above),
-            footprint,
-            others,
-        ) {
+        // its velocity, or standing), it brakes, its body held where it faces; where
+        // braking straight does not stop it short either, it swerves at its bound (to
+        // the right first, braking half, then across its way), if that keeps it clear
+        let clear = |a: Vector2<f64>, facing: f64| {
+            stops_clear(
+                (p, vel, a),
+                (heading, facing),
+                dt,
+                (prm.max_accel, self.turns_above),
+                footprint,
+                others,
+            )
+        };
+        if !clear(held, self.facing) {
             let speed = vel.norm();
-            held = if speed > 0.0 {
-                -vel / speed * prm.max_accel.min(speed / dt)
+            let back = if speed > 0.0 {
+                -vel / speed
             } else {
                 Vector2::zeros()
             };
-            self.facing = heading;
+            let brake = back * prm.max_accel.min(speed / dt);
+            let faces = |a: Vector2<f64>| {
+                let end = vel + a * dt;
+                if end.norm() > self.turns_above {
+                    end.y.atan2(end.x)
+                } else {
+                    heading
+                }
+            };
+            let right = Vector2::new(back.y, -back.x) * -1.0;
+            let swerves = [
+                (back + right) * (prm.max_accel / std::f64::consts::SQRT_2),
+                (back - right) * (prm.max_accel / std::f64::consts::SQRT_2),
+                right * prm.max_accel,
+                -right * prm.max_accel,
+            ];
+            let off_walls = |a: Vector2<f64>| {
+                let q = p + vel * dt + a * (0.5 * dt * dt);
+                let pose = Pose2::new(q.x, q.y, turned(heading, faces(a), TURN_RATE * dt));
+                let (iso, cuboid) = (footprint.isometry(&pose), footprint.cuboid());
+                world.obstacles().distance(&iso, &cuboid) > 0.0
+            };
+            let swerve = (!clear(brake, heading) && speed > 0.0)
+                .then(|| (swerves.into_iter()).find(|&a| off_walls(a) && clear(a, faces(a))))
+                .flatten();
+            (held, self.facing) = match swerve {
+                Some(a) => (a, faces(a)),
+                None => (brake, heading),
+            };
         }
         self.a = held;
     }
@@ -686,5 +719,19 @@ mod tests {
         // a turn of 0.02 rad brings its corner 7 mm nearer, and it stays clear
         let slight = (0.0, -0.02);
         assert!(stops_clear(motion, slight, dt, bounds, &square, &[robot]));
+    }
+
+    #[test]
+    fn a_pedestrian_too_near_to_stop_short_of_a_standing_robot_swerves_round_it() {
+        // recorded at 2.5 m/s along the robot's side, overlapping it by 2.5 cm, 1.3 m off
+        // it: braking at 1.5 m/s² needs 2.1 m, so braking straight touches the robot's
+        // corner; swerving aside (to the left: the right is into the robot) does not
+        let walker = r#"{"behaviour": "social_force", "length": 0.5, "width": 0.5,
+            "rear_overhang": 0.25, "trajectory": [
+            {"t": 0, "x": 8.3, "y": 10.35, "theta": 0}, {"t": 4, "x": 18.3, "y": 10.35, "theta": 0}]}"#;
+        let robot = Pose2::new(9.95, 10.0, 0.0);
+        let s = scenario(walker);
+        let (least, _) = around_a_standing_robot(&s, robot, 3.0);
+        assert!(least[0] > 0.0, "{least:?}");
     }
 }

@@ -9,7 +9,6 @@
 //! that, two drivers meeting head-on on one line, or a driver behind a parked car, stand
 //! forever, and the robot with them (docs/method.md §4.6).
 
-
 use super::idm::Leader;
 use super::lane::MoverPath;
 use crate::geometry::{rect_distance, Footprint, Pose2};

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import bumpsurf_rs as bs
 import numpy as np
-from bumpsurf_rs.study.contacts import reactive_limits
+from bumpsurf_rs.study.contacts import reactive_bounds, reactive_limits, reacts
 from bumpsurf_rs.study.encounters import Behaviour, with_behaviour
 from test_sim import shapely_collisions
 
@@ -54,9 +54,14 @@ class Run:
     #: start and offset put it there), which no decision can avoid
     contacts_at_start: list[tuple[float, int]] = field(default_factory=list)
     #: contacts while moving with a mover that appeared (its first recorded point) less
-    #: than the robot's stopping time (speed / max_decel, plus a step) before: it entered
-    #: the recording inside the robot's stopping distance, where no sensing helps
+    #: than the robot's stopping time then (its speed then / max_decel, plus a step)
+    #: before: braking at once when it entered the recording would not have brought the
+    #: robot to rest before it, and no sensing sees it earlier
     appeared_too_late: list[tuple[float, int]] = field(default_factory=list)
+    #: contacts while the robot stands with a reacting mover that appeared less than its
+    #: own stopping time (its first recorded speed / its max_accel) before: it entered
+    #: the recording too fast and too near to stop short of the robot by its bound
+    stopped_appeared_too_late: list[tuple[float, int]] = field(default_factory=list)
     unavoidable: str | None = None
     events: dict[str, int] = field(default_factory=dict)
     movers: int = 0
@@ -96,12 +101,26 @@ def simulate_checked(
             run.contacts_at_start.append((t, i))
         elif tr["v"][k] > 1e-9:
             run.contacts_moving.append((t, i))
+            # braking at once from the moment the mover entered the data (at the speed
+            # the robot had then) would not have brought the robot to rest before it
             points = s.moving_obstacles[i].get("trajectory")
-            stopping = tr["v"][k] / s.robot["max_decel"] + s.sim["dt"]
-            if points is not None and t - points[0]["t"] < stopping:
-                run.appeared_too_late.append((t, i))
+            if points is not None:
+                appeared = points[0]["t"]
+                at = int(np.argmin(np.abs(tr["t"] - appeared)))
+                stopping = tr["v"][at] / s.robot["max_decel"] + s.sim["dt"]
+                if t - appeared < stopping:
+                    run.appeared_too_late.append((t, i))
         else:
             run.contacts_stopped.append((t, i))
+            m = s.moving_obstacles[i]
+            points = m.get("trajectory")
+            if reacts(dict(m)) and points is not None and len(points) > 1:
+                first, second = points[0], points[1]
+                speed = math.hypot(second["x"] - first["x"], second["y"] - first["y"]) / (
+                    second["t"] - first["t"]
+                )
+                if t - first["t"] < speed / reactive_bounds(s, i)[1]:
+                    run.stopped_appeared_too_late.append((t, i))
     for e in r.events:
         run.events[e["kind"]] = run.events.get(e["kind"], 0) + 1
     return run
