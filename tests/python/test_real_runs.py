@@ -59,3 +59,30 @@ def test_pedestrian_runs_touch_no_walker_while_moving_but_one_that_appears_too_l
         contacts = run.contacts_moving + run.contacts_stopped + run.contacts_at_start
         assert run.reported_collision == bool(contacts)
         assert set(run.contacts_moving) <= set(run.appeared_too_late), (offset, run)
+
+
+@pytest.mark.parametrize(
+    ("route", "every"),
+    [
+        pytest.param("across", 400, id="across-quick"),
+        pytest.param("across", 25, id="across-full", marks=pytest.mark.long),
+        pytest.param("along", 25, id="along-full", marks=pytest.mark.long),
+    ],
+)
+@pytest.mark.parametrize("name", ETHUCY)
+def test_no_social_force_walker_steps_into_a_robot_that_stands(
+    name: str, route: str, every: int
+) -> None:
+    """The recorded pedestrians as social-force walkers (docs/method.md §4.6), from every
+    25 s of the recording (from its start, across, in the quick run): a walker touches a
+    robot that stands only where it entered the data too fast and too near to stop itself
+    by its bound, and the robot touches one while moving only where it entered the data
+    within the robot's stopping time; each walker stays within its limits
+    (``simulate_checked``). With replay, walkers step into a standing robot in 37 of the
+    112 runs."""
+    for offset in range(0, 326, every):
+        scenario = ethucy_scenario(name, route, float(offset))
+        run = simulate_checked(scenario, name, "paper", "social_force")
+        assert run.outcome in ENDS, (offset, run)
+        assert set(run.contacts_stopped) <= set(run.stopped_appeared_too_late), (offset, run)
+        assert set(run.contacts_moving) <= set(run.appeared_too_late), (offset, run)
