@@ -8,6 +8,7 @@ pub mod idm;
 pub mod lane;
 pub mod leader;
 pub mod social_force;
+pub mod stop_check;
 
 pub use idm::{IdmParams, Leader};
 pub use lane::MoverPath;
