@@ -566,14 +566,22 @@ mod tests {
         assert!((last[0].unwrap().1 - 2.0).abs() < 1e-9);
     }
 
+    /// A 0.5 m square social-force pedestrian recorded walking straight from `from` at
+    /// t = 0 to `to` at `t` (JSON).
+    fn square_walker(from: (f64, f64), to: (f64, f64), t: f64) -> String {
+        format!(
+            r#"{{"behaviour": "social_force", "length": 0.5, "width": 0.5,
+            "rear_overhang": 0.25, "trajectory": [
+            {{"t": 0, "x": {}, "y": {}, "theta": 0}}, {{"t": {t}, "x": {}, "y": {}, "theta": 0}}]}}"#,
+            from.0, from.1, to.0, to.1
+        )
+    }
+
     #[test]
     fn a_social_force_pedestrian_walks_around_a_standing_robot_within_its_bound() {
         // recorded straight through where the robot stands; it steps aside and goes on
-        let walker = r#"{"behaviour": "social_force", "length": 0.5, "width": 0.5,
-            "rear_overhang": 0.25, "trajectory": [
-            {"t": 0, "x": 4, "y": 10.05, "theta": 0}, {"t": 10, "x": 17, "y": 10.05, "theta": 0}]}"#;
+        let s = scenario(&square_walker((4.0, 10.05), (17.0, 10.05), 10.0));
         let robot = Pose2::new(10.0, 10.0, 0.0);
-        let s = scenario(walker);
         let (least, last) = around_a_standing_robot(&s, robot, 14.0);
         assert!(least[0] > 0.0, "{least:?}");
         // it got past (or left at the recording's end)
@@ -585,11 +593,8 @@ mod tests {
         // recorded at 2.5 m/s along the robot's side, overlapping it by 2.5 cm, 1.3 m off
         // it: braking at 1.5 m/s² needs 2.1 m, so braking straight touches the robot's
         // corner; swerving aside (to the left: the right is into the robot) does not
-        let walker = r#"{"behaviour": "social_force", "length": 0.5, "width": 0.5,
-            "rear_overhang": 0.25, "trajectory": [
-            {"t": 0, "x": 8.3, "y": 10.35, "theta": 0}, {"t": 4, "x": 18.3, "y": 10.35, "theta": 0}]}"#;
+        let s = scenario(&square_walker((8.3, 10.35), (18.3, 10.35), 4.0));
         let robot = Pose2::new(9.95, 10.0, 0.0);
-        let s = scenario(walker);
         let (least, _) = around_a_standing_robot(&s, robot, 3.0);
         assert!(least[0] > 0.0, "{least:?}");
     }
