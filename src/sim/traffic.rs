@@ -385,12 +385,16 @@ impl Walker {
         }
         // its body turns towards where the step ends walking (not for the small
         // velocities of standing and sidestepping)
-        let end = vel + held * dt;
-        self.facing = if end.norm() > self.turns_above {
-            end.y.atan2(end.x)
-        } else {
-            heading
+        let turns_above = self.turns_above;
+        let faces = |a: Vector2<f64>| {
+            let end = vel + a * dt;
+            if end.norm() > turns_above {
+                end.y.atan2(end.x)
+            } else {
+                heading
+            }
         };
+        self.facing = faces(held);
         // a pedestrian does not walk, or turn its body, into a body it sees: where it
         // could not stop after this step before touching a road user (each going on at
         // its velocity, or standing), it brakes, its body held where it faces; where
@@ -401,7 +405,7 @@ impl Walker {
                 (p, vel, a),
                 (heading, facing),
                 dt,
-                (prm.max_accel, self.turns_above),
+                (prm.max_accel, turns_above),
                 footprint,
                 others,
             )
@@ -414,15 +418,8 @@ impl Walker {
                 Vector2::zeros()
             };
             let brake = back * prm.max_accel.min(speed / dt);
-            let faces = |a: Vector2<f64>| {
-                let end = vel + a * dt;
-                if end.norm() > self.turns_above {
-                    end.y.atan2(end.x)
-                } else {
-                    heading
-                }
-            };
-            let right = Vector2::new(back.y, -back.x) * -1.0;
+            // the pedestrian's right, as it walks
+            let right = Vector2::new(-back.y, back.x);
             let swerves = [
                 (back + right) * (prm.max_accel / std::f64::consts::SQRT_2),
                 (back - right) * (prm.max_accel / std::f64::consts::SQRT_2),
