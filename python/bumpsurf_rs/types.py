@@ -27,6 +27,7 @@ __all__ = [
     "EventKind",
     "FloatArray",
     "GoalEvent",
+    "LegEvent",
     "IdmDict",
     "MovingObstacleDict",
     "PlannerDict",
@@ -268,6 +269,9 @@ class AssessmentArrays(TypedDict):
 
 
 class TrajectoryColumns(TypedDict):
+    """A run's trajectory, a row a step: time, the body's reference pose, its speed
+    (negative where a fleet robot backs along a reversing leg) and steering angle."""
+
     t: FloatArray
     x: FloatArray
     y: FloatArray
@@ -347,7 +351,9 @@ DetourFailure: TypeAlias = Literal[
 ]
 """Why a detour asked for was not driven."""
 
-SpeedWhy: TypeAlias = Literal["decision", "no_detour", "route_suffices", "arrival_held"]
+SpeedWhy: TypeAlias = Literal[
+    "decision", "no_detour", "route_suffices", "arrival_held", "gives_way"
+]
 """Why a speed command was taken: the decision's command changed, a detour asked for could
 not be driven, or driving on along the route keeps the margin."""
 
@@ -417,7 +423,7 @@ class SafetyBrakeEvent(_EventBase):
 class UnavoidableEvent(_EventBase):
     kind: Literal["unavoidable"]
     within: float
-    cause: Literal["braking_hit_while_moving", "no_escape"]
+    cause: Literal["braking_hit_while_moving", "no_escape", "backing"]
     widest_shift: float | None
     max_speed: float | None
 
@@ -463,6 +469,15 @@ class CollisionEvent(_EventBase):
     touched: Literal["static", "mover"]
 
 
+class LegEvent(_EventBase):
+    """A fleet robot begins a leg of its way: backing straight out of its start or into
+    its goal, or forward along its path (docs/fleet.md)."""
+
+    kind: Literal["leg"]
+    reversing: bool
+    length: float
+
+
 class GoalEvent(_EventBase):
     kind: Literal["goal"]
 
@@ -483,6 +498,7 @@ EventDict: TypeAlias = (
     | ReplanEvent
     | ClearedEvent
     | CollisionEvent
+    | LegEvent
     | GoalEvent
     | TimeoutEvent
 )
@@ -495,7 +511,7 @@ class UnavoidableDict(TypedDict):
     t: float
     obstacle: int
     within: float
-    cause: Literal["braking_hit_while_moving", "no_escape"]
+    cause: Literal["braking_hit_while_moving", "no_escape", "backing"]
     widest_shift: float | None
     max_speed: float | None
     detail: str

@@ -30,13 +30,17 @@
 
 use std::time::Instant;
 
-use super::together::{around_others, planning_pool};
+use super::reversing::{forward_between, ReverseLeg};
+use super::together::{plan_robots, RobotPlan};
 use crate::cancel::Cancel;
 use crate::geometry::rect_distance;
 use crate::geometry::Pose2;
-use crate::planner::{plan_with_observer, PlanResult};
+use crate::na::Isometry2;
+use crate::planner::plan_with_observer;
 use crate::scenario::{Behaviour, Fleet, MovingObstacle, Robot, Scenario};
-use crate::sim::{hold_short_at, Course, EventKind, Outcome, SimResult, Stepper, Traffic};
+use crate::sim::{
+    hold_short_at, Course, EventKind, HoldFor, Outcome, SimResult, Stepper, StopLine, Traffic,
+};
 use crate::traffic::{RoadUser, Role};
 use crate::world::World;
 use crate::{Error, Result};
@@ -46,6 +50,10 @@ use crate::{Error, Result};
 /// scenarios and studies (a crossing mover passes in a few seconds; a robot that waits
 /// for a standing one looks for a way past after `sim.replan` and `sim.escape`'s times).
 pub const DEADLOCK_AFTER: f64 = 30.0;
+
+/// How far ahead a robot looks along its route for the rule of the way, in its lengths
+/// beyond its braking distance (docs/fleet.md).
+pub const WAY_AHEAD: f64 = 4.0;
 
 /// The fleet's run, each robot deciding alone.
 #[derive(Debug, Clone)]
@@ -144,7 +152,7 @@ pub fn simulate_alone(fleet: &Fleet) -> Result<FleetRun> {
 /// [`plan_each`] gives them), `cancel` looked at every step.
 pub fn simulate_alone_cancellable(
     fleet: &Fleet,
-    plans: Option<Vec<PlanResult>>,
+    plans: Option<Vec<RobotPlan>>,
     cancel: &Cancel,
 ) -> Result<FleetRun> {
     let started = Instant::now();
@@ -164,8 +172,12 @@ pub fn simulate_alone_cancellable(
         }
         None => plan_each(fleet, cancel)?,
     };
-    for (i, (member, plan)) in members.iter().zip(&plans).enumerate() {
-        if let Some(path) = &plan.path {
+    // each robot's run drives its forward path between its staging poses
+    let forward: Vec<Scenario> = (members.iter().zip(&plans))
+        .map(|(m, p)| forward_between(m, p.reverse_out.as_ref(), p.reverse_in.as_ref()))
+        .collect();
+    for (i, (member, plan)) in forward.iter().zip(&plans).enumerate() {
+        if let Some(path) = &plan.plan.path {
             crate::planner::check_solves(member, &path.control_points).map_err(|e| {
                 Error::argument(
                     format!("plans[{i}]"),
@@ -174,13 +186,17 @@ pub fn simulate_alone_cancellable(
             })?;
         }
     }
-    let seen = seen_by_each(&members);
+    let seen = seen_by_each(&members, &forward);
     let worlds: Vec<World> = members.iter().map(World::new).collect::<Result<_>>()?;
     let n = fleet.moving_obstacles.len();
     let together = members.len() > 1;
+    let legs: Vec<Staging> = plans
+        .iter()
+        .map(|p| (p.reverse_out, p.reverse_in))
+        .collect();
     let mut robots: Vec<Stepper> = (seen.iter().zip(&worlds).zip(plans).enumerate())
         .map(|(i, ((scenario, world), plan))| {
-            let stepper = Stepper::new(scenario, world, cancel, plan);
+            let stepper = Stepper::new(scenario, world, cancel, plan.plan);
             if together {
                 stepper.in_fleet(n + i, n)
             } else {
@@ -188,7 +204,7 @@ pub fn simulate_alone_cancellable(
             }
         })
         .collect();
-    let mut run = Lockstep::start(&mut robots, &members, together)?;
+    let mut run = Lockstep::start(&mut robots, (&members, &legs), together)?;
     let deadlock = run.drive(&mut robots, cancel)?;
     let elapsed_s = started.elapsed().as_secs_f64();
     Ok(FleetRun {
@@ -206,41 +222,42 @@ pub fn simulate_alone_cancellable(
     })
 }
 
-/// Every robot's path by the method, for each to drive alone: planned around the other
-/// robots' start and goal rectangles where that finds one (a robot at its goal stands
-/// there for good), else around the world alone. Two robots at a time, each GA on one
-/// thread (a fleet of one plans as the robot alone).
-pub fn plan_each(fleet: &Fleet, cancel: &Cancel) -> Result<Vec<PlanResult>> {
+/// A robot's reversing legs out of its start and into its goal, where it has them.
+type Staging = (Option<ReverseLeg>, Option<ReverseLeg>);
+
+/// Every robot's path by the method, for each to drive alone, as the fleet planned
+/// together has them: with the reversing legs out of a start and into a goal a robot
+/// cannot leave or reach driving forward, its path planned around the other robots'
+/// start and goal rectangles where that finds one (a robot at its goal stands there for
+/// good). A fleet of one plans as the robot alone, without legs.
+pub fn plan_each(fleet: &Fleet, cancel: &Cancel) -> Result<Vec<RobotPlan>> {
     let members = fleet.members()?;
-    let plan =
-        |s: &Scenario| plan_with_observer(s, &mut |_| std::ops::ControlFlow::Continue(()), cancel);
-    if members.len() == 1 {
-        return Ok(vec![plan(&members[0])?]);
+    if members.len() > 1 {
+        return plan_robots(fleet, &members, cancel);
     }
-    let pool = planning_pool(fleet)?;
-    let one = |i: usize| -> Result<PlanResult> {
-        let mut member = members[i].clone();
-        member.planner.threads = 1;
-        let around = around_others(&member, &members, i);
-        let planned = plan(&around)?;
-        if planned.feasible() {
-            return Ok(planned);
-        }
-        plan(&member)
-    };
-    pool.install(|| {
-        use rayon::prelude::*;
-        (0..members.len()).into_par_iter().map(one).collect()
-    })
+    let plan = plan_with_observer(
+        &members[0],
+        &mut |_| std::ops::ControlFlow::Continue(()),
+        cancel,
+    )?;
+    Ok(vec![RobotPlan {
+        name: fleet.robot_name(0),
+        plan,
+        around_others: false,
+        reverse_out: None,
+        reverse_in: None,
+        timed: None,
+    }])
 }
 
-/// Each robot's scenario as its run reads it: in a fleet of several, the other robots
+/// Each robot's scenario as its run reads it (its `forward` problem, between its
+/// staging poses): in a fleet of several, the other robots
 /// are movers after the scenario's own (every robot's entry in every list, its own one
 /// never present to itself), each shaped as that robot and sharing its intent; a mover
 /// without a size of its own takes the first robot's, the same in every run.
-fn seen_by_each(members: &[Scenario]) -> Vec<Scenario> {
+fn seen_by_each(members: &[Scenario], forward: &[Scenario]) -> Vec<Scenario> {
     if members.len() == 1 {
-        return members.to_vec();
+        return forward.to_vec();
     }
     let first = &members[0].robot;
     let sized: Vec<MovingObstacle> = (members[0].moving_obstacles.iter())
@@ -255,7 +272,7 @@ fn seen_by_each(members: &[Scenario]) -> Vec<Scenario> {
         })
         .collect();
     let robots: Vec<MovingObstacle> = members.iter().map(as_mover).collect();
-    members
+    forward
         .iter()
         .map(|m| {
             let mut seen = m.clone();
@@ -311,7 +328,11 @@ struct Lockstep {
 
 impl Lockstep {
     /// Every robot at its start (a robot without a path stands there for good).
-    fn start(robots: &mut [Stepper], members: &[Scenario], together: bool) -> Result<Self> {
+    fn start(
+        robots: &mut [Stepper],
+        (members, staging): (&[Scenario], &[Staging]),
+        together: bool,
+    ) -> Result<Self> {
         let n = members[0].moving_obstacles.len();
         let traffic = if together {
             Traffic::with_robots(&members[0], members.len())
@@ -325,11 +346,17 @@ impl Lockstep {
             robots_from: n,
             together,
         };
-        for (robot, member) in robots.iter_mut().zip(members) {
+        for ((robot, member), (out, into)) in robots.iter_mut().zip(members).zip(staging) {
             let plan = robot.result.global_plan.clone();
             match robot.route_of(&plan)? {
                 Some(route) => {
-                    let mut course = robot.course(route)?;
+                    let ends = |leg: &ReverseLeg| (leg.from, leg.to);
+                    let legs =
+                        robot.legs_of(route, out.as_ref().map(ends), into.as_ref().map(ends))?;
+                    let mut course = robot.course_of(legs)?;
+                    if course.has_legs() {
+                        robot.begin_leg(&course);
+                    }
                     if together {
                         // parked side by side, a fleet starts at rest (a robot alone
                         // starts at cruise speed, as the paper's does)
@@ -362,7 +389,7 @@ impl Lockstep {
             let mut truths = vec![None; robots.len()];
             let mut ended = Vec::new();
             for (i, robot) in robots.iter_mut().enumerate() {
-                let Some(course) = &self.courses[i] else {
+                let Some(course) = self.courses[i].as_mut() else {
                     continue;
                 };
                 match robot.observe(course, &self.traffic) {
@@ -430,48 +457,104 @@ impl Lockstep {
         }
     }
 
-    /// Every running robot's stop line for the step (the arrival rule, docs/fleet.md):
-    /// where its goal rectangle comes within its clearance of another running robot's
-    /// remaining route (that route's part within a few lengths of the goal), the last
-    /// arc before the goal, not behind the robot, that leaves it clear.
+    /// Every running robot's stop line for the step (docs/fleet.md): the nearest of
+    /// - the arrival rule's: where its goal rectangle comes within its clearance of another
+    ///   running robot's remaining route (that route's part within a few lengths of the
+    ///   goal), the last arc before the goal, not behind the robot, that leaves it clear;
+    /// - the rule of the way: where its route ahead comes within its clearance of the
+    ///   rest of the way of a running robot earlier in the fleet's order, the last arc
+    ///   before it does (where it is not in that one's way already).
     fn set_stop_lines(&self, robots: &mut [Stepper], running: &[usize]) {
         if !self.together {
             return;
         }
-        let lines: Vec<Option<(f64, usize)>> = (running.iter())
-            .map(|&i| self.stop_line(robots, running, i))
+        let lines: Vec<Option<StopLine>> = (running.iter())
+            .map(|&i| {
+                let goal = self.stop_line(robots, running, i);
+                let way = self.way_line(robots, running, i);
+                match (goal, way) {
+                    (Some(g), Some(w)) => Some(if w.at < g.at { w } else { g }),
+                    (g, w) => g.or(w),
+                }
+            })
             .collect();
         for (&i, line) in running.iter().zip(lines) {
             robots[i].hold_short(line);
         }
     }
 
-    /// Robot `i`'s stop line (see [`Lockstep::set_stop_lines`]): the arc and the mover
-    /// entry of the robot it holds short for.
-    fn stop_line(&self, robots: &[Stepper], running: &[usize], i: usize) -> Option<(f64, usize)> {
+    /// Robot `j`'s poses along the rest of its way (its route, then its legs after it),
+    /// `reach` ahead at most, every quarter of its length (or its route's spacing, if
+    /// coarser).
+    fn route_ahead(&self, robots: &[Stepper], j: usize, reach: f64) -> Vec<Pose2> {
+        let Some(theirs) = self.courses[j].as_ref() else {
+            return Vec::new();
+        };
+        let (other, _, spacing) = robots[j].arrival_geometry();
+        theirs.poses_ahead(spacing.max(0.25 * other.length), reach)
+    }
+
+    /// Robot `i`'s stop line by the rule of the way (see [`Lockstep::set_stop_lines`]).
+    fn way_line(&self, robots: &[Stepper], running: &[usize], i: usize) -> Option<StopLine> {
         let mine = self.courses[i].as_ref()?;
         let (footprint, keep, _) = robots[i].arrival_geometry();
+        let max_decel = robots[i].body().1.max_decel;
         let route = mine.route();
-        let (_, max_decel) = robots[i].body();
+        let ahead = mine.v * mine.v / (2.0 * max_decel) + WAY_AHEAD * footprint.length;
+        let step = 0.25 * footprint.length;
+        let cuboid = footprint.cuboid();
+        let mut line: Option<StopLine> = None;
+        for &j in running.iter().filter(|&&j| j < i) {
+            let (other, _, _) = robots[j].arrival_geometry();
+            // the rest of its way, all of it: it drives on before this robot does
+            let samples: Vec<Isometry2<f64>> = (self.route_ahead(robots, j, f64::INFINITY).iter())
+                .map(|p| other.isometry(p))
+                .collect();
+            let other_cuboid = other.cuboid();
+            let clear = |s: f64| {
+                let iso = footprint.isometry(&route.pose_at(s));
+                (samples.iter()).all(|o| rect_distance(&iso, &cuboid, o, &other_cuboid) >= keep)
+            };
+            if !clear(mine.s) {
+                continue; // in its way already: drive on out of it
+            }
+            let end = route.length().min(mine.s + ahead);
+            let first = (1..)
+                .map(|k| mine.s + k as f64 * step)
+                .take_while(|&s| s <= end)
+                .find(|&s| !clear(s));
+            if let Some(conflict) = first {
+                let at = (conflict - step).max(mine.s);
+                if line.as_ref().is_none_or(|l| at < l.at) {
+                    line = Some(StopLine {
+                        at,
+                        robot: self.robots_from + j,
+                        why: HoldFor::Way,
+                    });
+                }
+            }
+        }
+        line
+    }
+
+    /// Robot `i`'s stop line by the arrival rule (see [`Lockstep::set_stop_lines`]).
+    fn stop_line(&self, robots: &[Stepper], running: &[usize], i: usize) -> Option<StopLine> {
+        // only the last leg ends at the goal
+        let mine = self.courses[i].as_ref().filter(|c| c.on_last_leg())?;
+        let (footprint, keep, _) = robots[i].arrival_geometry();
+        let route = mine.route();
+        let max_decel = robots[i].body().1.max_decel;
         // the other's route counts within a few lengths of the goal, and the braking
         let reach = mine.v * mine.v / (2.0 * max_decel) + 4.0 * footprint.length;
         let goal = route.pose_at(route.length());
         let cuboid = footprint.cuboid();
-        let mut line: Option<(f64, usize)> = None;
+        let mut line: Option<StopLine> = None;
         for &j in running.iter().filter(|&&j| j != i) {
-            let Some(theirs) = self.courses[j].as_ref() else {
-                continue;
-            };
-            let (other, _, spacing) = robots[j].arrival_geometry();
+            let (other, _, _) = robots[j].arrival_geometry();
             let near = footprint.reach() + other.reach() + keep + reach;
-            let their_route = theirs.route();
-            let step = spacing.max(0.25 * other.length);
-            let samples: Vec<_> = (0..)
-                .map(|k| theirs.s + k as f64 * step)
-                .take_while(|&s| s <= their_route.length())
-                .map(|s| their_route.pose_at(s))
+            let samples: Vec<_> = (self.route_ahead(robots, j, f64::INFINITY).iter())
                 .filter(|p| (p.position() - goal.position()).norm() <= near)
-                .map(|p| other.isometry(&p))
+                .map(|p| other.isometry(p))
                 .collect();
             if samples.is_empty() {
                 continue;
@@ -483,8 +566,12 @@ impl Lockstep {
             };
             let held = hold_short_at(route, mine.s, 0.25 * footprint.length, &clear);
             if let Some(at) = held {
-                if line.is_none_or(|(s, _)| at < s) {
-                    line = Some((at, self.robots_from + j));
+                if line.as_ref().is_none_or(|l| at < l.at) {
+                    line = Some(StopLine {
+                        at,
+                        robot: self.robots_from + j,
+                        why: HoldFor::Goal,
+                    });
                 }
             }
         }
@@ -502,9 +589,10 @@ impl Lockstep {
             Some(course) => {
                 let route = course.shared_route();
                 let profile = robot.profile(course, a);
-                let (footprint, max_decel) = robot.body();
+                let (footprint, limits) = robot.body();
+                let motion = (profile, robot.stop_line().map(|l| l.at));
                 self.traffic
-                    .publish(entry, (&route, t), profile, (footprint.reach(), max_decel));
+                    .publish(entry, (&route, t), motion, (footprint.reach(), limits));
             }
             None => {
                 if let Some(pose) = self.ended[i] {
@@ -543,13 +631,13 @@ impl Lockstep {
             (Some(course), _) => robot.road_user(course),
             (None, pose) => {
                 let pose = pose.unwrap_or_else(|| Pose2::new(0.0, 0.0, 0.0));
-                let (footprint, max_decel) = robot.body();
+                let (footprint, limits) = robot.body();
                 RoadUser {
                     pose,
                     footprint,
                     velocity: pose.heading() * 0.0,
                     role: Role::Robot,
-                    max_decel,
+                    max_decel: limits.max_decel,
                 }
             }
         }

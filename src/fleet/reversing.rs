@@ -111,19 +111,30 @@ fn staged_by(
             to: goal,
         })
         .filter(|leg| straight_clear(&ahead, leg, d_safe));
+    let forward = forward_between(member, out.as_ref(), into.as_ref());
+    Ok((out, forward, into))
+}
+
+/// `member`'s forward problem between the staging poses of legs `out` and `into`: from
+/// where the first ends to where the second begins (its own start and goal without).
+pub fn forward_between(
+    member: &Scenario,
+    out: Option<&ReverseLeg>,
+    into: Option<&ReverseLeg>,
+) -> Scenario {
     let mut forward = member.clone();
     let as_pose = |p: &Pose2| Pose {
         x: p.x,
         y: p.y,
         theta: p.theta,
     };
-    if let Some(leg) = &out {
+    if let Some(leg) = out {
         forward.start = as_pose(&leg.to);
     }
-    if let Some(leg) = &into {
+    if let Some(leg) = into {
         forward.goal = as_pose(&leg.from);
     }
-    Ok((out, forward, into))
+    forward
 }
 
 /// The farthest pose straight behind `pose`, in steps of [`BACK_STEP`] up to `reach`,

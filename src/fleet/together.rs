@@ -120,8 +120,6 @@ pub fn plan_together(fleet: &Fleet) -> Result<FleetPlan> {
 /// ([`crate::Error::Interrupted`]).
 pub fn plan_together_cancellable(fleet: &Fleet, cancel: &Cancel) -> Result<FleetPlan> {
     let started = Instant::now();
-    let plan =
-        |s: &Scenario| plan_with_observer(s, &mut |_| std::ops::ControlFlow::Continue(()), cancel);
     if let Some((i, m)) =
         (fleet.moving_obstacles.iter().enumerate()).find(|(_, m)| m.behaviour != Behaviour::Replay)
     {
@@ -135,55 +133,7 @@ pub fn plan_together_cancellable(fleet: &Fleet, cancel: &Cancel) -> Result<Fleet
         ));
     }
     let members = fleet.members()?;
-    // several robots' paths are planned two at a time, each GA on one thread: a GA's
-    // generation is short, and two threads score one only 1.2-1.5 times as fast (a path
-    // does not depend on the thread count); a fleet of one plans as the robot alone
-    let together = members.len() > 1;
-    let pool = planning_pool(fleet)?;
-    let one = |i: usize| -> Result<RobotPlan> {
-        let mut member = members[i].clone();
-        if together {
-            member.planner.threads = 1;
-        }
-        let path_between = |(out, forward, into): Staged| -> Result<RobotPlan> {
-            let around = around_others(&forward, &members, i);
-            let planned = plan(&around)?;
-            let (plan, around_others) = if planned.feasible() {
-                (planned, true)
-            } else {
-                (plan(&forward)?, false)
-            };
-            Ok(RobotPlan {
-                name: fleet.robot_name(i),
-                plan,
-                around_others,
-                reverse_out: out,
-                reverse_in: into,
-                timed: None,
-            })
-        };
-        let first = path_between(staged(&member)?)?;
-        if first.plan.feasible() || first.plan.status == PlanStatus::Timeout {
-            return Ok(first);
-        }
-        // no forward path between the poses: room to start from and to arrive in
-        let far = staged_far(&member, FAR_BACK * member.robot.turning_radius())?;
-        if far.0 == first.reverse_out && far.2 == first.reverse_in {
-            return Ok(first);
-        }
-        let second = path_between(far)?;
-        Ok(if second.plan.feasible() {
-            second
-        } else {
-            first
-        })
-    };
-    let planned: Vec<Result<RobotPlan>> = pool.install(|| {
-        use rayon::prelude::*;
-        (0..members.len()).into_par_iter().map(one).collect()
-    });
-    // the first robot's error, whichever finished first
-    let mut robots: Vec<RobotPlan> = planned.into_iter().collect::<Result<_>>()?;
+    let mut robots = plan_robots(fleet, &members, cancel)?;
     let no_path: Vec<String> = (robots.iter())
         .filter(|r| !r.plan.feasible())
         .map(|r| {
@@ -253,6 +203,69 @@ pub fn plan_together_cancellable(fleet: &Fleet, cancel: &Cancel) -> Result<Fleet
         reason,
         elapsed_s: started.elapsed().as_secs_f64(),
     })
+}
+
+/// Every robot's path by the method, with the straight reversing legs its start and goal
+/// need (`reversing.rs`): planned around the other robots' start and goal rectangles
+/// where that finds one, else around the world alone; where no forward path joins the
+/// poses, staged further back. Two robots at a time, each GA on one thread (a fleet of
+/// one plans as the robot alone). What both ways of coordinating start from.
+pub(super) fn plan_robots(
+    fleet: &Fleet,
+    members: &[Scenario],
+    cancel: &Cancel,
+) -> Result<Vec<RobotPlan>> {
+    let plan =
+        |s: &Scenario| plan_with_observer(s, &mut |_| std::ops::ControlFlow::Continue(()), cancel);
+    // several robots' paths are planned two at a time, each GA on one thread: a GA's
+    // generation is short, and two threads score one only 1.2-1.5 times as fast (a path
+    // does not depend on the thread count); a fleet of one plans as the robot alone
+    let together = members.len() > 1;
+    let pool = planning_pool(fleet)?;
+    let one = |i: usize| -> Result<RobotPlan> {
+        let mut member = members[i].clone();
+        if together {
+            member.planner.threads = 1;
+        }
+        let path_between = |(out, forward, into): Staged| -> Result<RobotPlan> {
+            let around = around_others(&forward, members, i);
+            let planned = plan(&around)?;
+            let (plan, around_others) = if planned.feasible() {
+                (planned, true)
+            } else {
+                (plan(&forward)?, false)
+            };
+            Ok(RobotPlan {
+                name: fleet.robot_name(i),
+                plan,
+                around_others,
+                reverse_out: out,
+                reverse_in: into,
+                timed: None,
+            })
+        };
+        let first = path_between(staged(&member)?)?;
+        if first.plan.feasible() || first.plan.status == PlanStatus::Timeout {
+            return Ok(first);
+        }
+        // no forward path between the poses: room to start from and to arrive in
+        let far = staged_far(&member, FAR_BACK * member.robot.turning_radius())?;
+        if far.0 == first.reverse_out && far.2 == first.reverse_in {
+            return Ok(first);
+        }
+        let second = path_between(far)?;
+        Ok(if second.plan.feasible() {
+            second
+        } else {
+            first
+        })
+    };
+    let planned: Vec<Result<RobotPlan>> = pool.install(|| {
+        use rayon::prelude::*;
+        (0..members.len()).into_par_iter().map(one).collect()
+    });
+    // the first robot's error, whichever finished first
+    planned.into_iter().collect()
 }
 
 /// A robot's way: its legs `(route, reverse)` and the largest curvature of any.

@@ -7,7 +7,7 @@
 use super::event::What;
 use super::event_data::{SpeedCause, SpeedCommand};
 use super::handoff::event;
-use super::state::Stepper;
+use super::state::{HoldFor, Stepper, StopLine};
 use crate::path::Route;
 
 impl Stepper<'_> {
@@ -15,38 +15,26 @@ impl Stepper<'_> {
     /// the stop line, if one is set, or the hardest braking where none can; an event where
     /// the robot starts holding short.
     pub(super) fn held_short(&mut self, t: f64, s: f64, v: f64, a: f64) -> f64 {
-        let Some((line, robot)) = self.robot.stop_line else {
+        let Some(StopLine {
+            at: line,
+            robot,
+            why,
+        }) = self.robot.stop_line
+        else {
             self.robot.holding_for = None;
             return a;
         };
-        let stops_before = |a: f64| {
-            let p = self.view().profile(s, v, a);
-            p.at(p.duration()).0 <= line + 1e-9
-        };
-        if stops_before(a) {
+        let Some(held) = self.stopping_before(s, v, a, line) else {
             return a;
-        }
-        let brake = -self.env.limits.max_decel;
-        // the largest acceleration that stops before the line, by bisection
-        let held = if stops_before(brake) {
-            let (mut lo, mut hi) = (brake, a);
-            for _ in 0..40 {
-                let mid = 0.5 * (lo + hi);
-                if stops_before(mid) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            lo
-        } else {
-            brake
         };
         if self.robot.holding_for != Some(robot) {
             self.robot.holding_for = Some(robot);
             let what = What::Speed {
                 command: SpeedCommand::Hold { speed: v },
-                cause: SpeedCause::ArrivalHeld { stop_at: line },
+                cause: match why {
+                    HoldFor::Goal => SpeedCause::ArrivalHeld { stop_at: line },
+                    HoldFor::Way => SpeedCause::GivesWay { stop_at: line },
+                },
             };
             self.result.events.push(event(t, Some(robot), None, what));
         }

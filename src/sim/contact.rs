@@ -30,9 +30,9 @@ use crate::path::Route;
 use crate::world::World;
 
 /// Conservative-advancement iterations along one profile at most.
-const MAX_ADVANCES: usize = 10_000;
+pub(super) const MAX_ADVANCES: usize = 10_000;
 /// The gap that counts as contact, in units of the robot's smaller side.
-const CONTACT_SLIVER: f64 = 1e-3;
+pub(super) const CONTACT_SLIVER: f64 = 1e-3;
 
 /// What a contact query covers.
 #[derive(Debug, Clone, Copy, PartialEq)]

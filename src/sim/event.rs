@@ -69,6 +69,14 @@ pub enum What {
         /// Whether a static one.
         with_static: bool,
     },
+    /// A fleet robot begins a leg of its way (`legs.rs`): backing straight, or forward
+    /// along its path.
+    Leg {
+        /// Whether it backs along it.
+        reversing: bool,
+        /// The leg's length.
+        length: f64,
+    },
     /// The robot reached the goal.
     Goal,
     /// `t_max` passed.
@@ -107,6 +115,7 @@ impl Event {
             What::Resume(_) => EventKind::Resume,
             What::Cleared { .. } => EventKind::Cleared,
             What::Collision { .. } => EventKind::Collision,
+            What::Leg { .. } => EventKind::Leg,
             What::Goal => EventKind::Goal,
             What::Timeout { .. } => EventKind::Timeout,
         }

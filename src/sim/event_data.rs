@@ -38,6 +38,8 @@ pub enum EventKind {
     Cleared,
     /// The robot touched an obstacle.
     Collision,
+    /// A fleet robot begins a leg of its way: backing, or forward along its path.
+    Leg,
     /// The robot reached the goal.
     Goal,
     /// `t_max` passed.
@@ -61,6 +63,7 @@ impl EventKind {
             EventKind::Resume => "resume",
             EventKind::Cleared => "cleared",
             EventKind::Collision => "collision",
+            EventKind::Leg => "leg",
             EventKind::Goal => "goal",
             EventKind::Timeout => "timeout",
         }
@@ -144,6 +147,12 @@ pub enum SpeedCause {
     /// A fleet robot holds short of its goal, which another robot's route still crosses
     /// (docs/fleet.md, the arrival rule): it stops before this arc of its route.
     ArrivalHeld {
+        /// The arc it stops before.
+        stop_at: f64,
+    },
+    /// A fleet robot holds short of another's route ahead, which comes first (docs/fleet.md,
+    /// the rule of the way): it stops before this arc of its route.
+    GivesWay {
         /// The arc it stops before.
         stop_at: f64,
     },
@@ -329,6 +338,9 @@ pub struct Unavoidable {
 pub enum UnavoidableCause {
     /// Braking at the hardest at once is still hit while moving.
     BrakingHitWhileMoving,
+    /// Backing along a straight leg, the robot has no escape: braking leaves it standing
+    /// where the mover would touch it.
+    Backing,
     /// No escape keeps clear of every sensed mover.
     NoEscape {
         /// The widest shift tried, to either side.
@@ -343,6 +355,7 @@ impl Unavoidable {
     pub fn cause_str(&self) -> &'static str {
         match self.cause {
             UnavoidableCause::BrakingHitWhileMoving => "braking_hit_while_moving",
+            UnavoidableCause::Backing => "backing",
             UnavoidableCause::NoEscape { .. } => "no_escape",
         }
     }

@@ -70,6 +70,9 @@ impl Event {
             What::Collision { with_static } => {
                 json!({ "touched": if *with_static { "static" } else { "mover" } })
             }
+            What::Leg { reversing, length } => {
+                json!({ "reversing": reversing, "length": length })
+            }
             What::Goal => json!({}),
             What::Timeout { t_max } => json!({ "t_max": t_max }),
         };
@@ -88,7 +91,7 @@ impl Unavoidable {
                 widest_shift,
                 max_speed,
             } => (Some(widest_shift), Some(max_speed)),
-            UnavoidableCause::BrakingHitWhileMoving => (None, None),
+            UnavoidableCause::BrakingHitWhileMoving | UnavoidableCause::Backing => (None, None),
         };
         json!({
             "t": self.t, "obstacle": self.obstacle, "within": self.within,
@@ -115,6 +118,7 @@ fn speed_fields(command: &SpeedCommand, cause: &SpeedCause) -> Value {
         }
         SpeedCause::RouteSuffices { speed } => ("route_suffices", None, None, None, Some(*speed)),
         SpeedCause::ArrivalHeld { .. } => ("arrival_held", None, None, None, None),
+        SpeedCause::GivesWay { .. } => ("gives_way", None, None, None, None),
     };
     let held = match command {
         SpeedCommand::Hold { speed } => Some(*speed),

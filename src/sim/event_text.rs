@@ -51,6 +51,9 @@ impl Event {
                     "holds short of its goal at arc {stop_at:.2}: the obstacle's route still \
                      crosses it"
                 ),
+                SpeedCause::GivesWay { stop_at } => {
+                    format!("gives way at arc {stop_at:.2}: the obstacle's route ahead comes first")
+                }
             },
             What::SafetyBrake {
                 overridden,
@@ -88,6 +91,14 @@ impl Event {
             }
             What::Collision { with_static: true } => "the robot touched a static obstacle".into(),
             What::Collision { with_static: false } => "the robot touched a moving obstacle".into(),
+            What::Leg {
+                reversing: true,
+                length,
+            } => format!("backs {length:.2} straight"),
+            What::Leg {
+                reversing: false,
+                length,
+            } => format!("drives its path forward, {length:.2} long"),
             What::Goal => format!("goal reached at t = {:.2} s", self.t),
             What::Timeout { t_max } => format!("t_max = {t_max:.1} s reached"),
         }
@@ -140,6 +151,10 @@ impl Unavoidable {
             UnavoidableCause::BrakingHitWhileMoving => format!(
                 "obstacle {j} can touch the robot in {when:.2} s while it still moves, even \
                  braking at its hardest from t = {t:.2} s"
+            ),
+            UnavoidableCause::Backing => format!(
+                "obstacle {j} would touch the robot in {when:.2} s, and backing along a \
+                 straight leg it has no escape: braking leaves it standing in the way"
             ),
             UnavoidableCause::NoEscape {
                 widest_shift,

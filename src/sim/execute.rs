@@ -7,6 +7,7 @@ use super::contact::Touch;
 use super::event::What;
 use super::event_data::{EscapeWhy, Manoeuvre, ResumeWhy, Unavoidable};
 use super::handoff::{event, Carried, Decision, Guarded, Override, ReplanRecord, Sensed};
+use super::legs::body_pose;
 use super::result::Outcome;
 use super::sensing::Perception;
 use super::state::Stepper;
@@ -26,9 +27,16 @@ impl Stepper<'_> {
         t: f64,
         (route, s): (&Route, f64),
         v: f64,
+        reversing: bool,
         movers: &[Option<Mover>],
     ) {
         let pose = route.pose_at(s);
+        // a reversing leg is recorded as the body backs: its pose, its speed negative
+        let (pose, v) = if reversing {
+            (body_pose(&pose, &self.env.footprint), -v)
+        } else {
+            (pose, v)
+        };
         self.result.trajectory.push(t, &pose);
         self.result.speed.push(v);
         let wheelbase = self.env.scenario.robot.wheelbase;

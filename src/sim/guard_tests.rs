@@ -115,9 +115,14 @@ fn a_parked_car_within_braking_reach_makes_the_safety_brake_override_the_command
     let mut sim = stepper(&near, &world, &cancel);
     let route = straight();
     let seen = known(&mut sim, &route, 0.0, 0.0);
-    let guarded =
-        sim.view()
-            .passive_guard(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
+    let guarded = sim.view().passive_guard(
+        1.0,
+        0.0,
+        (&route, 0.0),
+        &route.pose_at(0.0),
+        1.0,
+        (&seen, &[]),
+    );
     assert!(
         matches!(guarded.over, Override::SafetyBrake { obstacle: 0, overridden, .. } if overridden == 1.0),
         "{guarded:?}"
@@ -137,9 +142,14 @@ fn a_parked_car_within_braking_reach_makes_the_safety_brake_override_the_command
     let world = World::new(&far).unwrap();
     let mut sim = stepper(&far, &world, &cancel);
     let seen = known(&mut sim, &route, 0.0, 0.0);
-    let guarded =
-        sim.view()
-            .passive_guard(1.0, 0.0, (&route, 0.0), &route.pose_at(0.0), 1.0, &seen);
+    let guarded = sim.view().passive_guard(
+        1.0,
+        0.0,
+        (&route, 0.0),
+        &route.pose_at(0.0),
+        1.0,
+        (&seen, &[]),
+    );
     assert_eq!((guarded.a, &guarded.over), (1.0, &Override::Safe));
     assert!(guarded.unavoidable.is_none());
 }
@@ -309,9 +319,14 @@ fn with_nothing_in_view_every_guard_keeps_the_command() {
     let mut route = straight();
     let seen = known(&mut sim, &route, 1.0, 0.0);
     assert!(seen.is_empty());
-    let guarded =
-        sim.view()
-            .passive_guard(0.5, 0.0, (&route, 1.0), &route.pose_at(1.0), 1.0, &seen);
+    let guarded = sim.view().passive_guard(
+        0.5,
+        0.0,
+        (&route, 1.0),
+        &route.pose_at(1.0),
+        1.0,
+        (&seen, &[]),
+    );
     assert_eq!((guarded.a, &guarded.over), (0.5, &Override::Safe));
     let (over, a) = active(&mut sim, 0.5, 0.0, (&mut route, 1.0), 1.0, &seen);
     assert_eq!((over, a), (Override::Keep, 0.5));
@@ -428,7 +443,9 @@ fn drive_guarded(
     for _ in 0..steps {
         let seen = known(sim, route, s, t);
         let pose = route.pose_at(s);
-        let passive = sim.view().passive_guard(a, t, (route, s), &pose, v, &seen);
+        let passive = sim
+            .view()
+            .passive_guard(a, t, (route, s), &pose, v, (&seen, &[]));
         let a = sim.apply(t, passive, route, &mut planned);
         sim.settle(t, s, v);
         let guarded = sim.view().active_guard(a, t, route, s, v, &seen).unwrap();

@@ -29,6 +29,8 @@ mod execute;
 #[cfg(test)]
 mod guard_tests;
 mod handoff;
+mod intent;
+mod legs;
 mod manoeuvre;
 mod memory;
 mod motion;
@@ -64,7 +66,8 @@ use crate::scenario::Scenario;
 use crate::world::World;
 use crate::{Error, Result};
 pub(crate) use arrival::hold_short_at;
-pub(crate) use state::Stepper;
+pub use legs::REVERSE_SPEED;
+pub(crate) use state::{HoldFor, Stepper, StopLine};
 pub(crate) use step::Course;
 pub(crate) use traffic::Traffic;
 

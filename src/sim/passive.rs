@@ -3,8 +3,10 @@
 //! to brake to rest touching no sensed mover.
 
 use super::contact::first_contact_while_moving;
+use super::driven::RouteIntent;
 use super::event_data::{Unavoidable, UnavoidableCause};
 use super::handoff::{Guarded, Override, Sensed};
+use super::intent::{first_contact_with_intents, Shared};
 use super::profile::BrakingProfile;
 use super::sensing::Perception;
 use super::state::View;
@@ -64,6 +66,21 @@ impl View<'_, '_> {
         (out, tracks)
     }
 
+    /// The intents of the fleet robots among the `known` movers, with their rectangles
+    /// (`observed` holds one for every fleet robot that drives).
+    pub(super) fn intents_of<'o>(
+        &self,
+        known: &[(usize, Mover)],
+        observed: &'o [Option<RouteIntent>],
+    ) -> Vec<Shared<'o>> {
+        (known.iter())
+            .filter_map(|(i, _)| {
+                let intent = observed.get(*i)?.as_ref()?;
+                Some((*i, intent, self.env.shapes[*i]))
+            })
+            .collect()
+    }
+
     /// One control step at `a` from arc `s` at speed `v`, then braking to rest.
     pub(super) fn profile(&self, s: f64, v: f64, a: f64) -> BrakingProfile {
         let l = &self.env.limits;
@@ -83,13 +100,24 @@ impl View<'_, '_> {
         (route, s): (&Route, f64),
         pose: &Pose2,
         v: f64,
-        sensed: &[(usize, Mover)],
+        (sensed, intents): (&[(usize, Mover)], &[Shared<'_>]),
     ) -> Guarded {
         let brake = -self.env.limits.max_decel;
-        let (footprint, profile_of, seen) =
-            (self.env.footprint, |a: f64| self.profile(s, v, a), sensed);
-        let contact =
-            move |a: f64| first_contact_while_moving(route, &profile_of(a), &footprint, seen);
+        // a fleet robot that shares its route is predicted along it (`intent.rs`)
+        let movers: Vec<(usize, Mover)> = (sensed.iter())
+            .filter(|(i, _)| !intents.iter().any(|(j, _, _)| j == i))
+            .copied()
+            .collect();
+        let (footprint, profile_of) = (self.env.footprint, |a: f64| self.profile(s, v, a));
+        let contact = |a: f64| {
+            let profile = profile_of(a);
+            let mover = first_contact_while_moving(route, &profile, &footprint, &movers);
+            let robot = first_contact_with_intents(route, &profile, &footprint, intents);
+            match (mover, robot) {
+                (Some(m), Some(r)) => Some(if r.1 < m.1 { r } else { m }),
+                (m, r) => m.or(r),
+            }
+        };
         let threat = if a > brake { contact(a) } else { None };
         // even braking at once: asked only when the command brakes or must be overridden
         let when_braking = (a <= brake || threat.is_some())

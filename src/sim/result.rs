@@ -98,11 +98,12 @@ pub struct SimResult {
     pub time_to_goal: Option<f64>,
     /// Smallest distance between the robot's rectangle and a moving obstacle's.
     pub min_separation: f64,
-    /// Largest distance of the robot's reference point from the global path.
+    /// Largest distance of the robot's reference point from the global path (its
+    /// reversing legs, off the path by design, not counted).
     pub max_path_deviation: f64,
     /// The robot's poses, one per step.
     pub trajectory: Track,
-    /// Speed per step.
+    /// Speed per step: negative where a fleet robot backs along a reversing leg.
     pub speed: Vec<f64>,
     /// Steering angle per step, `atan(wheelbase · κ)`.
     pub steer: Vec<f64>,

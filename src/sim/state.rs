@@ -103,7 +103,7 @@ pub(super) struct RobotState {
     pub(super) replans: Vec<Replan>,
     /// In a fleet, the arc the robot must stop before, and the mover entry (a robot) whose
     /// route still crosses its goal (see `arrival.rs`).
-    pub(super) stop_line: Option<(f64, usize)>,
+    pub(super) stop_line: Option<StopLine>,
     /// The robot it holds short of its goal for, while it does.
     pub(super) holding_for: Option<usize>,
     /// Which movers stand for good, as they said (a fleet robot whose run is over):
@@ -212,15 +212,20 @@ impl<'a> Stepper<'a> {
         self.robot.standing_since
     }
 
-    /// The robot's rectangle and hardest braking, as the fleet's other robots are told.
-    pub(crate) fn body(&self) -> (Footprint, f64) {
-        (self.env.footprint, self.env.limits.max_decel)
+    /// The robot's rectangle and speed limits, as the fleet's other robots are told.
+    pub(crate) fn body(&self) -> (Footprint, SpeedLimits) {
+        (self.env.footprint, self.env.limits)
     }
 
     /// The stop line for the next step: the arc to stop before, for mover entry `robot`
     /// whose route crosses the goal; `None` to drive on to the goal.
-    pub(crate) fn hold_short(&mut self, line: Option<(f64, usize)>) {
+    pub(crate) fn hold_short(&mut self, line: Option<StopLine>) {
         self.robot.stop_line = line;
+    }
+
+    /// The stop line of the step under way, if one is set.
+    pub(crate) fn stop_line(&self) -> Option<StopLine> {
+        self.robot.stop_line
     }
 
     /// The robot's rectangle, its clearance to keep from another robot's route where it
@@ -235,6 +240,26 @@ impl<'a> Stepper<'a> {
     pub(crate) fn parked(&mut self, i: usize) {
         self.robot.parked[i] = true;
     }
+}
+
+/// Where a fleet robot stops for the step, and for whom (docs/fleet.md).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StopLine {
+    /// The arc of its route it stops before.
+    pub(crate) at: f64,
+    /// The mover entry (a robot) it holds short for.
+    pub(crate) robot: usize,
+    /// Which rule asks it.
+    pub(crate) why: HoldFor,
+}
+
+/// The rule a stop line is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum HoldFor {
+    /// Its goal, which the other's route still crosses (the arrival rule).
+    Goal,
+    /// The other's route ahead, which comes first (the rule of the way).
+    Way,
 }
 
 /// The escape being driven: its speed policy along the route it put in place.

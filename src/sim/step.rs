@@ -7,11 +7,14 @@
 //! conservative advancement looks for a contact a coarse step would skip; the reactive
 //! movers choose their motion at each step's start (`traffic.rs`).
 
+use std::collections::VecDeque;
 use std::sync::Arc;
 
 use super::contact::{contact_in_step, touches, ContactOptions};
+use super::driven::RouteIntent;
 use super::event::What;
 use super::handoff::event;
+use super::legs::{rests_at_end, Leg, REVERSE_SPEED};
 use super::profile::BrakingProfile;
 use super::result::Outcome;
 use super::state::Stepper;
@@ -23,6 +26,14 @@ use crate::path::Route;
 use crate::scenario::MAX_SIM_STEPS;
 use crate::traffic::{RoadUser, Role};
 use crate::{Error, Result};
+
+/// What a step starts from: the movers present, where they truly are, and what each
+/// fleet robot that drives shares of its motion (`intent.rs`).
+#[derive(Debug, Clone)]
+pub(crate) struct Observed {
+    movers: Vec<Option<Mover>>,
+    intents: Vec<Option<RouteIntent>>,
+}
 
 /// Where one robot's run stands between two steps: the global path, the route it
 /// drives now (a detour or an escape changes it) and the path its detours rejoin, its
@@ -37,9 +48,18 @@ pub(crate) struct Course {
     pub(crate) v: f64,
     pub(crate) t: f64,
     t_max: f64,
+    /// Whether the route driven now is a reversing leg (`legs.rs`).
+    pub(super) reversing: bool,
+    /// The legs still to drive after this one, each begun at rest where it ends.
+    then: VecDeque<Leg>,
 }
 
 impl Course {
+    /// Whether the way has more than the leg driven now (`legs.rs`).
+    pub(crate) fn has_legs(&self) -> bool {
+        self.reversing || !self.then.is_empty()
+    }
+
     /// The route driven now.
     pub(crate) fn route(&self) -> &Route {
         &self.route
@@ -53,9 +73,63 @@ impl Course {
         Arc::clone(&self.shared)
     }
 
-    /// The robot's pose now.
+    /// The robot's pose now (for a reversing leg, the pose of the forward drive that
+    /// sweeps the same rectangle: `legs.rs`).
     pub(crate) fn pose(&self) -> Pose2 {
         self.route.pose_at(self.s)
+    }
+
+    /// The robot's poses from where it is along the rest of its way (the route driven
+    /// now, then the legs after it), every `step`, `reach` ahead at most (for a reversing
+    /// leg, the poses of the forward drive that sweeps the same rectangles).
+    pub(crate) fn poses_ahead(&self, step: f64, reach: f64) -> Vec<Pose2> {
+        let mut poses = Vec::new();
+        let mut left = reach;
+        let legs =
+            std::iter::once((&self.route, self.s)).chain(self.then.iter().map(|l| (&l.route, 0.0)));
+        for (route, from) in legs {
+            let end = route.length().min(from + left);
+            poses.extend(
+                (0..)
+                    .map(|k| from + k as f64 * step)
+                    .take_while(|&s| s <= end)
+                    .map(|s| route.pose_at(s)),
+            );
+            left -= end - from;
+            if left <= 0.0 {
+                break;
+            }
+        }
+        poses
+    }
+
+    /// Whether the leg driven now is the way's last: its end is the goal.
+    pub(crate) fn on_last_leg(&self) -> bool {
+        self.then.is_empty()
+    }
+
+    /// Whether the leg driven now ends at rest: a reversing leg, or one another follows.
+    fn stops_at_end(&self) -> bool {
+        self.reversing || !self.then.is_empty()
+    }
+
+    /// The next leg, where the one driven now is over (at its end, at rest): true where
+    /// there was one.
+    fn next_leg(&mut self) -> bool {
+        if !self.stops_at_end() || !rests_at_end(&self.route, self.s, self.v) {
+            return false;
+        }
+        let Some(leg) = self.then.pop_front() else {
+            return false;
+        };
+        if !leg.reversing {
+            self.global = leg.route.clone();
+            self.planned = leg.route.clone();
+        }
+        self.route = leg.route;
+        self.reversing = leg.reversing;
+        (self.s, self.v) = (0.0, 0.0);
+        true
     }
 }
 
@@ -67,7 +141,7 @@ impl Stepper<'_> {
         let mut course = self.course(global)?;
         loop {
             self.env.cancel.check()?;
-            let Some(truth) = self.observe(&course, &traffic) else {
+            let Some(truth) = self.observe(&mut course, &traffic) else {
                 break;
             };
             let robots = [self.road_user(&course)];
@@ -83,10 +157,29 @@ impl Stepper<'_> {
 
     /// The run along `global` before its first step: at its start, at cruise speed.
     pub(crate) fn course(&self, global: Route) -> Result<Course> {
-        let t_max = self.t_max(&global)?;
+        self.course_of(vec![Leg::forward(global)])
+    }
+
+    /// The run along `legs` (a reversing leg, the path, a reversing leg: `legs.rs`)
+    /// before its first step: at its start, at cruise speed.
+    pub(crate) fn course_of(&self, legs: Vec<Leg>) -> Result<Course> {
+        let mut then: VecDeque<Leg> = legs.into();
+        let reversed: f64 = (then.iter().filter(|l| l.reversing))
+            .map(|l| l.route.length())
+            .sum();
+        let Some(first) = then.pop_front() else {
+            return Err(Error::argument("legs", "a run drives at least one leg"));
+        };
+        let global = std::iter::once(&first)
+            .chain(&then)
+            .find(|l| !l.reversing)
+            .unwrap_or(&first)
+            .route
+            .clone();
+        let t_max = self.t_max(&global, reversed)?;
         Ok(Course {
-            shared: Arc::new(global.clone()),
-            route: global.clone(),
+            shared: Arc::new(first.route.clone()),
+            route: first.route,
             // the path detours rejoin: the global path, or one planned again on the way
             planned: global.clone(),
             global,
@@ -94,28 +187,71 @@ impl Stepper<'_> {
             v: self.env.limits.cruise,
             t: 0.0,
             t_max,
+            reversing: first.reversing,
+            then,
         })
     }
 
     /// One step at the course's time, the movers at `truth`, in its stages
     /// (docs/method.md §4): sense, decide, carry out, the guards, each applied by the
     /// executor; the acceleration to integrate.
-    pub(crate) fn step(&mut self, course: &mut Course, truth: &[Option<Mover>]) -> Result<f64> {
+    pub(crate) fn step(&mut self, course: &mut Course, truth: &Observed) -> Result<f64> {
+        if course.reversing {
+            return Ok(self.step_reversing(course, truth));
+        }
+        let a = self.step_forward(course, truth)?;
+        Ok(self.stop_at_end(course, a))
+    }
+
+    /// A step backing along a reversing leg: sensed, at the reversing speed, under the
+    /// passive-safety guard, stopping at the leg's end and short of a goal held (no
+    /// detour, escape or replan backs: the leg is a straight certified clear).
+    fn step_reversing(&mut self, course: &mut Course, truth: &Observed) -> f64 {
+        let (t, s, v) = (course.t, course.s, course.v);
+        let (route, planned) = (&mut course.route, &mut course.planned);
+        let pose = route.pose_at(s);
+        let sensed = self.view().perceive(t, &pose, &truth.movers);
+        let seen = self.sensed(v, sensed);
+        let intents = self.view().intents_of(&seen.known, &truth.intents);
+        let a = self.reversing_acceleration(v);
+        let mut passive =
+            self.view()
+                .passive_guard(a, t, (route, s), &pose, v, (&seen.known, &intents));
+        if passive.unavoidable.is_none() {
+            passive.unavoidable = self.view().backing_threat(t, (route, s), v, &seen.known);
+        }
+        let a = self.apply(t, passive, route, planned);
+        self.settle(t, s, v);
+        let a = self.held_short(t, s, v, a);
+        self.stop_at_end(course, a)
+    }
+
+    /// `a`, or less where the leg driven ends at rest and `a` would overrun its end.
+    fn stop_at_end(&self, course: &Course, a: f64) -> f64 {
+        if !course.stops_at_end() {
+            return a;
+        }
+        (self.stopping_before(course.s, course.v, a, course.route.length())).unwrap_or(a)
+    }
+
+    /// A step forward along the path (or a detour, an escape, a replan).
+    fn step_forward(&mut self, course: &mut Course, truth: &Observed) -> Result<f64> {
         let (t, s, v) = (course.t, course.s, course.v);
         let (route, planned) = (&mut course.route, &mut course.planned);
         let pose = route.pose_at(s);
         // contact is checked on the true movers, decided on the sensed ones
-        let sensed = self.view().perceive(t, &pose, truth);
+        let sensed = self.view().perceive(t, &pose, &truth.movers);
         let seen = self.sensed(v, sensed);
+        let intents = self.view().intents_of(&seen.known, &truth.intents);
         let decision = self.view().decide(t, (route, s), &pose, v, &seen.movers);
         let carried = self
             .view()
             .carry_out(&decision, t, s, &pose, &seen, route, planned)?;
         let a = self.acceleration(carried.command, v);
         self.carry(t, s, decision, carried, route);
-        let passive = self
-            .view()
-            .passive_guard(a, t, (route, s), &pose, v, &seen.known);
+        let passive =
+            self.view()
+                .passive_guard(a, t, (route, s), &pose, v, (&seen.known, &intents));
         let a = self.apply(t, passive, route, planned);
         self.settle(t, s, v);
         let active = self.view().active_guard(a, t, route, s, v, &seen.known)?;
@@ -129,6 +265,15 @@ impl Stepper<'_> {
         self.view().profile(course.s, course.v, a)
     }
 
+    /// Records that the robot begins the leg `course` drives now.
+    pub(crate) fn begin_leg(&mut self, course: &Course) {
+        let what = What::Leg {
+            reversing: course.reversing,
+            length: course.route().length(),
+        };
+        self.result.events.push(event(course.t, None, None, what));
+    }
+
     /// The step from the course's state integrated at acceleration `a`, the movers as
     /// `traffic` moves them: the course moved on to the next arc, speed and time; false
     /// where the robot touches something on the way (recorded where it does).
@@ -136,8 +281,14 @@ impl Stepper<'_> {
         let (t, s, v, route) = (course.t, course.s, course.v, &course.route);
         // the same kinematics as the safety check's: the speed stops at its bounds
         let profile = self.view().profile(s, v, a);
-        // a step that reaches the goal ends there: the run is over at that moment
-        let step = goal_within(&profile, route.length(), self.env.scenario.sim.dt);
+        // a step that reaches the goal ends there: the run is over at that moment (a
+        // leg that ends at rest stops there by itself)
+        let dt = self.env.scenario.sim.dt;
+        let step = if course.stops_at_end() {
+            dt
+        } else {
+            goal_within(&profile, route.length(), dt)
+        };
         // Between two steps as well: no contact may slip through a coarse dt.
         let (world, footprint) = (self.env.world, &self.env.footprint);
         let truth = self.truth_in_step(traffic);
@@ -145,7 +296,8 @@ impl Stepper<'_> {
         if let Some(contact) = contact_in_step(world, truth, route, footprint, t, &profile, options)
         {
             let movers = self.movers_at(traffic, contact.t);
-            self.record_pose(contact.t, (route, contact.s), contact.v, &movers);
+            let reversing = course.reversing;
+            self.record_pose(contact.t, (route, contact.s), contact.v, reversing, &movers);
             let pose = route.pose_at(contact.s);
             let touch = touches(world, &self.env.footprint, &pose, &movers);
             if self.record_touch(contact.t, touch) {
@@ -168,18 +320,20 @@ impl Stepper<'_> {
         }
     }
 
-    /// The time limit of a run along `global`: the scenario's, or three times the time
-    /// to drive it at cruise speed and half a minute; refused where the trajectory, a
+    /// The time limit of a run along `global` and reversing legs `reversed` long: the
+    /// scenario's, or three times the time to drive them (at cruise speed, and at the
+    /// reversing speed) and half a minute; refused where the trajectory, a
     /// pose a step, could not hold it.
-    fn t_max(&self, global: &Route) -> Result<f64> {
+    fn t_max(&self, global: &Route, reversed: f64) -> Result<f64> {
         let dt = self.env.scenario.sim.dt;
         let cruise = self.env.limits.cruise.max(1e-3);
+        let driven = global.length() + reversed / REVERSE_SPEED;
         let t_max = self
             .env
             .scenario
             .sim
             .t_max
-            .unwrap_or(3.0 * global.length() / cruise + 30.0);
+            .unwrap_or(3.0 * driven / cruise + 30.0);
         let steps = t_max / dt;
         if steps > MAX_SIM_STEPS as f64 {
             return Err(Error::argument(
@@ -197,25 +351,33 @@ impl Stepper<'_> {
     /// Records the robot where the course stands, and how far it is from the global path;
     /// the movers present (as `traffic` moves them), unless the run ends here: a contact,
     /// the goal reached, or the time limit.
-    pub(crate) fn observe(
-        &mut self,
-        course: &Course,
-        traffic: &Traffic,
-    ) -> Option<Vec<Option<Mover>>> {
+    pub(crate) fn observe(&mut self, course: &mut Course, traffic: &Traffic) -> Option<Observed> {
+        // a leg over at rest: the next one begins where it ends
+        let arrived = if course.stops_at_end() {
+            let next = course.next_leg();
+            if next {
+                self.begin_leg(course);
+            }
+            !next && rests_at_end(&course.route, course.s, course.v)
+        } else {
+            course.s >= course.route.length() - 1e-9
+        };
         let (t, s, v) = (course.t, course.s, course.v);
         let (route, global, t_max) = (&course.route, &course.global, course.t_max);
         let movers = self.movers_at(traffic, t);
-        self.record_pose(t, (route, s), v, &movers);
+        self.record_pose(t, (route, s), v, course.reversing, &movers);
         let pose = route.pose_at(s);
-        let deviation = global.project(&pose.position()).1;
-        self.result.max_path_deviation = self.result.max_path_deviation.max(deviation);
+        if !course.reversing {
+            let deviation = global.project(&pose.position()).1;
+            self.result.max_path_deviation = self.result.max_path_deviation.max(deviation);
+        }
         if self.record_touch(
             t,
             touches(self.env.world, &self.env.footprint, &pose, &movers),
         ) {
             return None;
         }
-        if s >= route.length() - 1e-9 {
+        if arrived {
             self.result.outcome = Outcome::ReachedGoal;
             self.result.time_to_goal = Some(t);
             self.result.events.push(event(t, None, None, What::Goal));
@@ -227,7 +389,13 @@ impl Stepper<'_> {
                 .push(event(t, None, None, What::Timeout { t_max }));
             return None;
         }
-        Some(movers)
+        let intents = (0..movers.len())
+            .map(|i| {
+                let theirs = i >= self.env.robots_from && self.env.own != Some(i);
+                theirs.then(|| traffic.intent_at(i, t)).flatten()
+            })
+            .collect();
+        Some(Observed { movers, intents })
     }
 
     /// The acceleration that carries out `command` from speed `v` over one step.

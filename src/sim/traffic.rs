@@ -9,11 +9,12 @@
 
 use std::sync::Arc;
 
-use super::driven::Driven;
+use super::driven::{Driven, RouteIntent};
 use super::driver::Driver;
 use super::motion::mover_pose;
 use super::profile::BrakingProfile;
 use crate::geometry::{Footprint, Pose2};
+use crate::local::SpeedLimits;
 use crate::na::{Point2, Vector2};
 use crate::path::Route;
 use crate::scenario::{Behaviour, MovingObstacle, Robot, Scenario, TrafficTunables};
@@ -145,15 +146,24 @@ impl Traffic {
     }
 
     /// Fleet robot entry `i` drives `route` from `t` at `profile`: what its run decided
-    /// for the step, its footprint's `reach` and its hardest braking `max_decel`.
+    /// for the step (and the arc it said it stops before), its footprint's `reach` and
+    /// its speed `limits`.
     pub(crate) fn publish(
         &mut self,
         i: usize,
         (route, t): (&Arc<Route>, f64),
-        profile: BrakingProfile,
-        (reach, max_decel): (f64, f64),
+        motion: (BrakingProfile, Option<f64>),
+        (reach, limits): (f64, SpeedLimits),
     ) {
-        self.movers[i] = Truth::Robot(Driven::driving((route, t), profile, (reach, max_decel)));
+        self.movers[i] = Truth::Robot(Driven::driving((route, t), motion, (reach, limits)));
+    }
+
+    /// What fleet robot entry `i` shares of its motion at `t`, while it drives.
+    pub(super) fn intent_at(&self, i: usize, t: f64) -> Option<RouteIntent> {
+        match &self.movers[i] {
+            Truth::Robot(d) => d.intent_at(t),
+            _ => None,
+        }
     }
 
     /// Fleet robot entry `i` stands at `pose` for good: its run is over.

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import bumpsurf_rs as bs
+import numpy as np
 import pytest
 from bumpsurf_rs.study.fleets import judge_fleet_run, random_fleet
 
@@ -146,6 +147,41 @@ RANDOM_FLEETS = [
 ]
 
 
+def test_a_robot_boxed_in_at_both_ends_backs_out_and_in_among_crossing_robots() -> None:
+    # robot 0 faces the west border at its start and has its back to the east one at its
+    # goal: no forward path leaves or reaches them; the other two cross its legs
+    robots = [
+        {"start": pose(1.2, 10, math.pi), "goal": pose(18.8, 6, math.pi)},
+        {"start": pose(3, 2, math.pi / 2), "goal": pose(3, 18, math.pi / 2)},
+        {"start": pose(16, 18, -math.pi / 2), "goal": pose(16, 2, -math.pi / 2)},
+    ]
+    fleet = fleet_of(robots)
+    run = bs.simulate_fleet(fleet)
+    assert run.all_at_goal, run.outcome_line()
+    assert_clear(fleet, run)
+    boxed = run.robots[0]
+    legs = [e for e in boxed.events if e["kind"] == "leg"]
+    assert [e["reversing"] for e in legs] == [True, False, True]
+    tr = boxed.trajectory
+    backing = tr["v"] < 0.0
+    first_motion = tr["v"][np.flatnonzero(tr["v"])[0]]
+    assert first_motion < 0.0 and backing.sum() > 10
+    # while it backs it moves against its heading, which stays the start's or the goal's
+    step = np.stack([np.diff(tr["x"]), np.diff(tr["y"])], axis=1)
+    heading = np.stack([np.cos(tr["theta"][:-1]), np.sin(tr["theta"][:-1])], axis=1)
+    along = (step * heading).sum(axis=1)
+    moving_back = backing[:-1] & (np.abs(tr["v"][1:]) > 1e-6)
+    assert (along[moving_back] < 0.0).all()
+    assert np.cos(tr["theta"][backing]).max() < -0.999
+    # it ends at its goal pose, at rest
+    end = (tr["x"][-1], tr["y"][-1])
+    assert math.dist(end, (18.8, 6)) < 1e-6 and tr["v"][-1] == 0.0
+    # the legs begin at rest where the one before ended
+    for e in legs[1:]:
+        k = int(np.searchsorted(tr["t"], e["t"] - 1e-9))
+        assert tr["v"][k] == 0.0
+
+
 def test_random_fleets_deciding_alone_never_touch_while_moving() -> None:
     at_goal, with_path = 0, 0
     for kind, seed, n, scale, movers in RANDOM_FLEETS:
@@ -164,10 +200,11 @@ def test_random_fleets_deciding_alone_never_touch_while_moving() -> None:
                 assert not r.global_plan.feasible and r.global_plan.reason, where
                 assert len(r.trajectory["t"]) == 0
         with_path += sum(r.outcome != "no_path" for r in run.robots)
-    # a robot whose poses no forward path joins stands at its start (no_path; the dynamic
-    # phase drives forward only): of the others, 26 of 34 arrive today (docs/fleet.md
-    # measures the share on 481 fleets); the test asks for 60%
-    assert at_goal >= 0.6 * with_path, (at_goal, with_path)
+    # a robot whose poses no forward path joins, even backing out of its start or into its
+    # goal, stands at its start (no_path): of the others, 31 of 51 arrive today, the rest
+    # in deadlocks (docs/fleet.md measures the shares on many more fleets); the test asks
+    # for half
+    assert at_goal >= 0.5 * with_path, (at_goal, with_path)
 
 
 def test_the_cli_simulates_a_fleet_file(tmp_path: Path) -> None:

@@ -132,7 +132,7 @@ def judge_fleet_run(fleet: bs.Fleet, run: bs.FleetRun) -> FleetVerdict:
                 b = int(b)
                 if b <= a:
                     continue
-                moving = states[a][1] > 0.0 or states[b][1] > 0.0
+                moving = states[a][1] != 0.0 or states[b][1] != 0.0  # backing: < 0
                 hit = (float(t), a, b)
                 (verdict.robots_moving if moving else verdict.robots_standing).append(hit)
     for i, (member, result) in enumerate(zip(members, run.robots, strict=True)):
