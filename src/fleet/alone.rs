@@ -51,8 +51,8 @@ use crate::{Error, Result};
 /// for a standing one looks for a way past after `sim.replan` and `sim.escape`'s times).
 pub const DEADLOCK_AFTER: f64 = 30.0;
 
-/// How far ahead a robot looks along its route for the rule of the way, in its lengths
-/// beyond its braking distance (docs/fleet.md).
+/// How far ahead two robots' ways are looked along for the rule of the way, in lengths
+/// beyond their braking distances (docs/fleet.md).
 pub const WAY_AHEAD: f64 = 4.0;
 
 /// The fleet's run, each robot deciding alone.
@@ -461,9 +461,10 @@ impl Lockstep {
     /// - the arrival rule's: where its goal rectangle comes within its clearance of another
     ///   running robot's remaining route (that route's part within a few lengths of the
     ///   goal), the last arc before the goal, not behind the robot, that leaves it clear;
-    /// - the rule of the way: where its route ahead comes within its clearance of the
-    ///   rest of the way of a running robot earlier in the fleet's order, the last arc
-    ///   before it does (where it is not in that one's way already).
+    /// - the rule of the way: where its route ahead comes within its clearance of the way
+    ///   a running robot earlier in the fleet's order may drive next (its braking
+    ///   distance and [`WAY_AHEAD`] lengths, its legs after this one included), the last
+    ///   arc before it does (where it is not in that one's way already).
     fn set_stop_lines(&self, robots: &mut [Stepper], running: &[usize]) {
         if !self.together {
             return;
@@ -506,8 +507,11 @@ impl Lockstep {
         let mut line: Option<StopLine> = None;
         for &j in running.iter().filter(|&&j| j < i) {
             let (other, _, _) = robots[j].arrival_geometry();
-            // the rest of its way, all of it: it drives on before this robot does
-            let samples: Vec<Isometry2<f64>> = (self.route_ahead(robots, j, f64::INFINITY).iter())
+            // the part of its way it may drive next: its braking distance and a few lengths
+            let speed = self.courses[j].as_ref().map_or(0.0, |c| c.v);
+            let reach =
+                speed * speed / (2.0 * robots[j].body().1.max_decel) + WAY_AHEAD * other.length;
+            let samples: Vec<Isometry2<f64>> = (self.route_ahead(robots, j, reach).iter())
                 .map(|p| other.isometry(p))
                 .collect();
             let other_cuboid = other.cuboid();
