@@ -57,7 +57,8 @@ pub(crate) struct Course {
 impl Course {
     /// Whether the way has more than the leg driven now (`legs.rs`).
     pub(crate) fn has_legs(&self) -> bool {
-        self.reversing || !self.then.is_empty()
+        // a way of one leg ends at its goal at any speed; one of several at rest
+        self.stops_at_end()
     }
 
     /// The route driven now.
