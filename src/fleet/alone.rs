@@ -34,8 +34,9 @@ use super::reversing::{forward_between, ReverseLeg};
 use super::together::{plan_robots, RobotPlan};
 use crate::cancel::Cancel;
 use crate::geometry::rect_distance;
-use crate::geometry::Pose2;
+use crate::geometry::{Footprint, Pose2};
 use crate::na::Isometry2;
+use crate::path::Route;
 use crate::planner::plan_with_observer;
 use crate::scenario::{Behaviour, Fleet, MovingObstacle, Robot, Scenario};
 use crate::sim::{
@@ -473,10 +474,7 @@ impl Lockstep {
             .map(|&i| {
                 let goal = self.stop_line(robots, running, i);
                 let way = self.way_line(robots, running, i);
-                match (goal, way) {
-                    (Some(g), Some(w)) => Some(if w.at < g.at { w } else { g }),
-                    (g, w) => g.or(w),
-                }
+                way.map_or(goal, |w| nearest(goal, w))
             })
             .collect();
         for (&i, line) in running.iter().zip(lines) {
@@ -503,7 +501,6 @@ impl Lockstep {
         let route = mine.route();
         let ahead = mine.v * mine.v / (2.0 * max_decel) + WAY_AHEAD * footprint.length;
         let step = 0.25 * footprint.length;
-        let cuboid = footprint.cuboid();
         let mut line: Option<StopLine> = None;
         for &j in running.iter().filter(|&&j| j < i) {
             let (other, _, _) = robots[j].arrival_geometry();
@@ -514,11 +511,7 @@ impl Lockstep {
             let samples: Vec<Isometry2<f64>> = (self.route_ahead(robots, j, reach).iter())
                 .map(|p| other.isometry(p))
                 .collect();
-            let other_cuboid = other.cuboid();
-            let clear = |s: f64| {
-                let iso = footprint.isometry(&route.pose_at(s));
-                (samples.iter()).all(|o| rect_distance(&iso, &cuboid, o, &other_cuboid) >= keep)
-            };
+            let clear = clear_of(route, (&footprint, keep), (&samples, &other));
             if !clear(mine.s) {
                 continue; // in its way already: drive on out of it
             }
@@ -529,13 +522,15 @@ impl Lockstep {
                 .find(|&s| !clear(s));
             if let Some(conflict) = first {
                 let at = (conflict - step).max(mine.s);
-                if line.as_ref().is_none_or(|l| at < l.at) {
-                    line = Some(StopLine {
+                let robot = self.robots_from + j;
+                line = nearest(
+                    line,
+                    StopLine {
                         at,
-                        robot: self.robots_from + j,
+                        robot,
                         why: HoldFor::Way,
-                    });
-                }
+                    },
+                );
             }
         }
         line
@@ -551,7 +546,6 @@ impl Lockstep {
         // the other's route counts within a few lengths of the goal, and the braking
         let reach = mine.v * mine.v / (2.0 * max_decel) + 4.0 * footprint.length;
         let goal = route.pose_at(route.length());
-        let cuboid = footprint.cuboid();
         let mut line: Option<StopLine> = None;
         for &j in running.iter().filter(|&&j| j != i) {
             let (other, _, _) = robots[j].arrival_geometry();
@@ -563,20 +557,18 @@ impl Lockstep {
             if samples.is_empty() {
                 continue;
             }
-            let other_cuboid = other.cuboid();
-            let clear = |s: f64| {
-                let iso = footprint.isometry(&route.pose_at(s));
-                (samples.iter()).all(|o| rect_distance(&iso, &cuboid, o, &other_cuboid) >= keep)
-            };
+            let clear = clear_of(route, (&footprint, keep), (&samples, &other));
             let held = hold_short_at(route, mine.s, 0.25 * footprint.length, &clear);
             if let Some(at) = held {
-                if line.as_ref().is_none_or(|l| at < l.at) {
-                    line = Some(StopLine {
+                let robot = self.robots_from + j;
+                line = nearest(
+                    line,
+                    StopLine {
                         at,
-                        robot: self.robots_from + j,
+                        robot,
                         why: HoldFor::Goal,
-                    });
-                }
+                    },
+                );
             }
         }
         line
@@ -662,6 +654,28 @@ impl Lockstep {
             t,
             robots: running.to_vec(),
         })
+    }
+}
+
+/// Whether a robot of `footprint` at arc `s` of `route` keeps `keep` from every rectangle
+/// of another robot's (`other`) at `samples`.
+fn clear_of<'a>(
+    route: &'a Route,
+    (footprint, keep): (&'a Footprint, f64),
+    (samples, other): (&'a [Isometry2<f64>], &'a Footprint),
+) -> impl Fn(f64) -> bool + 'a {
+    let (cuboid, other_cuboid) = (footprint.cuboid(), other.cuboid());
+    move |s: f64| {
+        let iso = footprint.isometry(&route.pose_at(s));
+        (samples.iter()).all(|o| rect_distance(&iso, &cuboid, o, &other_cuboid) >= keep)
+    }
+}
+
+/// The nearer of a stop line and another (the first one where they tie).
+fn nearest(line: Option<StopLine>, other: StopLine) -> Option<StopLine> {
+    match line {
+        Some(l) if l.at <= other.at => Some(l),
+        _ => Some(other),
     }
 }
 
