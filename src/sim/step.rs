@@ -14,9 +14,11 @@ use super::contact::{contact_in_step, touches, ContactOptions};
 use super::driven::RouteIntent;
 use super::event::What;
 use super::handoff::event;
+use super::intent::Shared;
 use super::legs::{rests_at_end, Leg, REVERSE_SPEED};
 use super::profile::BrakingProfile;
 use super::result::Outcome;
+use super::sensing::Perception;
 use super::state::Stepper;
 use super::traffic::{Traffic, TruthInStep};
 use crate::decision::Mover;
@@ -211,9 +213,7 @@ impl Stepper<'_> {
         let (t, s, v) = (course.t, course.s, course.v);
         let (route, planned) = (&mut course.route, &mut course.planned);
         let pose = route.pose_at(s);
-        let sensed = self.view().perceive(t, &pose, &truth.movers);
-        let seen = self.sensed(v, sensed);
-        let intents = self.view().intents_of(&seen.known, &truth.intents);
+        let (seen, intents) = self.sense(t, &pose, v, truth);
         let a = self.reversing_acceleration(v);
         let mut passive =
             self.view()
@@ -225,6 +225,21 @@ impl Stepper<'_> {
         self.settle(t, s, v);
         let a = self.held_short(t, s, v, a);
         self.stop_at_end(course, a)
+    }
+
+    /// What the robot senses at `t` from `pose` at speed `v` (kept by the executor), and
+    /// the intents of the fleet robots among the movers it knows of.
+    fn sense<'o>(
+        &mut self,
+        t: f64,
+        pose: &Pose2,
+        v: f64,
+        truth: &'o Observed,
+    ) -> (Perception, Vec<Shared<'o>>) {
+        let sensed = self.view().perceive(t, pose, &truth.movers);
+        let seen = self.sensed(v, sensed);
+        let intents = self.view().intents_of(&seen.known, &truth.intents);
+        (seen, intents)
     }
 
     /// `a`, or less where the leg driven ends at rest and `a` would overrun its end.
@@ -241,9 +256,7 @@ impl Stepper<'_> {
         let (route, planned) = (&mut course.route, &mut course.planned);
         let pose = route.pose_at(s);
         // contact is checked on the true movers, decided on the sensed ones
-        let sensed = self.view().perceive(t, &pose, &truth.movers);
-        let seen = self.sensed(v, sensed);
-        let intents = self.view().intents_of(&seen.known, &truth.intents);
+        let (seen, intents) = self.sense(t, &pose, v, truth);
         let decision = self.view().decide(t, (route, s), &pose, v, &seen.movers);
         let carried = self
             .view()
