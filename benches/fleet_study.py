@@ -3,6 +3,7 @@ deciding alone, beside the same fleet planned together (docs/fleet.md).
 
     python benches/fleet_study.py [--trials 2000] [--workers 2] [--out out/fleet_study]
     python benches/fleet_study.py --first 1000 --trials 1000 --out out/fleet_study_b
+    python benches/fleet_study.py --only 27 104 --out out/fleet_study_again
     python benches/fleet_study.py --report out/fleet_study [out/fleet_study_b ...]
 
 Trial ``k`` is the fleet ``bumpsurf_rs.study.fleets.random_fleet(kind, 5000 + k, n,
@@ -21,8 +22,9 @@ modes' makespans); shapely judges the run
 moves or while both stand, other contacts, and those of them not flagged ``unavoidable``
 before they happened. Writes ``trials.csv`` (one row per trial, as they finish) and
 ``report.md`` (the table docs/fleet.md quotes) to ``--out``; ``--first`` starts at
-another trial, so that several runs share the trials, and ``--report`` tables the
-``trials.csv`` of every directory given.
+another trial, so that several runs share the trials, ``--only`` runs the trials named,
+and ``--report`` tables the ``trials.csv`` of every directory given (a trial found in
+several counts once, as the last directory has it: a trial run again replaces its row).
 """
 
 from __future__ import annotations
@@ -172,6 +174,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0] if __doc__ else None)
     parser.add_argument("--trials", type=int, default=2000, help="how many trials")
     parser.add_argument("--first", type=int, default=0, help="the first trial's id")
+    parser.add_argument("--only", type=int, nargs="+", help="run these trials instead")
     parser.add_argument("--workers", type=int, default=2, help="trials at once")
     parser.add_argument("--out", type=Path, default=Path("out/fleet_study"))
     parser.add_argument(
@@ -179,8 +182,8 @@ def main(argv: list[str] | None = None) -> int:
     )
     args = parser.parse_args(argv)
     if args.report is not None:
-        rows = [row for d in args.report for row in read_rows(d / "trials.csv")]
-        text = report(rows)
+        latest = {row["trial"]: row for d in args.report for row in read_rows(d / "trials.csv")}
+        text = report(sorted(latest.values(), key=lambda row: int(row["trial"])))
         (args.report[0] / "report.md").write_text(text)
         print(text)
         return 0
@@ -190,7 +193,7 @@ def main(argv: list[str] | None = None) -> int:
         writer = csv.DictWriter(f, fieldnames=FIELDS)
         writer.writeheader()
         with mp.get_context("spawn").Pool(args.workers) as pool:
-            trials = range(args.first, args.first + args.trials)
+            trials = args.only or range(args.first, args.first + args.trials)
             for row in pool.imap_unordered(run_trial, trials):
                 if row is not None:
                     writer.writerow(row)

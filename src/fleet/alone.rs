@@ -637,7 +637,8 @@ impl Lockstep {
                         course.route().length()
                     }
                 });
-                let motion = (profile, scheduled.or(robot.stop_line().map(|l| l.at)));
+                let stop_at = scheduled.or(robot.stop_line().map(|l| l.at));
+                let motion = (profile, stop_at, robot.schedule_shared(course));
                 self.traffic
                     .publish(entry, (&route, t), motion, (footprint.reach(), limits));
             }
@@ -757,10 +758,10 @@ impl Lockstep {
             let due = (legs.iter().zip(&timed.legs)).map(|(leg, theirs)| {
                 let (profile, scale) =
                     (theirs.profile, leg.route.length() / profile_length(theirs));
-                Box::new(move |now: f64| {
+                Timetable::new(move |now: f64| {
                     let (s, v) = profile.at(now - t);
                     (s * scale, v * scale)
-                }) as Timetable
+                })
             });
             let due: Vec<Timetable> = due.collect();
             let times = (t + timed.depart(), t + timed.arrival());

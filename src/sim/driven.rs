@@ -4,6 +4,7 @@
 
 use std::sync::Arc;
 
+use super::legs::Timetable;
 use super::profile::BrakingProfile;
 use crate::geometry::{rect_distance, Footprint, Pose2};
 use crate::local::SpeedLimits;
@@ -28,16 +29,28 @@ pub(crate) enum Driven {
         limits: SpeedLimits,
         /// The arc it has said it stops before, if any (a stop line: `arrival.rs`).
         stop_at: Option<f64>,
+        /// Where it is due along the route, on a schedule (`schedule.rs`).
+        due: Option<Due>,
     },
     Standing(Pose2),
 }
 
+/// A robot on a schedule planned together, as it shares it: its leg's timetable, and how
+/// far on of where that has it due it may be at most (`schedule.rs`: a robot tracking its
+/// timetable never runs ahead of it by more).
+#[derive(Debug, Clone)]
+pub(crate) struct Due {
+    pub(crate) timetable: Timetable,
+    pub(crate) ahead: f64,
+}
+
 impl Driven {
     /// Driving `route` from `t` at `profile`, its footprint's `reach` and its speed
-    /// `limits`, stopping before arc `stop_at` where it said so.
+    /// `limits`, stopping before arc `stop_at` where it said so, due along it by a
+    /// timetable where it drives a schedule.
     pub(super) fn driving(
         (route, t): (&Arc<Route>, f64),
-        (profile, stop_at): (BrakingProfile, Option<f64>),
+        (profile, stop_at, due): (BrakingProfile, Option<f64>, Option<Due>),
         (reach, limits): (f64, SpeedLimits),
     ) -> Self {
         Driven::Driving {
@@ -47,6 +60,7 @@ impl Driven {
             sweep: 1.0 + route.max_curvature() * reach,
             limits,
             stop_at,
+            due,
         }
     }
 
@@ -59,6 +73,7 @@ impl Driven {
             sweep,
             limits,
             stop_at,
+            due,
         } = self
         else {
             return None;
@@ -71,6 +86,7 @@ impl Driven {
             limits: *limits,
             sweep: *sweep,
             stop_at: *stop_at,
+            due: due.clone().map(|due| (due, t)),
         })
     }
 
@@ -121,13 +137,16 @@ pub(crate) struct RouteIntent {
     pub(crate) sweep: f64,
     /// The arc it has said it stops before (its stop line), if any.
     pub(crate) stop_at: Option<f64>,
+    /// Where it is due, on a schedule, and the moment the intent is read at.
+    pub(crate) due: Option<(Due, f64)>,
 }
 
 impl RouteIntent {
     /// The arcs it may be between `tau` seconds from now: braking at once, and speeding
     /// up at once to its top speed, short of its stop line where it has one (or where
-    /// braking at once stops it, if that is beyond) and within its route (at its end it
-    /// stands).
+    /// braking at once stops it, if that is beyond), on a schedule no further on than
+    /// where it is due then by as much as it may run ahead (or is ahead now, a lead that
+    /// only shrinks), and within its route (at its end it stands).
     pub(super) fn arcs(&self, tau: f64) -> (f64, f64) {
         let l = &self.limits;
         let stop = if l.max_decel > 0.0 {
@@ -138,12 +157,16 @@ impl RouteIntent {
         let u = tau.min(stop);
         let lo = self.s + self.v * u - 0.5 * l.max_decel * u * u;
         let top = l.max_speed.max(self.v);
-        let hi = if l.max_accel > 0.0 {
+        let mut hi = if l.max_accel > 0.0 {
             let rise = ((top - self.v) / l.max_accel).min(tau);
             self.s + self.v * rise + 0.5 * l.max_accel * rise * rise + top * (tau - rise)
         } else {
             self.s + self.v * tau
         };
+        if let Some((due, now)) = &self.due {
+            let lead = due.ahead.max(self.s - due.timetable.at(*now).0);
+            hi = hi.min((due.timetable.at(now + tau).0 + lead).max(lo));
+        }
         let mut end = self.route.length();
         if let Some(line) = self.stop_at {
             // where braking at once stops it (it cannot stop sooner)

@@ -92,6 +92,7 @@ mod tests {
             limits: limits(),
             sweep: 1.0,
             stop_at: None,
+            due: None,
         };
         let mine = straight((0.0, 0.0), (10.0, 0.0));
         let profile = BrakingProfile::new(0.0, 1.0, 1.0, 0.05, 2.0, 2.0);
@@ -121,6 +122,7 @@ mod tests {
             limits: limits(),
             sweep: 1.0,
             stop_at: None,
+            due: None,
         };
         let (lo, hi) = intent.arcs(1.0);
         assert!((lo - 1.25).abs() < 1e-12); // stops after 0.5 s, 0.25 on

@@ -14,6 +14,7 @@
 
 use std::collections::VecDeque;
 
+use super::driven::Due;
 use super::event::What;
 use super::handoff::event;
 use super::legs::{body_pose, Leg, Timetable};
@@ -24,6 +25,10 @@ use crate::Result;
 
 /// The time over which a robot makes up a gap to where it is due (s).
 const CATCH_UP: f64 = 1.0;
+
+/// How far a robot on a schedule may be ahead of its timetable beyond what tracking
+/// allows, as a fraction of its length: rounding.
+const AHEAD_SLIVER: f64 = 1e-6;
 
 /// The least speed a robot drives at, as a fraction of its cruise speed, where its
 /// timetable has it at rest further on than it is: the leg's end is reached in finite
@@ -49,7 +54,7 @@ impl Course {
 
     /// Whether the robot, on its schedule, waits at `t` for its leg to depart.
     pub(crate) fn waits_to_depart(&self, t: f64) -> bool {
-        (self.due.front()).is_some_and(|due| self.s <= 0.0 && due(t) == (0.0, 0.0))
+        (self.due.front()).is_some_and(|due| self.s <= 0.0 && due.at(t) == (0.0, 0.0))
     }
 }
 
@@ -77,6 +82,24 @@ impl Stepper<'_> {
         Ok(course)
     }
 
+    /// What the robot shares of its schedule on `course`: the leg's timetable and how far
+    /// ahead of it the robot may be, at most. Tracking aims the end of each step behind
+    /// where it is due, or on it (a lead it has only shrinks, see [`Stepper::tracking`]),
+    /// except for the creep towards a rest further on, which may pass that rest by a
+    /// step at the creep speed and its braking distance from there; and within a step
+    /// the robot's motion and the timetable's, each within the limits, part by at most
+    /// `(a + b) dt² / 8`.
+    pub(crate) fn schedule_shared(&self, course: &Course) -> Option<Due> {
+        let (l, dt) = (&self.env.limits, self.env.scenario.sim.dt);
+        let timetable = course.due.front()?.clone();
+        let creep = CREEP * l.cruise;
+        let ahead = creep * dt
+            + creep * creep / (2.0 * l.max_decel)
+            + (l.max_accel + l.max_decel) * dt * dt / 8.0
+            + AHEAD_SLIVER * self.env.footprint.length;
+        Some(Due { timetable, ahead })
+    }
+
     /// A step on the schedule: towards where the timetable has the robot due a step from
     /// now, under the guards (see the module's note).
     pub(super) fn step_on_schedule(&mut self, course: &mut Course, truth: &Observed) -> f64 {
@@ -87,12 +110,12 @@ impl Stepper<'_> {
     /// The acceleration from the course's state towards where it is due one step on: the
     /// speed there, and the gap made up over [`CATCH_UP`]; at least [`CREEP`] of cruise
     /// where the timetable has it at rest further on; within the robot's limits.
-    fn tracking(&self, course: &Course) -> f64 {
+    pub(super) fn tracking(&self, course: &Course) -> f64 {
         let (l, dt) = (&self.env.limits, self.env.scenario.sim.dt);
         let Some(due) = course.due.front() else {
             return 0.0;
         };
-        let (s_due, v_due) = due(course.t + dt);
+        let (s_due, v_due) = due.at(course.t + dt);
         let (s, v) = (course.s, course.v);
         // the speed v1 at the step's end such that the gap left there, after the step's
         // mean speed (v + v1) / 2, closes over CATCH_UP at the speed it is due at

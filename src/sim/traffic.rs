@@ -9,7 +9,7 @@
 
 use std::sync::Arc;
 
-use super::driven::{Driven, RouteIntent};
+use super::driven::{Driven, Due, RouteIntent};
 use super::driver::Driver;
 use super::motion::mover_pose;
 use super::profile::BrakingProfile;
@@ -146,13 +146,13 @@ impl Traffic {
     }
 
     /// Fleet robot entry `i` drives `route` from `t` at `profile`: what its run decided
-    /// for the step (and the arc it said it stops before), its footprint's `reach` and
-    /// its speed `limits`.
+    /// for the step (and the arc it said it stops before, and where it is due on a
+    /// schedule), its footprint's `reach` and its speed `limits`.
     pub(crate) fn publish(
         &mut self,
         i: usize,
         (route, t): (&Arc<Route>, f64),
-        motion: (BrakingProfile, Option<f64>),
+        motion: (BrakingProfile, Option<f64>, Option<Due>),
         (reach, limits): (f64, SpeedLimits),
     ) {
         self.movers[i] = Truth::Robot(Driven::driving((route, t), motion, (reach, limits)));
