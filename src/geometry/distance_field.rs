@@ -28,7 +28,7 @@ use super::{Bounds, ObstacleSet};
 pub const MAX_FIELD_NODES: usize = 1 << 24;
 
 /// Distances from the nodes of a regular grid to an obstacle set.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct DistanceField {
     origin: Point2<f64>,
     step: f64,
@@ -55,29 +55,10 @@ impl DistanceField {
         let origin = Point2::new(bounds.xmin, bounds.ymin);
         let mut distance = vec![band; nx * ny];
         let grid = (origin, step, nx, ny);
-        for (index, polygon) in obstacles.polygons().iter().enumerate() {
-            // Edge by edge costs each edge's box; node by node (a BVH query each) costs the
-            // polygon's box once: the second wins for polygons of many short edges.
-            let edge_nodes: f64 = polygon
-                .iter()
-                .zip(polygon.iter().cycle().skip(1))
-                .map(|(a, b)| ((a.x - b.x).abs() + 2.0 * band) * ((a.y - b.y).abs() + 2.0 * band))
-                .sum();
-            let aabb = obstacles.aabb(index);
-            let extent = aabb.extents();
-            let polygon_nodes = (extent.x + 2.0 * band) * (extent.y + 2.0 * band);
-            if edge_nodes <= NODE_QUERY_COST * polygon_nodes {
-                for (k, &a) in polygon.iter().enumerate() {
-                    let b = polygon[(k + 1) % polygon.len()];
-                    update_near_segment(&mut distance, grid, a, b, band);
-                }
-            } else {
-                update_near_polygon(&mut distance, grid, obstacles, index, band);
-            }
-        }
+        update_near_obstacles(&mut distance, grid, obstacles, band);
         let mut values: Vec<f32> = distance.iter().map(|&d| toward_zero(d)).collect();
         for polygon in obstacles.polygons() {
-            mark_inside(&mut values, &distance, (origin, step, nx, ny), polygon);
+            mark_inside(&mut values, &distance, grid, polygon);
         }
         DistanceField {
             origin,
@@ -87,6 +68,42 @@ impl DistanceField {
             nx,
             ny,
             band,
+            values,
+        }
+    }
+
+    /// The field of this field's obstacles and `extra` too, over the same grid: equal,
+    /// value for value, to the field built from all of them at once (every value is the
+    /// least distance over the edges, rounded towards zero, which commutes with the
+    /// least), at the cost of `extra`'s edges alone.
+    pub fn with_extra(&self, extra: &ObstacleSet) -> Self {
+        let grid = (self.origin, self.step, self.nx, self.ny);
+        // the distances so far, each as rounded: rounding again gives the same value
+        let mut distance: Vec<f64> = self.values.iter().map(|&v| f64::from(v).abs()).collect();
+        update_near_obstacles(&mut distance, grid, extra, self.band);
+        let mut values: Vec<f32> = (self.values.iter().zip(&distance))
+            .map(|(&old, &d)| {
+                // a node marked inside an obstacle (its value negative, zero included)
+                // stays inside
+                let v = toward_zero(d);
+                if old.is_sign_negative() {
+                    -v
+                } else {
+                    v
+                }
+            })
+            .collect();
+        for polygon in extra.polygons() {
+            mark_inside(&mut values, &distance, grid, polygon);
+        }
+        DistanceField {
+            origin: self.origin,
+            step: self.step,
+            inverse_step: self.inverse_step,
+            half_diagonal: self.half_diagonal,
+            nx: self.nx,
+            ny: self.ny,
+            band: self.band,
             values,
         }
     }
@@ -162,6 +179,31 @@ fn node_range(lo: f64, hi: f64, origin: f64, step: f64, n: usize, band: f64) -> 
         to_index(lo - band).floor() as usize,
         to_index(hi + band).ceil() as usize,
     )
+}
+
+/// Lowers every node within `band` of an obstacle's edge to its distance from it: edge
+/// by edge, or node by node where that is cheaper.
+fn update_near_obstacles(distance: &mut [f64], grid: Grid, obstacles: &ObstacleSet, band: f64) {
+    for (index, polygon) in obstacles.polygons().iter().enumerate() {
+        // Edge by edge costs each edge's box; node by node (a BVH query each) costs the
+        // polygon's box once: the second wins for polygons of many short edges.
+        let edge_nodes: f64 = polygon
+            .iter()
+            .zip(polygon.iter().cycle().skip(1))
+            .map(|(a, b)| ((a.x - b.x).abs() + 2.0 * band) * ((a.y - b.y).abs() + 2.0 * band))
+            .sum();
+        let aabb = obstacles.aabb(index);
+        let extent = aabb.extents();
+        let polygon_nodes = (extent.x + 2.0 * band) * (extent.y + 2.0 * band);
+        if edge_nodes <= NODE_QUERY_COST * polygon_nodes {
+            for (k, &a) in polygon.iter().enumerate() {
+                let b = polygon[(k + 1) % polygon.len()];
+                update_near_segment(distance, grid, a, b, band);
+            }
+        } else {
+            update_near_polygon(distance, grid, obstacles, index, band);
+        }
+    }
 }
 
 /// Lowers every node within `band` of polygon `index` to its distance from the polygon's
@@ -362,6 +404,44 @@ mod tests {
                 assert!(bound >= exact - step * std::f64::consts::SQRT_2 - 1e-6);
             }
             assert!(!inside || set.contains_point(&p));
+        }
+    }
+
+    #[test]
+    fn a_field_with_extra_obstacles_is_the_field_of_all_of_them_bit_for_bit() {
+        let base = l_shape();
+        // overlapping the L, touching the square, inside the L, and a ring of many edges
+        let extra = vec![
+            vec![
+                Point2::new(6.0, 3.0),
+                Point2::new(8.0, 3.5),
+                Point2::new(6.5, 6.0),
+            ],
+            vec![
+                Point2::new(2.0, 1.2),
+                Point2::new(3.0, 1.0),
+                Point2::new(2.5, 2.5),
+            ],
+            vec![
+                Point2::new(4.2, 4.2),
+                Point2::new(4.8, 4.2),
+                Point2::new(4.8, 4.8),
+                Point2::new(4.2, 4.8),
+            ],
+            ring(600),
+        ];
+        let bounds = Bounds::new(0.0, 0.0, 10.0, 10.0);
+        let mut all = base.polygons().to_vec();
+        all.extend(extra.iter().cloned());
+        let all = ObstacleSet::new(all).unwrap();
+        let extra = ObstacleSet::new(extra).unwrap();
+        for (step, band) in [(0.05, 1.0), (0.13, 0.4)] {
+            let at_once = DistanceField::new(&all, &bounds, step, band);
+            let added = DistanceField::new(&base, &bounds, step, band).with_extra(&extra);
+            assert!(at_once.values.iter().any(|v| *v < 0.0));
+            let bits = |f: &DistanceField| f.values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&at_once), bits(&added));
+            assert_eq!(at_once, added);
         }
     }
 

@@ -87,13 +87,17 @@ impl World {
             Vec::new()
         };
         let band = scenario.planner.d_safe + r.length + r.width;
+        let step = FIELD_STEP * footprint.width.min(footprint.length);
+        let field = |planning: &ObstacleSet, bounds: &Bounds| {
+            Ok(DistanceField::new(planning, bounds, step, band))
+        };
         let mut world = Self::assemble(
             bounds,
             footprint,
             real,
             virtuals,
             scenario.planner.grid,
-            band,
+            field,
         )?;
         world.inputs = Some(WorldInputs::of(scenario));
         Ok(world)
@@ -113,35 +117,39 @@ impl World {
             between: (Side::Extra, Side::Extra),
             gap: 0.0,
         }));
+        // this world's field with the extra obstacles' edges added: the field of all of
+        // them, value for value, at the cost of the extra ones alone
+        let field = |_: &ObstacleSet, _: &Bounds| -> Result<DistanceField> {
+            let extra =
+                ObstacleSet::new(extra.to_vec()).map_err(|e| Error::argument("obstacles", e))?;
+            Ok(self.field.with_extra(&extra))
+        };
         Self::assemble(
             self.bounds,
             self.footprint,
             self.real.clone(),
             virtuals,
             grid,
-            self.field.band(),
+            field,
         )
     }
 
+    /// The world of `real` and `virtuals`, its Bump-Surface over a `grid` and its
+    /// distance field (`field`, given the planning obstacles and the bounds).
     fn assemble(
         bounds: Bounds,
         footprint: Footprint,
         real: ObstacleSet,
         virtuals: Vec<VirtualObstacle>,
         grid: usize,
-        field_band: f64,
+        field: impl FnOnce(&ObstacleSet, &Bounds) -> Result<DistanceField>,
     ) -> Result<Self> {
         let mut all: Vec<Vec<Point2<f64>>> = real.polygons().to_vec();
         all.extend(virtuals.iter().map(|v| v.polygon.clone()));
         let planning = ObstacleSet::new(all).map_err(|e| Error::argument("obstacles", e))?;
         let normalization = Normalization::of(&bounds);
         let bump = BumpSurface::build(grid, &normalization, &bounds, &planning)?;
-        let field = DistanceField::new(
-            &planning,
-            &bounds,
-            FIELD_STEP * footprint.width.min(footprint.length),
-            field_band,
-        );
+        let field = field(&planning, &bounds)?;
         Ok(World {
             bounds,
             normalization,
