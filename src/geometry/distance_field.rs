@@ -77,22 +77,37 @@ impl DistanceField {
     /// least distance over the edges, rounded towards zero, which commutes with the
     /// least), at the cost of `extra`'s edges alone.
     pub fn with_extra(&self, extra: &ObstacleSet) -> Self {
-        let grid = (self.origin, self.step, self.nx, self.ny);
-        // the distances so far, each as rounded: rounding again gives the same value
-        let mut distance: Vec<f64> = self.values.iter().map(|&v| f64::from(v).abs()).collect();
+        let (nx, ny) = (self.nx, self.ny);
+        let grid = (self.origin, self.step, nx, ny);
+        let mut values = self.values.clone();
+        // only the nodes within the band of the extra obstacles' boxes can change: the
+        // distances so far there, each as rounded (rounding again gives the same value);
+        // the rest of the buffer is never read (zeroed pages, untouched)
+        let mut distance = vec![0.0_f64; nx * ny];
+        let boxes = (0..extra.len()).map(|k| extra.aabb(k));
+        let (mut i_range, mut j_range) = ((nx, 0), (ny, 0));
+        for aabb in boxes {
+            let (o, h, b) = (self.origin, self.step, self.band);
+            let (i0, i1) = node_range(aabb.mins.x, aabb.maxs.x, o.x, h, nx, b);
+            let (j0, j1) = node_range(aabb.mins.y, aabb.maxs.y, o.y, h, ny, b);
+            i_range = (i_range.0.min(i0), i_range.1.max(i1));
+            j_range = (j_range.0.min(j0), j_range.1.max(j1));
+        }
+        let region = move || {
+            (j_range.0..=j_range.1)
+                .flat_map(move |j| (i_range.0..=i_range.1).map(move |i| j * nx + i))
+                .filter(move |_| i_range.0 <= i_range.1)
+        };
+        for k in region() {
+            distance[k] = f64::from(values[k]).abs();
+        }
         update_near_obstacles(&mut distance, grid, extra, self.band);
-        let mut values: Vec<f32> = (self.values.iter().zip(&distance))
-            .map(|(&old, &d)| {
-                // a node marked inside an obstacle (its value negative, zero included)
-                // stays inside
-                let v = toward_zero(d);
-                if old.is_sign_negative() {
-                    -v
-                } else {
-                    v
-                }
-            })
-            .collect();
+        for k in region() {
+            // a node marked inside an obstacle (its value negative, zero included) stays
+            // inside
+            let v = toward_zero(distance[k]);
+            values[k] = if values[k].is_sign_negative() { -v } else { v };
+        }
         for polygon in extra.polygons() {
             mark_inside(&mut values, &distance, grid, polygon);
         }

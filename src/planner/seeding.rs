@@ -65,10 +65,13 @@ pub fn distinct_routes(
         let strays =
             |other: &Vec<Point2<f64>>| route.iter().any(|p| distance_to_polyline(p, other) > near);
         if routes.iter().all(strays) {
-            for (i, node) in grid.nodes.iter().enumerate() {
-                let by_ends = (node - start).norm() < near || (node - goal).norm() < near;
-                if !by_ends && distance_to_polyline(node, &route) < near {
-                    weight[i] = DETOUR_PENALTY;
+            {
+                let close = near_polyline(&route, near);
+                for (i, node) in grid.nodes.iter().enumerate() {
+                    let by_ends = (node - start).norm() < near || (node - goal).norm() < near;
+                    if !by_ends && close(node) {
+                        weight[i] = DETOUR_PENALTY;
+                    }
                 }
             }
             routes.push(route);
@@ -85,12 +88,42 @@ pub fn distinct_routes(
 /// Distance from a point to a polyline.
 fn distance_to_polyline(p: &Point2<f64>, line: &[Point2<f64>]) -> f64 {
     line.windows(2)
-        .map(|w| {
-            let d = w[1] - w[0];
-            let t = ((p - w[0]).dot(&d) / d.norm_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
-            (w[0] + d * t - p).norm()
-        })
+        .map(|w| distance_to_segment(p, w[0], w[1]))
         .fold(f64::INFINITY, f64::min)
+}
+
+/// Distance from a point to the segment `ab`.
+fn distance_to_segment(p: &Point2<f64>, a: Point2<f64>, b: Point2<f64>) -> f64 {
+    let d = b - a;
+    let t = ((p - a).dot(&d) / d.norm_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+    (a + d * t - p).norm()
+}
+
+/// Whether a point lies closer than `near` to the polyline `line`: as
+/// `distance_to_polyline(p, line) < near`, measuring only the segments whose boxes,
+/// grown by `near` (and a rounding's worth), hold the point.
+fn near_polyline(line: &[Point2<f64>], near: f64) -> impl Fn(&Point2<f64>) -> bool + '_ {
+    let grown = near * (1.0 + 1e-9) + 1e-12;
+    let boxes: Vec<[f64; 4]> = (line.windows(2))
+        .map(|w| {
+            let (a, b) = (w[0], w[1]);
+            [
+                a.x.min(b.x) - grown,
+                a.x.max(b.x) + grown,
+                a.y.min(b.y) - grown,
+                a.y.max(b.y) + grown,
+            ]
+        })
+        .collect();
+    move |p: &Point2<f64>| {
+        (line.windows(2).zip(&boxes)).any(|(w, [x0, x1, y0, y1])| {
+            p.x >= *x0
+                && p.x <= *x1
+                && p.y >= *y0
+                && p.y <= *y1
+                && distance_to_segment(p, w[0], w[1]) < near
+        })
+    }
 }
 
 /// The Bump-Surface grid's nodes with room for the robot, and the ends of the query.
@@ -119,10 +152,7 @@ impl FreeGrid {
             .collect();
         let free: Vec<bool> = nodes
             .iter()
-            .map(|p| {
-                bounds.inner_distance(p) >= margin
-                    && world.planning_obstacles().distance_to_point(p) >= margin
-            })
+            .map(|p| bounds.inner_distance(p) >= margin && world.keeps_from_obstacles(p, margin))
             .collect();
         let nearest_free = |target: Point2<f64>| {
             (0..nodes.len()).filter(|&i| free[i]).min_by(|&a, &b| {

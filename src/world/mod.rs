@@ -203,6 +203,12 @@ impl World {
             .min(self.bounds().inner_distance(&p))
     }
 
+    /// Whether `point` lies at least `margin` from every obstacle (real or virtual):
+    /// the distance field decides where its bound does, an exact query elsewhere.
+    pub fn keeps_from_obstacles(&self, point: &Point2<f64>, margin: f64) -> bool {
+        self.field.lower_bound(point) >= margin || self.planning.distance_to_point(point) >= margin
+    }
+
     /// The Bump-Surface.
     pub fn bump_surface(&self) -> &BumpSurface {
         &self.bump
