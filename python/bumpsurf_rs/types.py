@@ -162,6 +162,9 @@ class PlannerDict(TypedDict):
     elitism: int
     stall_generations: int | None
     time_limit: float | None
+    islands: int
+    migration_interval: int
+    migrants: int
 
 
 class AttemptDict(TypedDict):

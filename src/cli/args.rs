@@ -239,6 +239,9 @@ pub struct PlanArgs {
     /// Override planner.control_points.
     #[arg(long, allow_negative_numbers = true, value_parser = rule::count)]
     pub control_points: Option<usize>,
+    /// Override planner.islands.
+    #[arg(long, allow_negative_numbers = true, value_parser = rule::count)]
+    pub islands: Option<usize>,
     /// Override planner.time_limit (seconds).
     #[arg(long, allow_negative_numbers = true, value_parser = rule::positive)]
     pub time_limit: Option<f64>,

@@ -125,6 +125,7 @@ fn override_planner(p: &mut PlannerConfig, args: &PlanArgs) {
     p.population = args.population.unwrap_or(p.population);
     p.generations = args.generations.unwrap_or(p.generations);
     p.control_points = args.control_points.unwrap_or(p.control_points);
+    p.islands = args.islands.unwrap_or(p.islands);
     p.time_limit = args.time_limit.or(p.time_limit);
 }
 

@@ -14,7 +14,11 @@
 //! Determinism: all random draws come from one ChaCha8 generator seeded by `seed`, in the
 //! calling thread; scoring is a pure function of the chromosome, so the result is
 //! bit-identical with one thread or two.
+//!
+//! The population may instead be split into islands that evolve apart and exchange their
+//! best at a fixed interval ([`islands`]): a setting of the search, not of the threads.
 
+mod islands;
 pub mod operators;
 
 use std::ops::ControlFlow;
@@ -54,6 +58,30 @@ pub struct GaConfig {
     pub stall_generations: Option<usize>,
     /// Stop when this much wall-clock time has passed.
     pub time_limit: Option<Duration>,
+    /// How the population is split into islands (one, the paper's, by default).
+    pub islands: Islands,
+}
+
+/// Populations evolving apart ([`islands`]): `count` islands sharing the population, each
+/// sending copies of its `migrants` best to the next, in a ring, every `interval`
+/// generations. One island is the paper's single population.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Islands {
+    /// How many (>= 1).
+    pub count: usize,
+    /// Generations between two migrations (>= 1).
+    pub interval: usize,
+    /// Chromosomes each island sends at a migration.
+    pub migrants: usize,
+}
+
+impl Islands {
+    /// The paper's single population.
+    pub const ONE: Islands = Islands {
+        count: 1,
+        interval: 20,
+        migrants: 2,
+    };
 }
 
 /// The score of one chromosome: smaller cost is better, feasible beats infeasible.
@@ -76,6 +104,9 @@ impl Score {
 pub trait Problem: Sync {
     /// Per-thread buffers.
     type Scratch: Default + Send;
+    /// What scoring keeps from one generation of a population to the next (work shared
+    /// between chromosomes), one per population: an island's stays its own.
+    type Memo: Default + Send;
     /// Lower bound of every gene.
     fn lower(&self) -> &[f64];
     /// Upper bound of every gene.
@@ -87,15 +118,18 @@ pub trait Problem: Sync {
 
     /// Scores a whole generation on `pool`, in order. The default scores each chromosome
     /// on its own; a problem whose chromosomes share parts may reuse work between them
-    /// (and across generations), as long as every score stays a pure function of its
-    /// chromosome, which keeps runs bit-identical whatever the thread count. Once `cancel`
-    /// is raised the scores may be anything: the run discards them and ends.
+    /// (and, through `memo`, across generations), as long as every score stays a pure
+    /// function of its chromosome, which keeps runs bit-identical whatever the thread
+    /// count. Once `cancel` is raised the scores may be anything: the run discards them
+    /// and ends.
     fn score_all(
         &self,
         population: &[Vec<f64>],
         pool: &rayon::ThreadPool,
         cancel: &Cancel,
+        memo: &mut Self::Memo,
     ) -> Vec<Score> {
+        let _ = memo;
         pool.install(|| {
             population
                 .par_iter()
@@ -173,20 +207,21 @@ pub fn run<P: Problem>(
         .thread_name(|i| format!("bumpsurf-ga-{i}"))
         .build()
         .map_err(|e| Error::argument("threads", e))?;
-    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let (lower, upper) = (problem.lower(), problem.upper());
-
-    let mut population: Vec<Vec<f64>> = initial
-        .into_iter()
-        .take(config.population)
-        .map(|g| clamp_to(g, lower, upper))
-        .collect();
-    while population.len() < config.population {
-        population.push(random_chromosome(lower, upper, &mut rng));
+    if config.islands.count > 1 {
+        return islands::run(
+            problem,
+            config,
+            initial,
+            (observer, cancel),
+            (&pool, started),
+        );
     }
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let mut population = first_population(problem, initial, config.population, &mut rng);
 
-    let score_all = |population: &[Vec<f64>]| {
-        let scores = problem.score_all(population, &pool, cancel);
+    let mut memo = P::Memo::default();
+    let mut score_all = |population: &[Vec<f64>]| {
+        let scores = problem.score_all(population, &pool, cancel, &mut memo);
         cancel.check().map(|()| scores)
     };
 
@@ -222,7 +257,14 @@ pub fn run<P: Problem>(
         }
 
         let progress = generation as f64 / config.generations as f64;
-        population = next_generation(problem, config, &population, &fitness, progress, &mut rng);
+        let size = config.population;
+        population = next_generation(
+            problem,
+            config,
+            (&population, &fitness, size),
+            progress,
+            &mut rng,
+        );
         scores = score_all(&population)?;
         evaluations += population.len();
         let (candidate, candidate_score) = best_of(&population, &scores);
@@ -241,6 +283,26 @@ pub fn run<P: Problem>(
         stop,
         evaluations,
     })
+}
+
+/// A first population of `size`: `initial` (clamped to the bounds, as many as fit), the
+/// rest drawn uniformly within the bounds.
+fn first_population<P: Problem>(
+    problem: &P,
+    initial: Vec<Vec<f64>>,
+    size: usize,
+    rng: &mut ChaCha8Rng,
+) -> Vec<Vec<f64>> {
+    let (lower, upper) = (problem.lower(), problem.upper());
+    let mut population: Vec<Vec<f64>> = initial
+        .into_iter()
+        .take(size)
+        .map(|g| clamp_to(g, lower, upper))
+        .collect();
+    while population.len() < size {
+        population.push(random_chromosome(lower, upper, rng));
+    }
+    population
 }
 
 fn clamp_to(mut genes: Vec<f64>, lower: &[f64], upper: &[f64]) -> Vec<f64> {
@@ -309,11 +371,13 @@ fn statistics(generation: usize, fitness: &[f64], scores: &[Score]) -> Generatio
     }
 }
 
+/// The next generation, of `size` chromosomes, of `population` with its `fitness`:
+/// elitism, roulette-wheel reproduction on linearly scaled fitness, crossover and
+/// mutation (`progress`: how far the run is, in `[0, 1]`).
 fn next_generation<P: Problem>(
     problem: &P,
     config: &GaConfig,
-    population: &[Vec<f64>],
-    fitness: &[f64],
+    (population, fitness, size): (&[Vec<f64>], &[f64], usize),
     progress: f64,
     rng: &mut ChaCha8Rng,
 ) -> Vec<Vec<f64>> {
@@ -330,7 +394,7 @@ fn next_generation<P: Problem>(
             Some(*sum)
         })
         .collect();
-    while next.len() < config.population {
+    while next.len() < size {
         let a = &population[operators::roulette(&cumulative, rng)];
         let b = &population[operators::roulette(&cumulative, rng)];
         let (mut c, mut d) = if rng.random::<f64>() < config.crossover_rate {
@@ -349,7 +413,7 @@ fn next_generation<P: Problem>(
             );
         }
         next.push(c);
-        if next.len() < config.population {
+        if next.len() < size {
             next.push(d);
         }
     }
@@ -364,6 +428,7 @@ mod tests {
     struct Sphere;
     impl Problem for Sphere {
         type Scratch = ();
+        type Memo = ();
         fn lower(&self) -> &[f64] {
             &[-1.0, -1.0, -1.0]
         }
@@ -393,6 +458,7 @@ mod tests {
             threads,
             stall_generations: None,
             time_limit: None,
+            islands: Islands::ONE,
         }
     }
 
@@ -407,6 +473,62 @@ mod tests {
         assert!(one.best_score.cost < 1.01, "{:?}", one.best_score);
         assert_eq!(one.history.len(), 81);
         assert_eq!(one.evaluations, 60 * 81);
+    }
+
+    #[test]
+    fn islands_converge_and_are_bit_identical_across_thread_counts() {
+        let mut keep_going = |_: &GenerationStats| ControlFlow::Continue(());
+        let on_islands = |threads: usize| GaConfig {
+            islands: Islands {
+                count: 3,
+                interval: 7,
+                migrants: 2,
+            },
+            ..config(threads)
+        };
+        let run_on = |threads| {
+            let c = on_islands(threads);
+            run(&Sphere, &c, vec![], &mut keep_going.clone(), &Cancel::new()).unwrap()
+        };
+        let (one, two) = (run_on(1), run_on(2));
+        assert_eq!(one.best, two.best);
+        assert_eq!(one.history, two.history);
+        assert!(one.best_score.feasible);
+        assert!(one.best_score.cost < 1.01, "{:?}", one.best_score);
+        assert_eq!(one.history.len(), 81);
+        assert_eq!(one.evaluations, 60 * 81);
+        // not the single population's run: the islands draw their own streams
+        let single = run(&Sphere, &config(1), vec![], &mut keep_going, &Cancel::new()).unwrap();
+        assert_ne!(single.history, one.history);
+        // every island keeps its elites, and a migration replaces only the worst: the
+        // best of the islands never gets worse from one generation to the next
+        let best: Vec<f64> = one.history.iter().map(|h| h.best_cost).collect();
+        assert!(best.windows(2).all(|w| w[1] <= w[0]), "{best:?}");
+        assert_eq!(one.best_score.cost, best[80]);
+    }
+
+    #[test]
+    fn a_stall_on_islands_stops_within_a_batch_as_a_single_population_would() {
+        let mut keep_going = |_: &GenerationStats| ControlFlow::Continue(());
+        let c = GaConfig {
+            islands: Islands {
+                count: 2,
+                interval: 50,
+                migrants: 1,
+            },
+            stall_generations: Some(5),
+            ..config(2)
+        };
+        let r = run(&Sphere, &c, vec![], &mut keep_going, &Cancel::new()).unwrap();
+        assert_eq!(r.stop, StopReason::Stalled);
+        assert!(r.history.len() < 81);
+        assert_eq!(r.evaluations, 60 * r.history.len());
+    }
+
+    #[test]
+    fn island_sizes_share_the_population() {
+        assert_eq!(islands::island_sizes(250, 4), vec![63, 63, 62, 62]);
+        assert_eq!(islands::island_sizes(60, 3), vec![20, 20, 20]);
     }
 
     #[test]

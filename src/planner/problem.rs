@@ -8,8 +8,6 @@
 //! spacing, which is the key, so every score is exactly what scoring the chromosome alone
 //! would give, whatever the thread count.
 
-use std::sync::Mutex;
-
 use parry2d_f64::na::Point2;
 use rayon::prelude::*;
 use rustc_hash::FxHashMap as HashMap;
@@ -30,9 +28,12 @@ pub(super) struct PathProblem<'w> {
     d_ref: f64,
     /// Turns control polygons into pieces.
     basis: QuadraticBasis,
-    /// The figures of every piece scored so far (see [`MAX_CACHED_PIECES`]).
-    cache: Mutex<HashMap<PieceKey, PieceFigures>>,
 }
+
+/// The figures of every piece a population has had scored so far (see
+/// [`MAX_CACHED_PIECES`]).
+#[derive(Default)]
+pub(super) struct PieceCache(HashMap<PieceKey, PieceFigures>);
 
 /// Per-thread buffers of [`PathProblem`].
 #[derive(Default)]
@@ -48,7 +49,6 @@ impl<'w> PathProblem<'w> {
             encoding,
             evaluator,
             d_ref,
-            cache: Mutex::new(HashMap::default()),
         }
     }
 
@@ -116,6 +116,7 @@ const WORST: Score = Score {
 
 impl Problem for PathProblem<'_> {
     type Scratch = PathScratch;
+    type Memo = PieceCache;
 
     fn lower(&self) -> &[f64] {
         self.encoding.lower()
@@ -141,9 +142,10 @@ impl Problem for PathProblem<'_> {
         population: &[Vec<f64>],
         pool: &rayon::ThreadPool,
         cancel: &Cancel,
+        memo: &mut PieceCache,
     ) -> Vec<Score> {
         // One trip to the pool per generation: handing work to it costs a thread wake-up.
-        pool.install(|| self.score_generation(population, cancel))
+        pool.install(|| self.score_generation(population, cancel, &mut memo.0))
             .unwrap_or_else(|| vec![WORST; population.len()])
     }
 }
@@ -151,13 +153,17 @@ impl Problem for PathProblem<'_> {
 impl PathProblem<'_> {
     /// The generation's scores, `None` when `cancel` was raised before every new piece was
     /// evaluated (the cache then keeps only what was complete before).
-    fn score_generation(&self, population: &[Vec<f64>], cancel: &Cancel) -> Option<Vec<Score>> {
-        let mut cache = self.cache.lock().unwrap_or_else(|e| e.into_inner());
+    fn score_generation(
+        &self,
+        population: &[Vec<f64>],
+        cancel: &Cancel,
+        cache: &mut HashMap<PieceKey, PieceFigures>,
+    ) -> Option<Vec<Score>> {
         if cache.len() > MAX_CACHED_PIECES {
             cache.clear();
         }
         // The pieces of every chromosome, each with its figures if seen before.
-        let known: &HashMap<PieceKey, PieceFigures> = &cache;
+        let known: &HashMap<PieceKey, PieceFigures> = cache;
         let decoded: Vec<Option<Decoded>> = population
             .par_iter()
             .map_init(Vec::new, |polygon, genes| {

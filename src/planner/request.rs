@@ -4,7 +4,7 @@ use std::time::Duration;
 
 use parry2d_f64::na::Point2;
 
-use crate::ga::GaConfig;
+use crate::ga::{GaConfig, Islands};
 use crate::geometry::Pose2;
 use crate::path::PathLimits;
 use crate::scenario::{InitKind, Scenario};
@@ -58,6 +58,11 @@ impl PlanRequest {
                 threads: p.threads,
                 stall_generations: p.stall_generations,
                 time_limit: p.time_limit.map(Duration::from_secs_f64),
+                islands: Islands {
+                    count: p.islands,
+                    interval: p.migration_interval,
+                    migrants: p.migrants,
+                },
             },
         }
     }

@@ -551,6 +551,19 @@ pub struct PlannerConfig {
     /// limit makes the result depend on the machine's speed. Default null.
     #[schemars(extend("exclusiveMinimum" = 0.0))]
     pub time_limit: Option<f64>,
+    /// Islands the population is split into (>= 1, each of more than `elitism`
+    /// chromosomes): each evolves its share apart and sends copies of its `migrants` best
+    /// to the next every `migration_interval` generations, so that the islands evolve in
+    /// parallel between two migrations (docs/method.md, "islands"). Default 1, the
+    /// paper's single population. The result does not depend on `threads` either way.
+    #[schemars(range(min = 1))]
+    pub islands: usize,
+    /// Generations between two migrations between islands (>= 1). Default 20.
+    #[schemars(range(min = 1))]
+    pub migration_interval: usize,
+    /// Chromosomes each island sends to the next at a migration (fewer than an island
+    /// has). Default 2.
+    pub migrants: usize,
 }
 
 impl Default for PlannerConfig {
@@ -573,6 +586,9 @@ impl Default for PlannerConfig {
             elitism: 2,
             stall_generations: None,
             time_limit: None,
+            islands: 1,
+            migration_interval: 20,
+            migrants: 2,
         }
     }
 }

@@ -297,6 +297,35 @@ fn within_reach(path: &str, x: f64, y: f64, world: &WorldBounds) -> Result<()> {
     )
 }
 
+/// Every island has more chromosomes than the elites it keeps, and, where there are
+/// several, more than it sends.
+fn check_islands(planner: &PlannerConfig) -> Result<()> {
+    at_least("planner.islands", planner.islands, 1)?;
+    at_least("planner.migration_interval", planner.migration_interval, 1)?;
+    // the smallest island's share (the first ones take the remainder)
+    let share = planner.population / planner.islands;
+    require(
+        share > planner.elitism,
+        "planner.islands",
+        format!(
+            "at most planner.population / (planner.elitism + 1) = {} (each island has more \
+             chromosomes than the elitism = {} it keeps)",
+            planner.population / (planner.elitism + 1),
+            planner.elitism
+        ),
+        planner.islands,
+    )?;
+    if planner.islands == 1 {
+        return Ok(()); // one population: nothing migrates
+    }
+    require(
+        planner.migrants < share,
+        "planner.migrants",
+        format!("< an island's share of the population = {share}"),
+        planner.migrants,
+    )
+}
+
 fn check_planner(planner: &PlannerConfig) -> Result<()> {
     within("planner.population", planner.population, 2, MAX_POPULATION)?;
     within(
@@ -337,6 +366,7 @@ fn check_planner(planner: &PlannerConfig) -> Result<()> {
         format!("< planner.population = {}", planner.population),
         planner.elitism,
     )?;
+    check_islands(planner)?;
     if let Some(stall) = planner.stall_generations {
         at_least("planner.stall_generations", stall, 1)?;
     }

@@ -10,7 +10,7 @@ use super::result::LocalPath;
 use super::sensing::Perception;
 use super::state::View;
 use crate::decision::Mover;
-use crate::ga::GaConfig;
+use crate::ga::{GaConfig, Islands};
 use crate::geometry::Pose2;
 use crate::local::detour::{
     passing, passing_pursuer, passing_still, plan_detour, towards_cruise, DetourConfig,
@@ -54,6 +54,8 @@ impl View<'_, '_> {
                 seed: p.seed.wrapping_add(obstacle as u64 + 1),
                 stall_generations: None,
                 time_limit: None,
+                // a detour's small population stays one, as the paper's
+                islands: Islands::ONE,
                 ..request.ga
             },
         };
