@@ -33,7 +33,6 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import random
 import statistics
 import sys
 import time
@@ -48,6 +47,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parent / "tests" / "python"))
 from compare_ompl import Judge, bspline_poses, plan_ompl  # noqa: E402
+from movingai_sample import DATA, STREETS, problems  # noqa: E402
 from real_runs import (  # noqa: E402
     COMMONROAD,
     ETHUCY,
@@ -57,41 +57,14 @@ from real_runs import (  # noqa: E402
     simulate_checked,
 )
 
-DATA = HERE.parent / "data" / "movingai"
-STREETS = ["Berlin_0_256", "Boston_0_256", "Paris_1_256"]
 ETHUCY_OFFSETS = tuple(float(t) for t in range(0, 326, 25))
-
-
-def sample(batch: list[Any], count: int, rng: random.Random) -> list[int]:
-    """``count`` problem indices spread over the buckets: a round-robin over the buckets
-    in a shuffled order (so a sample smaller than the number of buckets still reaches
-    long problems), each bucket's problems shuffled."""
-    by_bucket: dict[int, list[int]] = {}
-    for i, (bucket, *_rest) in enumerate(batch):
-        by_bucket.setdefault(bucket, []).append(i)
-    for v in by_bucket.values():
-        rng.shuffle(v)
-    buckets = sorted(by_bucket)
-    rng.shuffle(buckets)
-    picked: list[int] = []
-    while len(picked) < min(count, len(batch)):
-        for b in buckets:
-            if by_bucket[b] and len(picked) < count:
-                picked.append(by_bucket[b].pop())
-    return sorted(picked)
 
 
 def grid_study(args: argparse.Namespace) -> list[dict[str, Any]]:
     rows = []
-    rng = random.Random(args.seed)
-    for name in ["den312d", *STREETS]:
+    sampled = problems(args.seed, args.den, args.streets)
+    for name, picked in sampled.items():
         batch = bs.io.from_movingai_batch(DATA / f"{name}.map", DATA / f"{name}.map.scen")
-        if name == "den312d":
-            order = list(range(len(batch)))
-            rng.shuffle(order)
-            picked = sorted(order[: args.den])
-        else:
-            picked = sample(batch, args.streets, rng)
         for n, i in enumerate(picked):
             bucket, optimal, scenario, why = batch[i]
             row: dict[str, Any] = {"map": name, "problem": i, "bucket": bucket, "optimal": optimal}
