@@ -4,8 +4,9 @@ runs it against an earlier revision):
 
     python benches/compare_streets.py OLD_BIN NEW_BIN [--streets 100] [--seed 0]
 
-Each sampled problem of each street map is imported once, by NEW_BIN (``bumpsurf import
-movingai``, the standard robot), and planned by each binary with its default settings.
+Each sampled problem of each street map is imported by each binary (``bumpsurf import
+movingai``, the standard robot: a scenario file carries its build's fields) and planned by
+it with its default settings.
 Per map and build: how many plans end ``exact``, and the median and 90th percentile of
 the plan time each binary reports; and the ratios old / new. Exit 0 whatever the figures:
 they are for reading.
@@ -37,6 +38,33 @@ def plan(binary: str, scenario: Path) -> tuple[bool, float]:
     return line.startswith("exact"), float(found.group(1)) if found else float("nan")
 
 
+def imported_and_planned(
+    build: tuple[str, str], name: str, i: int, work: str
+) -> tuple[bool, float] | None:
+    """Problem `i` of street map `name` imported and planned by the binary of `build`
+    (its path and its label; see `plan`); `None` where its importer refuses it."""
+    binary, label = build
+    scenario = Path(work) / f"{name}_{i}_{label}.json"
+    imported = subprocess.run(
+        [
+            binary,
+            "import",
+            "movingai",
+            str(DATA / f"{name}.map"),
+            "--scen",
+            str(DATA / f"{name}.map.scen"),
+            "--problem",
+            str(i),
+            "-o",
+            str(scenario),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    return plan(binary, scenario) if imported.returncode == 0 else None
+
+
 def p90(values: list[float]) -> float:
     ordered = sorted(values)
     return ordered[min(len(ordered) - 1, int(0.9 * len(ordered)))]
@@ -59,28 +87,12 @@ def main() -> int:
         for name in STREETS:
             runs: dict[str, list[tuple[bool, float]]] = {"old": [], "new": []}
             for i in sampled[name]:
-                scenario = Path(work) / f"{name}_{i}.json"
-                imported = subprocess.run(
-                    [
-                        args.new,
-                        "import",
-                        "movingai",
-                        str(DATA / f"{name}.map"),
-                        "--scen",
-                        str(DATA / f"{name}.map.scen"),
-                        "--problem",
-                        str(i),
-                        "-o",
-                        str(scenario),
-                    ],
-                    capture_output=True,
-                    text=True,
-                    check=False,
-                )
-                if imported.returncode != 0:
-                    continue  # refused by the importer: the robot does not fit at an end
-                for build in ("old", "new"):
-                    runs[build].append(plan(getattr(args, build), scenario))
+                # each build imports for itself: a scenario file has its build's fields
+                planned = [imported_and_planned((getattr(args, b), b), name, i, work) for b in runs]
+                if None not in planned:  # else refused: the robot does not fit at an end
+                    for build, result in zip(runs, planned, strict=True):
+                        assert result is not None
+                        runs[build].append(result)
             exact = {b: sum(ok for ok, _ in r) for b, r in runs.items()}
             times = {b: [t for _, t in r] for b, r in runs.items()}
             med = {b: statistics.median(t) for b, t in times.items()}

@@ -180,6 +180,37 @@ def test_same_seed_same_path_with_one_or_two_threads() -> None:
     assert np.array_equal(one.history, two.history)
 
 
+def test_islands_give_the_same_path_with_one_or_two_threads_and_a_feasible_one() -> None:
+    s = bs.Scenario.load(SCENARIOS / "paper_like.json").replace(
+        {"planner": {"generations": 60, "islands": 4, "migration_interval": 7}}
+    )
+    one = bs.plan(s.replace({"planner": {"threads": 1}}))
+    two = bs.plan(s.replace({"planner": {"threads": 2}}))
+    assert np.array_equal(one.control_points, two.control_points)
+    assert np.array_equal(one.history, two.history)
+    assert one.feasible
+    # a search of its own: not the single population's path
+    single = bs.plan(s.replace({"planner": {"threads": 2, "islands": 1}}))
+    assert not np.array_equal(single.history, one.history)
+
+
+@pytest.mark.parametrize(
+    ("planner", "field"),
+    [
+        ({"islands": 0}, "planner.islands"),
+        ({"islands": 200, "population": 250, "elitism": 2}, "planner.islands"),
+        ({"islands": 5, "population": 20, "migrants": 4}, "planner.migrants"),
+        ({"migration_interval": 0}, "planner.migration_interval"),
+    ],
+)
+def test_island_settings_out_of_range_are_refused_by_name(
+    planner: dict[str, int], field: str
+) -> None:
+    s = bs.Scenario.load(SCENARIOS / "paper_like.json")
+    with pytest.raises(bs.ScenarioError, match=field.replace(".", r"\.")):
+        s.replace({"planner": planner})
+
+
 def test_walled_in_goal_is_not_feasible() -> None:
     walls = [
         [[8.4, 2.2], [9.9, 2.2], [9.9, 2.4], [8.4, 2.4]],
