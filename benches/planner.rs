@@ -1,7 +1,8 @@
 //! The global planner with the paper's GA configuration on `paper_like.json` (population
 //! 250, 500 generations, 8 control points; target: ≤ 0.25 s median with 2 threads,
 //! certified clearance included), with the paper's random start and with the default
-//! seeded start, on 1 and 2 threads; and one path evaluation on its own (what a candidate
+//! seeded start, on 1 and 2 threads, and with its population in 4 islands (1 and 2
+//! threads); and one path evaluation on its own (what a candidate
 //! costs when nothing is shared with the rest of its generation).
 
 use std::time::Duration;
@@ -35,6 +36,15 @@ fn planning(c: &mut Criterion) {
                 b.iter(|| plan(black_box(&s)).unwrap())
             });
         }
+    }
+    // the same population in 4 islands (planner.islands, docs/method.md)
+    for threads in [1, 2] {
+        let mut s = paper_like();
+        s.planner.islands = 4;
+        s.planner.threads = threads;
+        group.bench_function(format!("seeded_4_islands_{threads}_threads"), |b| {
+            b.iter(|| plan(black_box(&s)).unwrap())
+        });
     }
     group.finish();
 }
