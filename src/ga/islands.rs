@@ -13,7 +13,8 @@
 //!
 //! Determinism: island `k` draws from the ChaCha8 stream `k` of the run's seed, and the
 //! migrations fall at fixed generations, so the run is the same whatever the thread
-//! count. Between migrations the islands are evolved side by side on the pool; the
+//! count. Between migrations the islands are evolved side by side on the pool, each
+//! scoring its generations on the thread it runs on; the
 //! run's history merges them generation by generation (every island's chromosomes
 //! counted as one population), and a stop (all generations, a stall of the best, the
 //! time limit) is decided on that merged history, as a single population's.
@@ -27,7 +28,7 @@ use rayon::prelude::*;
 
 use super::{
     best_of, first_population, fitnesses, next_generation, statistics, GaConfig, GaOutcome,
-    GenerationStats, Problem, Score, StopReason,
+    GenerationStats, Problem, Score, Spread, StopReason,
 };
 use crate::cancel::Cancel;
 use crate::{Error, Result};
@@ -91,7 +92,12 @@ pub(super) fn run<P: Problem>(
         .collect();
     pool.install(|| {
         islands.par_iter_mut().for_each(|island| {
-            island.scores = problem.score_all(&island.population, pool, cancel, &mut island.memo);
+            island.scores = problem.score_all(
+                &island.population,
+                (pool, Spread::Here),
+                cancel,
+                &mut island.memo,
+            );
         })
     });
     cancel.check()?;
@@ -199,7 +205,7 @@ fn evolve<P: Problem>(
         progress,
         &mut island.rng,
     );
-    island.scores = problem.score_all(&next, pool, cancel, &mut island.memo);
+    island.scores = problem.score_all(&next, (pool, Spread::Here), cancel, &mut island.memo);
     island.population = next;
     let best = best_of(&island.population, &island.scores);
     island.ran.push((island.scores.clone(), best));

@@ -125,7 +125,7 @@ pub trait Problem: Sync {
     fn score_all(
         &self,
         population: &[Vec<f64>],
-        pool: &rayon::ThreadPool,
+        (pool, spread): (&rayon::ThreadPool, Spread),
         cancel: &Cancel,
         memo: &mut Self::Memo,
     ) -> Vec<Score> {
@@ -133,6 +133,7 @@ pub trait Problem: Sync {
         pool.install(|| {
             population
                 .par_iter()
+                .with_min_len(spread.min_len())
                 .map_init(Self::Scratch::default, |scratch, genes| {
                     if cancel.is_cancelled() {
                         return Score {
@@ -144,6 +145,26 @@ pub trait Problem: Sync {
                 })
                 .collect()
         })
+    }
+}
+
+/// How a population's generation is scored: spread over the pool's threads, or on the
+/// calling thread alone (an island, whose siblings keep the other threads busy).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Spread {
+    /// Over the pool.
+    Pool,
+    /// On the calling thread.
+    Here,
+}
+
+impl Spread {
+    /// The fewest items a parallel iterator hands a thread: one, or all of them.
+    pub fn min_len(self) -> usize {
+        match self {
+            Spread::Pool => 1,
+            Spread::Here => usize::MAX,
+        }
     }
 }
 
@@ -221,7 +242,7 @@ pub fn run<P: Problem>(
 
     let mut memo = P::Memo::default();
     let mut score_all = |population: &[Vec<f64>]| {
-        let scores = problem.score_all(population, &pool, cancel, &mut memo);
+        let scores = problem.score_all(population, (&pool, Spread::Pool), cancel, &mut memo);
         cancel.check().map(|()| scores)
     };
 

@@ -13,7 +13,7 @@ use rayon::prelude::*;
 use rustc_hash::FxHashMap as HashMap;
 
 use crate::cancel::Cancel;
-use crate::ga::{Problem, Score};
+use crate::ga::{Problem, Score, Spread};
 use crate::path::{Evaluation, PathEncoding, PathEvaluator, PieceFigures, Scratch};
 use crate::spline::{QuadraticBasis, QuadraticPiece};
 
@@ -140,12 +140,12 @@ impl Problem for PathProblem<'_> {
     fn score_all(
         &self,
         population: &[Vec<f64>],
-        pool: &rayon::ThreadPool,
+        (pool, spread): (&rayon::ThreadPool, Spread),
         cancel: &Cancel,
         memo: &mut PieceCache,
     ) -> Vec<Score> {
         // One trip to the pool per generation: handing work to it costs a thread wake-up.
-        pool.install(|| self.score_generation(population, cancel, &mut memo.0))
+        pool.install(|| self.score_generation(population, (cancel, spread), &mut memo.0))
             .unwrap_or_else(|| vec![WORST; population.len()])
     }
 }
@@ -156,9 +156,10 @@ impl PathProblem<'_> {
     fn score_generation(
         &self,
         population: &[Vec<f64>],
-        cancel: &Cancel,
+        (cancel, spread): (&Cancel, Spread),
         cache: &mut HashMap<PieceKey, PieceFigures>,
     ) -> Option<Vec<Score>> {
+        let min_len = spread.min_len();
         if cache.len() > MAX_CACHED_PIECES {
             cache.clear();
         }
@@ -166,6 +167,7 @@ impl PathProblem<'_> {
         let known: &HashMap<PieceKey, PieceFigures> = cache;
         let decoded: Vec<Option<Decoded>> = population
             .par_iter()
+            .with_min_len(min_len)
             .map_init(Vec::new, |polygon, genes| {
                 let mut d = self.decode(genes, polygon)?;
                 d.figures = d.keys.iter().map(|k| known.get(k).copied()).collect();
@@ -185,6 +187,7 @@ impl PathProblem<'_> {
         }
         let evaluated: Vec<PieceFigures> = fresh
             .par_iter()
+            .with_min_len(min_len)
             .map_init(Vec::new, |stations, (_, piece, spacing)| {
                 // A piece takes microseconds to milliseconds: a Ctrl-C is heard within one.
                 (!cancel.is_cancelled())
@@ -193,6 +196,7 @@ impl PathProblem<'_> {
             .collect::<Option<_>>()?;
         let scores = decoded
             .par_iter()
+            .with_min_len(min_len)
             .map(|entry| match entry {
                 None => WORST,
                 Some(d) => {

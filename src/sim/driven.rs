@@ -4,8 +4,8 @@
 
 use std::sync::Arc;
 
-use super::legs::Timetable;
 use super::profile::BrakingProfile;
+use super::timetable::Timetable;
 use crate::geometry::{rect_distance, Footprint, Pose2};
 use crate::local::SpeedLimits;
 use crate::path::Route;

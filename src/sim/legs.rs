@@ -13,8 +13,6 @@
 //! movers that see its velocity) reads the true motion, its velocity pointing the way
 //! it backs. Only the record turns it back into the body's pose, its speed negative.
 
-use std::sync::Arc;
-
 use super::contact::first_contact;
 use super::event_data::{Unavoidable, UnavoidableCause};
 use super::state::{Stepper, View};
@@ -28,31 +26,6 @@ const AT_END: f64 = 1e-6;
 
 /// The fraction of the cruise speed a robot reverses at: slowly, as a driver parks.
 pub const REVERSE_SPEED: f64 = 0.5;
-
-/// Where along a leg the robot is due at time `t` (the run's clock), on a schedule
-/// planned together (`schedule.rs`): its arc from the leg's start and its speed; `(0, 0)`
-/// before the leg departs, its length at rest after it arrives. Shared: the robot drives
-/// by it, and the others read from it how far on it may be (`driven.rs`).
-#[derive(Clone)]
-pub(crate) struct Timetable(Arc<dyn Fn(f64) -> (f64, f64) + Send + Sync>);
-
-impl Timetable {
-    /// The timetable `due`.
-    pub(crate) fn new(due: impl Fn(f64) -> (f64, f64) + Send + Sync + 'static) -> Self {
-        Timetable(Arc::new(due))
-    }
-
-    /// The arc and speed the robot is due at at time `t`.
-    pub(crate) fn at(&self, t: f64) -> (f64, f64) {
-        (self.0)(t)
-    }
-}
-
-impl std::fmt::Debug for Timetable {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("Timetable")
-    }
-}
 
 /// One leg of a robot's way: the route it drives and whether it backs along it (then
 /// the route is the forward drive that sweeps the same rectangles, see the module's note).

@@ -46,6 +46,7 @@ pub mod sensing;
 mod settings;
 mod state;
 mod step;
+mod timetable;
 mod traffic;
 mod trap;
 mod unblock;
@@ -67,10 +68,10 @@ use crate::scenario::Scenario;
 use crate::world::{World, WorldInputs};
 use crate::{Error, Result};
 pub(crate) use arrival::hold_short_at;
-pub(crate) use legs::Timetable;
 pub use legs::REVERSE_SPEED;
 pub(crate) use state::{HoldFor, Stepper, StopLine};
 pub(crate) use step::Course;
+pub(crate) use timetable::Timetable;
 pub(crate) use traffic::Traffic;
 
 /// Plans the global path of a scenario, then simulates it.

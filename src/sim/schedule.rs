@@ -17,9 +17,10 @@ use std::collections::VecDeque;
 use super::driven::Due;
 use super::event::What;
 use super::handoff::event;
-use super::legs::{body_pose, Leg, Timetable};
+use super::legs::{body_pose, Leg};
 use super::state::Stepper;
 use super::step::{Course, Observed};
+use super::timetable::Timetable;
 use crate::geometry::{Footprint, Pose2};
 use crate::Result;
 
