@@ -19,7 +19,6 @@
 //! counted as one population), and a stop (all generations, a stall of the best, the
 //! time limit) is decided on that merged history, as a single population's.
 
-use std::ops::ControlFlow;
 use std::time::Instant;
 
 use rand::SeedableRng;
@@ -27,11 +26,11 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 
 use super::{
-    best_of, first_population, fitnesses, next_generation, statistics, GaConfig, GaOutcome,
-    GenerationStats, Problem, Score, Spread, StopReason,
+    best_of, first_population, fitnesses, next_generation, recorded, GaConfig, GaOutcome, Observer,
+    Problem, Score, Spread,
 };
 use crate::cancel::Cancel;
-use crate::{Error, Result};
+use crate::Result;
 
 /// One island: its population and scores, its random stream and its scoring memo, and
 /// the generations it ran since the last migration.
@@ -48,10 +47,7 @@ struct Island<M> {
 type Ran = (Vec<Score>, (Vec<f64>, Score));
 
 /// What watches the run: the observer of every generation, and the flag that stops it.
-type Watch<'a> = (
-    &'a mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
-    &'a Cancel,
-);
+type Watch<'a> = (&'a mut Observer<'a>, &'a Cancel);
 
 /// The sizes of `count` islands sharing `population` chromosomes (the first ones one
 /// larger where it does not divide).
@@ -108,28 +104,14 @@ pub(super) fn run<P: Problem>(
     let (mut best, mut best_score) = best_of(&everyone, &merged);
     let mut evaluations = merged.len();
     let mut since_improvement = 0;
-    let mut stop = StopReason::Generations;
     let mut generation = 0;
     let mut scores = merged;
-    loop {
-        let stats = statistics(generation, &fitnesses(&scores), &scores);
-        history.push(stats);
-        if observer(&stats).is_break() {
-            return Err(Error::Interrupted);
-        }
-        if generation == config.generations {
-            break;
-        }
-        if config
-            .stall_generations
-            .is_some_and(|n| since_improvement >= n)
-        {
-            stop = StopReason::Stalled;
-            break;
-        }
-        if config.time_limit.is_some_and(|t| started.elapsed() >= t) {
-            stop = StopReason::TimeLimit;
-            break;
+    let stop = loop {
+        let watch = (&mut *observer, &mut history);
+        let fitness = fitnesses(&scores);
+        let why = (since_improvement, started);
+        if let Some(stop) = recorded(config, watch, (generation, &fitness, &scores), why)? {
+            break stop;
         }
         // the generations up to the next migration, every island on its own
         if islands[0].ran.is_empty() {
@@ -176,7 +158,7 @@ pub(super) fn run<P: Problem>(
         if islands[0].ran.is_empty() && generation < config.generations {
             migrate(&mut islands, plan.migrants);
         }
-    }
+    };
     Ok(GaOutcome {
         best,
         best_score,

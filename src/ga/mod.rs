@@ -168,6 +168,9 @@ impl Spread {
     }
 }
 
+/// What sees every generation of a run, and may stop it.
+pub(crate) type Observer<'o> = dyn FnMut(&GenerationStats) -> ControlFlow<()> + 'o;
+
 /// What one generation looked like.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GenerationStats {
@@ -253,28 +256,13 @@ pub fn run<P: Problem>(
     let mut history = Vec::new();
     let (mut best, mut best_score) = best_of(&population, &scores);
     let mut since_improvement = 0;
-    let mut stop = StopReason::Generations;
-
-    for generation in 0..=config.generations {
+    let mut generation = 0;
+    let stop = loop {
         let fitness = fitnesses(&scores);
-        let stats = statistics(generation, &fitness, &scores);
-        history.push(stats);
-        if observer(&stats).is_break() {
-            return Err(Error::Interrupted);
-        }
-        if generation == config.generations {
-            break;
-        }
-        if config
-            .stall_generations
-            .is_some_and(|n| since_improvement >= n)
-        {
-            stop = StopReason::Stalled;
-            break;
-        }
-        if config.time_limit.is_some_and(|t| started.elapsed() >= t) {
-            stop = StopReason::TimeLimit;
-            break;
+        let watch = (&mut *observer, &mut history);
+        let why = (since_improvement, started);
+        if let Some(stop) = recorded(config, watch, (generation, &fitness, &scores), why)? {
+            break stop;
         }
 
         let progress = generation as f64 / config.generations as f64;
@@ -296,13 +284,40 @@ pub fn run<P: Problem>(
         } else {
             since_improvement += 1;
         }
-    }
+        generation += 1;
+    };
     Ok(GaOutcome {
         best,
         best_score,
         history,
         stop,
         evaluations,
+    })
+}
+
+/// Generation `generation` (its fitnesses and scores) recorded in `history` and shown
+/// to the observer, and why the run ends after it, if it does: all generations run, the
+/// best stalled for `stall_generations` (none better for `since_improvement`), or the
+/// time limit past since `started`. The observer's stop is [`Error::Interrupted`].
+fn recorded(
+    config: &GaConfig,
+    (observer, history): (&mut Observer<'_>, &mut Vec<GenerationStats>),
+    (generation, fitness, scores): (usize, &[f64], &[Score]),
+    (since_improvement, started): (usize, Instant),
+) -> Result<Option<StopReason>> {
+    let stats = statistics(generation, fitness, scores);
+    history.push(stats);
+    if observer(&stats).is_break() {
+        return Err(Error::Interrupted);
+    }
+    Ok(if generation == config.generations {
+        Some(StopReason::Generations)
+    } else if (config.stall_generations).is_some_and(|n| since_improvement >= n) {
+        Some(StopReason::Stalled)
+    } else if config.time_limit.is_some_and(|t| started.elapsed() >= t) {
+        Some(StopReason::TimeLimit)
+    } else {
+        None
     })
 }
 
