@@ -19,6 +19,7 @@
 //! counted as one population), and a stop (all generations, a stall of the best, the
 //! time limit) is decided on that merged history, as a single population's.
 
+use std::collections::VecDeque;
 use std::time::Instant;
 
 use rand::SeedableRng;
@@ -40,7 +41,7 @@ struct Island<M> {
     rng: ChaCha8Rng,
     memo: M,
     /// Each generation since the last migration, the latest last.
-    ran: Vec<Ran>,
+    ran: VecDeque<Ran>,
 }
 
 /// An island's generation as the run merges it: its scores, and its best chromosome.
@@ -82,7 +83,7 @@ pub(super) fn run<P: Problem>(
                 scores: Vec::new(),
                 rng,
                 memo: P::Memo::default(),
-                ran: Vec::new(),
+                ran: VecDeque::new(),
             }
         })
         .collect();
@@ -127,9 +128,6 @@ pub(super) fn run<P: Problem>(
                 })
             });
             cancel.check()?;
-            for island in &mut islands {
-                island.ran.reverse(); // taken from the back, oldest first
-            }
         }
         // the next generation, merged
         generation += 1;
@@ -137,7 +135,7 @@ pub(super) fn run<P: Problem>(
         let (mut candidate, mut candidate_score): (Option<Vec<f64>>, Option<Score>) = (None, None);
         for island in &mut islands {
             let (island_scores, (genes, score)) =
-                island.ran.pop().expect("every island ran the batch");
+                island.ran.pop_front().expect("every island ran the batch");
             if candidate_score.is_none_or(|c| score.better_than(&c)) {
                 (candidate, candidate_score) = (Some(genes), Some(score));
             }
@@ -190,7 +188,7 @@ fn evolve<P: Problem>(
     island.scores = problem.score_all(&next, (pool, Spread::Here), cancel, &mut island.memo);
     island.population = next;
     let best = best_of(&island.population, &island.scores);
-    island.ran.push((island.scores.clone(), best));
+    island.ran.push_back((island.scores.clone(), best));
 }
 
 /// Copies of every island's `migrants` best replace the `migrants` worst of the next
