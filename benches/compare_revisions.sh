@@ -159,7 +159,12 @@ import json, sys
 old, new = (json.load(open(p)) for p in sys.argv[1:])
 for d in (old, new):
     d.pop("elapsed_s", None)
-print("  plans: the same" if old == new else "  plans: differ")
+if old == new:
+    print("  plans: the same")
+else:
+    counts = [d.pop("evaluations", None) for d in (old, new)]
+    same = old == new
+    print(f"  plans: the same but the count of scores ({counts[0]} / {counts[1]})" if same else "  plans: differ")
 EOF
 }
 case "${2:-}" in

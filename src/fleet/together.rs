@@ -316,12 +316,7 @@ fn way_of(r: &RobotPlan, m: &Scenario) -> Result<Way> {
 /// The pool several robots' paths are planned in, two at a time at most
 /// (`planner.threads`, capped as a GA's threads are).
 pub(super) fn planning_pool(fleet: &Fleet) -> Result<rayon::ThreadPool> {
-    let threads = fleet.planner.threads.clamp(1, crate::ga::MAX_THREADS);
-    rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .thread_name(|i| format!("bumpsurf-fleet-{i}"))
-        .build()
-        .map_err(|e| Error::argument("planner.threads", e))
+    crate::ga::pool(fleet.planner.threads, "planner.threads")
 }
 
 /// Robot `i`'s problem with the other robots' start and goal rectangles as obstacles,

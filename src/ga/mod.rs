@@ -22,6 +22,7 @@ mod islands;
 pub mod operators;
 
 use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use rand::{Rng, SeedableRng};
@@ -148,6 +149,43 @@ pub trait Problem: Sync {
     }
 }
 
+/// A pool of `threads` workers, capped at [`MAX_THREADS`]; `field` names the setting in
+/// the error should the system refuse the threads.
+pub fn pool(threads: usize, field: &str) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.clamp(1, MAX_THREADS))
+        .thread_name(|i| format!("bumpsurf-ga-{i}"))
+        .build()
+        .map_err(|e| Error::argument(field, e))
+}
+
+/// Runs `serial` (a generation's breeding, on one of `pool`'s threads) while the pool's
+/// other threads wait for the scoring that follows awake, spinning, rather than fall
+/// asleep and be woken for it: a wake-up costs a system call and the scheduler's latency,
+/// tenths of a millisecond on a virtual machine, against a generation of a few. The
+/// result is `serial`'s; only where the other threads wait changes.
+fn with_pool_awake<T: Send>(pool: &rayon::ThreadPool, serial: impl FnOnce() -> T + Send) -> T {
+    let others = pool.current_num_threads() - 1;
+    if others == 0 {
+        return serial();
+    }
+    let done = AtomicBool::new(false);
+    pool.scope(|scope| {
+        for _ in 0..others {
+            // (a spinner left unclaimed is run by this thread at the scope's end, and
+            // returns at once)
+            scope.spawn(|_| {
+                while !done.load(Ordering::Acquire) {
+                    std::hint::spin_loop();
+                }
+            });
+        }
+        let out = serial();
+        done.store(true, Ordering::Release);
+        out
+    })
+}
+
 /// How a population's generation is scored: spread over the pool's threads, or on the
 /// calling thread alone (an island, whose siblings keep the other threads busy).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -168,8 +206,9 @@ impl Spread {
     }
 }
 
-/// What sees every generation of a run, and may stop it.
-pub(crate) type Observer<'o> = dyn FnMut(&GenerationStats) -> ControlFlow<()> + 'o;
+/// What sees every generation of a run, and may stop it. `Send`: a run goes on on its
+/// pool's threads.
+pub type Observer<'o> = dyn FnMut(&GenerationStats) -> ControlFlow<()> + Send + 'o;
 
 /// What one generation looked like.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -222,22 +261,30 @@ pub fn run<P: Problem>(
     problem: &P,
     config: &GaConfig,
     initial: Vec<Vec<f64>>,
-    observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+    observer: &mut Observer<'_>,
     cancel: &Cancel,
 ) -> Result<GaOutcome> {
+    let pool = pool(config.threads, "threads")?;
+    run_on(&pool, problem, config, initial, (observer, cancel))
+}
+
+/// [`run`] on a pool the caller keeps (its thread count, not `config.threads`, is the
+/// run's; the result is the same whatever it is).
+pub fn run_on<P: Problem>(
+    pool: &rayon::ThreadPool,
+    problem: &P,
+    config: &GaConfig,
+    initial: Vec<Vec<f64>>,
+    (observer, cancel): (&mut Observer<'_>, &Cancel),
+) -> Result<GaOutcome> {
     let started = Instant::now();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(config.threads.clamp(1, MAX_THREADS))
-        .thread_name(|i| format!("bumpsurf-ga-{i}"))
-        .build()
-        .map_err(|e| Error::argument("threads", e))?;
     if config.islands.count > 1 {
         return islands::run(
             problem,
             config,
             initial,
             (observer, cancel),
-            (&pool, started),
+            (pool, started),
         );
     }
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
@@ -245,7 +292,7 @@ pub fn run<P: Problem>(
 
     let mut memo = P::Memo::default();
     let mut score_all = |population: &[Vec<f64>]| {
-        let scores = problem.score_all(population, (&pool, Spread::Pool), cancel, &mut memo);
+        let scores = problem.score_all(population, (pool, Spread::Pool), cancel, &mut memo);
         cancel.check().map(|()| scores)
     };
 
@@ -267,13 +314,15 @@ pub fn run<P: Problem>(
 
         let progress = generation as f64 / config.generations as f64;
         let size = config.population;
-        population = next_generation(
-            problem,
-            config,
-            (&population, &fitness, size),
-            progress,
-            &mut rng,
-        );
+        population = with_pool_awake(pool, || {
+            next_generation(
+                problem,
+                config,
+                (&population, &fitness, size),
+                progress,
+                &mut rng,
+            )
+        });
         scores = score_all(&population)?;
         evaluations += population.len();
         let (candidate, candidate_score) = best_of(&population, &scores);

@@ -21,6 +21,7 @@
 //! `‖C_{j-1} - 2C_j + C_{j+1}‖ / Δ²` over equal chords is reported beside the exact one.
 
 use parry2d_f64::na::{Point2, Vector2};
+use rayon::prelude::*;
 use serde::Serialize;
 use serde_json::Value;
 
@@ -383,6 +384,27 @@ impl<'w> PathEvaluator<'w> {
     /// Scores a control polygon (world units) with every per-sample figure: every sample
     /// measured exactly and in full, the clearance certified over the whole curve.
     pub fn evaluate_path(&self, control_points: &[Point2<f64>]) -> Result<EvaluatedPath> {
+        self.evaluate_path_with(control_points, false)
+    }
+
+    /// [`PathEvaluator::evaluate_path`] with the pieces measured side by side on `pool`'s
+    /// threads: the same figures bit for bit (each piece is measured on its own, and the
+    /// path's least sampled clearance, which sets how tightly each is certified, is a
+    /// minimum).
+    pub fn evaluate_path_in(
+        &self,
+        control_points: &[Point2<f64>],
+        pool: &rayon::ThreadPool,
+    ) -> Result<EvaluatedPath> {
+        pool.install(|| self.evaluate_path_with(control_points, true))
+    }
+
+    /// The full evaluation, its pieces side by side on the current pool or one by one.
+    fn evaluate_path_with(
+        &self,
+        control_points: &[Point2<f64>],
+        side_by_side: bool,
+    ) -> Result<EvaluatedPath> {
         let curve = quadratic_curve(control_points)?;
         let spacing = self.spacing(&pieces_of(&curve));
         let probe = Probe {
@@ -393,15 +415,16 @@ impl<'w> PathEvaluator<'w> {
         let plans: Vec<PiecePlan> = (0..curve.span_count())
             .map(|k| self.piece_plan(&curve.quadratic_piece(k), spacing, REPORT_SUBDIVISION))
             .collect();
-        let mut stations: Vec<Vec<Station>> = plans
-            .iter()
-            .enumerate()
-            .map(|(k, plan)| {
-                let mut out = Vec::new();
-                sample_piece(&probe, &curve.quadratic_piece(k), plan.stretches, &mut out);
-                out
-            })
-            .collect();
+        let sample = |(k, plan): (usize, &PiecePlan)| {
+            let mut out = Vec::new();
+            sample_piece(&probe, &curve.quadratic_piece(k), plan.stretches, &mut out);
+            out
+        };
+        let mut stations: Vec<Vec<Station>> = if side_by_side {
+            plans.par_iter().enumerate().map(sample).collect()
+        } else {
+            plans.iter().enumerate().map(sample).collect()
+        };
         let smallest = stations
             .iter()
             .flatten()
@@ -423,15 +446,22 @@ impl<'w> PathEvaluator<'w> {
             depth: REPORT_DEPTH,
             stop_at_violation: false,
         };
-        let figures: Vec<PieceFigures> = plans
-            .iter()
-            .zip(stations.iter_mut())
-            .enumerate()
-            .map(|(k, (plan, piece_stations))| {
+        let certify_one =
+            |(k, (plan, piece_stations)): (usize, (&PiecePlan, &mut Vec<Station>))| {
                 let piece = curve.quadratic_piece(k);
                 self.certify_piece(&probe, &piece, plan, &target, piece_stations)
-            })
-            .collect();
+            };
+        let figures: Vec<PieceFigures> = if side_by_side {
+            (plans.par_iter().zip(stations.par_iter_mut()))
+                .enumerate()
+                .map(certify_one)
+                .collect()
+        } else {
+            (plans.iter().zip(stations.iter_mut()))
+                .enumerate()
+                .map(certify_one)
+                .collect()
+        };
         let mut samples = PathSamples::default();
         let spans = curve.span_count() as f64;
         let normalization = self.world.normalization();

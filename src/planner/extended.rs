@@ -16,7 +16,6 @@
 //! the ends ([`route_control_points`]). The result is still one B-spline, certified as
 //! any other.
 
-use std::ops::ControlFlow;
 use std::time::Instant;
 
 use parry2d_f64::na::Point2;
@@ -25,7 +24,7 @@ use super::polish::polish;
 use super::search::plan_in;
 use super::{lattice, seeding, PlanRequest, PlanResult, PlanStatus};
 use crate::cancel::Cancel;
-use crate::ga::GenerationStats;
+use crate::ga::Observer;
 use crate::geometry::Pose2;
 use crate::path::{EvaluatedPath, PathEvaluator};
 use crate::scenario::{InitKind, PlannerMode, MAX_CONTROL_POINTS};
@@ -80,7 +79,7 @@ pub(super) fn plan_extended(
     world: &World,
     request: &PlanRequest,
     max_control_points: usize,
-    observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+    observer: &mut Observer<'_>,
     cancel: &Cancel,
 ) -> Result<PlanResult> {
     let started = Instant::now();

@@ -31,7 +31,7 @@ pub use search::plan_in;
 pub use status::PlanStatus;
 
 use crate::cancel::Cancel;
-use crate::ga::GenerationStats;
+use crate::ga::Observer;
 use crate::scenario::{PlannerMode, Scenario};
 use crate::world::World;
 use crate::Result;
@@ -46,7 +46,7 @@ pub fn plan(scenario: &Scenario) -> Result<PlanResult> {
 /// `planner.mode` chooses the paper's planner or the extended one.
 pub fn plan_with_observer(
     scenario: &Scenario,
-    observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+    observer: &mut Observer<'_>,
     cancel: &Cancel,
 ) -> Result<PlanResult> {
     let started = Instant::now();

@@ -1,14 +1,13 @@
 //! One run of the paper's GA between two poses: the ends checked, the path encoded, the
 //! population started, the search run and its best path evaluated in full.
 
-use std::ops::ControlFlow;
 use std::time::Instant;
 
 use super::population::{guessed_population, seeded_population};
 use super::problem::PathProblem;
 use super::{Attempt, PlanRequest, PlanResult, PlanStatus};
 use crate::cancel::Cancel;
-use crate::ga::{self, GenerationStats, StopReason, MAX_THREADS};
+use crate::ga::{self, Observer, StopReason, MAX_THREADS};
 use crate::geometry::Pose2;
 use crate::path::{Evaluation, PathEncoding, PathEvaluator, PathLimits};
 use crate::scenario::{InitKind, PlannerMode};
@@ -20,7 +19,7 @@ use crate::Result;
 pub fn plan_in(
     world: &World,
     request: &PlanRequest,
-    observer: &mut dyn FnMut(&GenerationStats) -> ControlFlow<()>,
+    observer: &mut Observer<'_>,
     cancel: &Cancel,
 ) -> Result<PlanResult> {
     let started = Instant::now();
@@ -82,11 +81,17 @@ pub fn plan_in(
     ga_config.time_limit = ga_config
         .time_limit
         .map(|limit| limit.saturating_sub(started.elapsed()));
-    let outcome = ga::run(&problem, &ga_config, initial, observer, cancel)?;
-
-    let mut control_points = Vec::new();
-    problem.control_points(&outcome.best, &mut control_points);
-    let path = problem.evaluator.evaluate_path(&control_points)?;
+    // The whole search on the pool's threads, its serial steps too: a generation's
+    // scoring then starts where the last one's breeding ran, rather than waking a pool
+    // from a caller that sleeps until it is done, once a generation.
+    let pool = ga::pool(threads, "planner.threads")?;
+    let (outcome, path) = pool.install(|| {
+        let outcome = ga::run_on(&pool, &problem, &ga_config, initial, (observer, cancel))?;
+        let mut control_points = Vec::new();
+        problem.control_points(&outcome.best, &mut control_points);
+        let path = problem.evaluator.evaluate_path_in(&control_points, &pool)?;
+        Ok::<_, crate::Error>((outcome, path))
+    })?;
     let evaluation = &path.evaluation;
     let generations_run = outcome.history.len() - 1;
     let (status, reason) = match (outcome.stop, evaluation.feasible) {
