@@ -18,9 +18,11 @@
 # lengths. `streets` plans the street-map sample of benches/real_data.py (PER_MAP problems
 # of each map, default 100) with both (benches/compare_streets.py). `study` builds the
 # Python package at both (maturin, each in a virtual environment of its own) and runs
-# the first TRIALS trials (default 400) of studies/safety.toml with each, one worker, and
-# prints the trials per second of each, their ratio, and whether the rows are the same
-# (every column but the timings). `all` runs the paper's configuration, the streets and
+# the first TRIALS trials (default 400) of studies/safety.toml with each, one worker a
+# core (WORKERS=N in the environment to choose; every core busy, so that a build whose
+# trials plan on two threads is not given a second core for free), and prints the trials
+# per second per core of each (the trials over the wall time and the workers), their
+# ratio, and whether the rows are the same (every column but the timings). `all` runs the paper's configuration, the streets and
 # the study, one after the other: the three ratios in one run. `instructions` counts the
 # instructions each binary executes planning SCENARIO on one thread (valgrind's callgrind,
 # Debian's `valgrind` package): a count, unlike a time, does not move with what else runs
@@ -77,7 +79,7 @@ venv_of() {
 
 # the first TRIALS trials of the safety study with each build, one worker
 study() {
-  local trials=$1
+  local trials=$1 workers=${WORKERS:-$(nproc)}
   venv_of "$work/tree" "$work/venv_old"
   venv_of "$PWD" "$work/venv_new"
   local build
@@ -85,24 +87,24 @@ study() {
     local started ended
     started=$(date +%s.%N)
     (cd "$work" && "$work/venv_$build/bin/python" -m bumpsurf_rs study "$OLDPWD/studies/safety.toml" \
-      --out "$work/study_$build" --limit "$trials" --workers 1 --quiet)
+      --out "$work/study_$build" --limit "$trials" --workers "$workers" --quiet)
     ended=$(date +%s.%N)
     echo "$build $(awk -v a="$started" -v b="$ended" 'BEGIN {print b - a}')" >>"$work/study_times"
   done
-  "$work/venv_new/bin/python" - "$work" "$trials" "$rev" <<'EOF'
+  "$work/venv_new/bin/python" - "$work" "$trials" "$rev" "$workers" <<'EOF'
 import sys
 import pyarrow.parquet as pq
-work, trials, rev = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+work, trials, rev, workers = sys.argv[1], int(sys.argv[2]), sys.argv[3], int(sys.argv[4])
 seconds = dict(line.split() for line in open(f"{work}/study_times"))
 timing = {"plan_time_s", "wall_time_s"}
 tables = {b: pq.read_table(f"{work}/study_{b}/trials.parquet") for b in ("old", "new")}
 # the columns both builds write, but the timings
 keep = [c for c in tables["new"].column_names if c in tables["old"].column_names and c not in timing]
 rows = {b: sorted(t.select(keep).to_pylist(), key=str) for b, t in tables.items()}
-rate = {b: trials / float(s) for b, s in seconds.items()}
-print(f"safety study, first {trials} trials, one worker")
-print(f"  {rev}: {rate['old']:.2f} trials/s ({float(seconds['old']):.1f} s)")
-print(f"  this tree: {rate['new']:.2f} trials/s ({float(seconds['new']):.1f} s)")
+rate = {b: trials / float(s) / workers for b, s in seconds.items()}
+print(f"safety study, first {trials} trials, {workers} worker(s): trials per second per core")
+print(f"  {rev}: {rate['old']:.2f} trials/s per core ({float(seconds['old']):.1f} s)")
+print(f"  this tree: {rate['new']:.2f} trials/s per core ({float(seconds['new']):.1f} s)")
 print(f"  ratio: {rate['new'] / rate['old']:.2f}x the trials per second")
 same = rows["old"] == rows["new"]
 differ = sum(a != b for a, b in zip(rows["old"], rows["new"]))

@@ -190,6 +190,18 @@ def test_the_files_hold_the_rows_and_the_summary(local_run: study.StudyRun, tmp_
     assert again.summary == study.summarize(spec, again.table.to_pylist())
 
 
+def test_trials_plan_on_one_thread_and_two_give_the_same_rows(
+    local_run: study.StudyRun, tmp_path: Path
+) -> None:
+    # a trial's plans run on one thread unless the spec says otherwise; two are the same
+    spec = small_spec()
+    spec["scenario"]["planner"]["threads"] = 2
+    two = study.run_study(
+        study.StudySpec.from_dict(spec), tmp_path, limit=10, workers=1, progress=False
+    )
+    assert deterministic(two.table) == deterministic(local_run.table.slice(0, 10))
+
+
 @pytest.mark.long  # Ray's start-up alone outlasts the rest of this module's tests
 def test_ray_gives_the_identical_rows_and_summary(
     local_run: study.StudyRun, tmp_path: Path

@@ -158,9 +158,19 @@ class StudySpec:
         )
 
     def changes(self, grid_index: int) -> list[dict[str, Any]]:
-        """What a trial of parameter set ``grid_index`` merges into its random world: the
-        spec's ``[scenario]``, then the grid point (its scenario fields)."""
-        return [dict(self.scenario), nest(_scenario_params(self.params(grid_index)))]
+        """What a trial of parameter set ``grid_index`` merges into its random world: one
+        planner thread, then the spec's ``[scenario]``, then the grid point (its scenario
+        fields).
+
+        A trial is one core's work (a worker process each, or a Ray task of one CPU), so
+        its plans run on one thread unless the spec says otherwise: a second thread per
+        worker would only contend with the other workers. A plan does not depend on its
+        thread count, so neither does a row."""
+        return [
+            {"planner": {"threads": 1}},
+            dict(self.scenario),
+            nest(_scenario_params(self.params(grid_index))),
+        ]
 
     def behaviour(self, grid_index: int) -> Behaviour:
         """How the movers of a trial of parameter set ``grid_index`` move."""
