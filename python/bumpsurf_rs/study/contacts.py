@@ -27,6 +27,7 @@ __all__ = [
     "mover_polygon",
     "mover_pose",
     "rectangle",
+    "rectangles",
     "reactive_bounds",
     "reactive_limits",
     "reacts",
@@ -135,30 +136,104 @@ def driven_polygon(
     return rectangle(x, y, th, *_mover_shape(m, robot))
 
 
+def rectangles(
+    x: NDArray[np.float64],
+    y: NDArray[np.float64],
+    cos: NDArray[np.float64],
+    sin: NDArray[np.float64],
+    shape: tuple[float, float, float],
+) -> Any:
+    """Vehicles' rectangles of ``shape`` (length, width, rear overhang) at reference points
+    ``(x, y)`` heading ``(cos, sin)``, a numpy array of shapely polygons: corner for corner
+    the arithmetic of :func:`rectangle`, so the same headings give the same polygons."""
+    import shapely
+
+    length, width, rear_overhang = shape
+    rear, front, half = -rear_overhang, length - rear_overhang, width / 2
+    local = np.array([[rear, -half], [front, -half], [front, half], [rear, half]])
+    cx = x[:, None] + cos[:, None] * local[:, 0] - sin[:, None] * local[:, 1]
+    cy = y[:, None] + sin[:, None] * local[:, 0] + cos[:, None] * local[:, 1]
+    return shapely.polygons(np.stack([cx, cy], axis=-1))
+
+
+def _headings(theta: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Cosines and sines as :func:`rectangle` takes them (``math``'s, one by one)."""
+    values = [float(v) for v in np.asarray(theta, dtype=float)]
+    return np.array([math.cos(v) for v in values]), np.array([math.sin(v) for v in values])
+
+
+def _mover_poses(
+    m: Mapping[str, Any], track: Mapping[str, Any] | None, times: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+    """A mover's ``x, y, θ`` at every time, and whether it is present then, as
+    :func:`mover_pose` (from the file) or :func:`driven_polygon` (from the run's record
+    ``track``, a reactive mover) give them one time at a time."""
+    if track is not None:
+        recorded = np.asarray(track["t"], dtype=float)
+        if len(recorded) == 0:  # never present
+            nowhere = np.zeros_like(times)
+            return nowhere, nowhere, nowhere, np.zeros(len(times), dtype=bool)
+        k = np.searchsorted(recorded, times - 1e-9)
+        inside = k < len(recorded)
+        k = np.where(inside, k, 0)
+        present = inside & (np.abs(recorded[k] - times) <= 1e-9)
+        columns = [np.asarray(track[c], dtype=float)[k] for c in ("x", "y", "theta")]
+        return columns[0], columns[1], columns[2], present
+    points = m.get("trajectory")
+    if points is None:
+        t0 = m.get("t0", 0.0)
+        d = m["speed"] * (times - t0)
+        x = m["x"] + d * math.cos(m["theta"])
+        y = m["y"] + d * math.sin(m["theta"])
+        return x, y, np.full_like(times, m["theta"]), times >= t0
+    at = np.array([p["t"] for p in points])
+    xs = np.array([p["x"] for p in points])
+    ys = np.array([p["y"] for p in points])
+    headings = np.unwrap(np.array([p["theta"] for p in points]))
+    present = (times >= points[0]["t"]) & (times <= points[-1]["t"])
+    return (
+        np.interp(times, at, xs),
+        np.interp(times, at, ys),
+        np.interp(times, at, headings),
+        present,
+    )
+
+
 def shapely_collisions(scenario: bs.Scenario, result: bs.SimResult) -> list[tuple[float, int]]:
     """(t, obstacle) of every step where the robot's rectangle (the scenario's robot) meets
     a moving obstacle's or a static obstacle's (index -1). A replayed mover is placed from
     the file's numbers; a reactive one, whose motion depends on the run, from the run's
-    record of it (checked against its limits by :func:`reactive_limits`)."""
-    from shapely.geometry import Polygon
+    record of it (checked against its limits by :func:`reactive_limits`). Every step's
+    rectangles are built at once and tested at once (shapely's vectorised ``intersects``),
+    the same polygons as :func:`footprint_polygon` and :func:`mover_polygon` build."""
+    import shapely
 
     tr = result.trajectory
-    robot = dict(scenario.robot)
-    statics = [Polygon(o["polygon"]) for o in scenario.static_obstacles]
-    movers = [dict(m) for m in scenario.moving_obstacles]
-    tracks = result.obstacles
+    robot: dict[str, Any] = dict(scenario.robot)
+    times = np.asarray(tr["t"], dtype=float)
+    shape = (float(robot["length"]), float(robot["width"]), float(robot["rear_overhang"]))
+    x, y = np.asarray(tr["x"], dtype=float), np.asarray(tr["y"], dtype=float)
+    footprints = rectangles(x, y, *_headings(tr["theta"]), shape)
+    statics = np.array(
+        [shapely.Polygon(o["polygon"]) for o in scenario.static_obstacles], dtype=object
+    )
+    on_static = (
+        shapely.intersects(footprints[:, None], statics[None, :]).any(axis=1)
+        if len(statics)
+        else np.zeros(len(times), dtype=bool)
+    )
+    on_mover = []
+    for i, m in enumerate(dict(m) for m in scenario.moving_obstacles):
+        track = result.obstacles[i] if reacts(m) else None
+        mx, my, mth, present = _mover_poses(m, track, times)
+        polygons = rectangles(mx, my, *_headings(mth), _mover_shape(m, robot))
+        polygons[~present] = None
+        on_mover.append(shapely.intersects(footprints, polygons))
     hits = []
-    for t, x, y, th in zip(tr["t"], tr["x"], tr["y"], tr["theta"], strict=True):
-        fp = footprint_polygon(np.array([x, y, th]), robot)
-        if any(fp.intersects(s) for s in statics):
+    for k, t in enumerate(times):
+        if on_static[k]:
             hits.append((float(t), -1))
-        for i, m in enumerate(movers):
-            if reacts(m):
-                poly = driven_polygon(m, robot, tracks[i], float(t))
-            else:
-                poly = mover_polygon(m, robot, float(t))
-            if poly is not None and fp.intersects(poly):
-                hits.append((float(t), i))
+        hits.extend((float(t), i) for i, hit in enumerate(on_mover) if hit[k])
     return hits
 
 

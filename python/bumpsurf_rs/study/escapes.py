@@ -31,6 +31,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import bumpsurf_rs as bs
+from bumpsurf_rs.study import contacts
 
 __all__ = ["escape_existed", "first_sensed", "flagged_before", "last_news"]
 
@@ -94,15 +95,9 @@ def mover_polygons(m: dict[str, Any], robot: dict[str, Any], t: NDArray[np.float
 
 def rectangles(poses: NDArray[np.float64], shape: dict[str, Any]) -> Any:
     """Rectangles of ``shape`` (length, width, rear_overhang) at poses, as shapely."""
-    import shapely
-
-    rear, front = -shape["rear_overhang"], shape["length"] - shape["rear_overhang"]
-    half = shape["width"] / 2
-    local = np.array([[rear, -half], [front, -half], [front, half], [rear, half]])
-    c, s = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-    x = poses[:, 0, None] + c[:, None] * local[:, 0] - s[:, None] * local[:, 1]
-    y = poses[:, 1, None] + s[:, None] * local[:, 0] + c[:, None] * local[:, 1]
-    return shapely.polygons(np.stack([x, y], axis=-1))
+    size = (shape["length"], shape["width"], shape["rear_overhang"])
+    x, y, theta = poses[:, 0], poses[:, 1], poses[:, 2]
+    return contacts.rectangles(x, y, np.cos(theta), np.sin(theta), size)
 
 
 def first_sensed(scenario: bs.Scenario, run: bs.SimResult, j: int) -> int | None:
