@@ -16,9 +16,10 @@ from typing import Any
 import bumpsurf_rs as bs
 import pytest
 from bumpsurf_rs import study
+from bumpsurf_rs.study import contacts
 from bumpsurf_rs.study import trials as study_trials
 from bumpsurf_rs.study.store import StudyFolder
-from conftest import ROOT
+from conftest import ROOT, SCENARIOS
 
 pa = pytest.importorskip("pyarrow")
 pq = pytest.importorskip("pyarrow.parquet")
@@ -150,6 +151,35 @@ def test_simulate_many_gives_what_simulate_gives() -> None:
         assert got == alone
     with pytest.raises(bs.ArgumentError, match=r"^plans: .*2 of them, got 1"):
         bs.simulate_many(scenarios, [plan])
+
+
+# --- the judge ------------------------------------------------------------------------
+
+
+def test_the_contacts_are_the_steps_where_shapely_sees_the_rectangles_meet() -> None:
+    # a robot that senses nothing drives into its movers; the judge, which builds and
+    # tests every step's rectangles at once, finds the steps that shapely finds testing
+    # the rectangles of each step one by one
+    shapely_geometry = pytest.importorskip("shapely.geometry")
+    met = 0
+    for name in ["head_on.json", "crossing.json", "paper_like.json"]:
+        scenario = bs.Scenario.load(SCENARIOS / name).replace({"robot": {"sensor_range": 0.3}})
+        run = bs.simulate(scenario)
+        robot = dict(scenario.robot)
+        statics = [shapely_geometry.Polygon(o["polygon"]) for o in scenario.static_obstacles]
+        tr = run.trajectory
+        expected = []
+        for t, x, y, th in zip(tr["t"], tr["x"], tr["y"], tr["theta"], strict=True):
+            footprint = contacts.footprint_polygon((x, y, th), robot)
+            if any(footprint.intersects(s) for s in statics):
+                expected.append((float(t), -1))
+            for i, m in enumerate(scenario.moving_obstacles):
+                mover = contacts.mover_polygon(dict(m), robot, float(t))
+                if mover is not None and footprint.intersects(mover):
+                    expected.append((float(t), i))
+        assert contacts.shapely_collisions(scenario, run) == expected, name
+        met += len(expected)
+    assert met > 0, "a blind robot meets a mover somewhere"
 
 
 # --- running studies ----------------------------------------------------------------
