@@ -49,19 +49,8 @@ def rectangle(
     x: float, y: float, theta: float, length: float, width: float, rear_overhang: float
 ) -> Any:
     """A vehicle's rectangle at a pose, a shapely ``Polygon`` (docs/method.md §0)."""
-    from shapely.geometry import Polygon
-
-    t = np.array([math.cos(theta), math.sin(theta)])
-    n = np.array([-t[1], t[0]])
-    p = np.array([x, y])
-    rear, front, half = -rear_overhang, length - rear_overhang, width / 2
-    corners = [
-        p + t * rear - n * half,
-        p + t * front - n * half,
-        p + t * front + n * half,
-        p + t * rear + n * half,
-    ]
-    return Polygon([tuple(c) for c in corners])
+    cos, sin = np.array([math.cos(theta)]), np.array([math.sin(theta)])
+    return rectangles(np.array([x]), np.array([y]), cos, sin, (length, width, rear_overhang))[0]
 
 
 def footprint_polygon(pose: Any, robot: Mapping[str, Any]) -> Any:
@@ -75,24 +64,8 @@ def mover_pose(m: Mapping[str, Any], t: float) -> tuple[float, float, float] | N
     the core: a constant-velocity mover (Assumption 5) from ``x, y, theta, speed, t0``; a
     recorded one interpolated here with numpy over its trajectory's points (linear in
     position, the heading unwrapped), absent before its first time and after its last."""
-    points = m.get("trajectory")
-    if points is None:
-        t0 = m.get("t0", 0.0)
-        if t < t0:
-            return None
-        d = m["speed"] * (t - t0)
-        return (m["x"] + d * math.cos(m["theta"]), m["y"] + d * math.sin(m["theta"]), m["theta"])
-    if t < points[0]["t"] or t > points[-1]["t"]:
-        return None
-    times = np.array([p["t"] for p in points])
-    xs = np.array([p["x"] for p in points])
-    ys = np.array([p["y"] for p in points])
-    headings = np.unwrap(np.array([p["theta"] for p in points]))
-    return (
-        float(np.interp(t, times, xs)),
-        float(np.interp(t, times, ys)),
-        float(np.interp(t, times, headings)),
-    )
+    x, y, theta, present = _mover_poses(m, None, np.array([float(t)]))
+    return (float(x[0]), float(y[0]), float(theta[0])) if present[0] else None
 
 
 def mover_polygon(m: Mapping[str, Any], robot: Mapping[str, Any], t: float) -> Any | None:
@@ -128,12 +101,10 @@ def driven_polygon(
     """A reactive mover's rectangle at time ``t`` from the run's record of it (its pose
     at every step it was present, and at a contact), or None where the record has no
     sample at ``t``: it was absent then."""
-    times = np.asarray(track["t"])
-    k = int(np.searchsorted(times, t - 1e-9))
-    if k >= len(times) or abs(times[k] - t) > 1e-9:
+    x, y, theta, present = _mover_poses(m, track, np.array([float(t)]))
+    if not present[0]:
         return None
-    x, y, th = (float(track[c][k]) for c in ("x", "y", "theta"))
-    return rectangle(x, y, th, *_mover_shape(m, robot))
+    return rectangle(float(x[0]), float(y[0]), float(theta[0]), *_mover_shape(m, robot))
 
 
 def rectangles(
@@ -144,8 +115,9 @@ def rectangles(
     shape: tuple[float, float, float],
 ) -> Any:
     """Vehicles' rectangles of ``shape`` (length, width, rear overhang) at reference points
-    ``(x, y)`` heading ``(cos, sin)``, a numpy array of shapely polygons: corner for corner
-    the arithmetic of :func:`rectangle`, so the same headings give the same polygons."""
+    ``(x, y)`` heading ``(cos, sin)``, a numpy array of shapely polygons: the rear overhang
+    behind the reference point, ``length - rear_overhang`` ahead of it, half the width
+    either side (docs/method.md §0), corners counter-clockwise from the rear right."""
     import shapely
 
     length, width, rear_overhang = shape
@@ -165,9 +137,11 @@ def _headings(theta: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
 def _mover_poses(
     m: Mapping[str, Any], track: Mapping[str, Any] | None, times: NDArray[np.float64]
 ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
-    """A mover's ``x, y, θ`` at every time, and whether it is present then, as
-    :func:`mover_pose` (from the file) or :func:`driven_polygon` (from the run's record
-    ``track``, a reactive mover) give them one time at a time."""
+    """A mover's ``x, y, θ`` at every one of ``times``, and whether it is present then:
+    from the file's numbers (``track`` None: a constant-velocity mover from ``x, y, theta,
+    speed, t0``, a recorded one interpolated over its points, linear in position, the
+    heading unwrapped, absent outside its first and last times), or from the run's record
+    ``track`` of a reactive mover (present at the steps it was recorded)."""
     if track is not None:
         recorded = np.asarray(track["t"], dtype=float)
         if len(recorded) == 0:  # never present
