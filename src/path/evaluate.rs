@@ -290,6 +290,35 @@ pub struct PieceFigures {
     pub checks: usize,
 }
 
+impl PieceFigures {
+    /// A piece's figures before any stretch is certified, `stations` bounded or measured.
+    fn before_stretches(plan: &PiecePlan, stations: usize) -> Self {
+        PieceFigures {
+            max_curvature: plan.max_curvature,
+            length: 0.0,
+            lift_extra: 0.0,
+            min_clearance: f64::INFINITY,
+            stretches: plan.stretches,
+            violations: 0,
+            shortfall_sum: 0.0,
+            shortfall_max: 0.0,
+            checks: stations,
+        }
+    }
+
+    /// Adds a stretch certified to keep `lower`, a violation below `d_safe`.
+    fn add_stretch(&mut self, lower: f64, d_safe: f64) {
+        self.min_clearance = self.min_clearance.min(lower);
+        // NaN (a degenerate stretch) counts as a violation too.
+        if lower.is_nan() || lower < d_safe {
+            self.violations += 1;
+            let shortfall = (d_safe - lower.max(0.0)).min(d_safe);
+            self.shortfall_sum += shortfall;
+            self.shortfall_max = self.shortfall_max.max(shortfall);
+        }
+    }
+}
+
 /// Scores control polygons in one world under one set of limits.
 #[derive(Debug, Clone)]
 pub struct PathEvaluator<'w> {
@@ -446,20 +475,15 @@ impl<'w> PathEvaluator<'w> {
             depth: REPORT_DEPTH,
             stop_at_violation: false,
         };
-        let certify_one =
-            |(k, (plan, piece_stations)): (usize, (&PiecePlan, &mut Vec<Station>))| {
-                let piece = curve.quadratic_piece(k);
-                self.certify_piece(&probe, &piece, plan, &target, piece_stations)
-            };
         let figures: Vec<PieceFigures> = if side_by_side {
-            (plans.par_iter().zip(stations.par_iter_mut()))
-                .enumerate()
-                .map(certify_one)
-                .collect()
+            self.certify_stretches_side_by_side(&probe, &curve, &plans, &target, &stations)
         } else {
             (plans.iter().zip(stations.iter_mut()))
                 .enumerate()
-                .map(certify_one)
+                .map(|(k, (plan, piece_stations))| {
+                    let piece = curve.quadratic_piece(k);
+                    self.certify_piece(&probe, &piece, plan, &target, piece_stations)
+                })
                 .collect()
         };
         let mut samples = PathSamples::default();
@@ -569,17 +593,7 @@ impl<'w> PathEvaluator<'w> {
         stations: &mut [Station],
     ) -> PieceFigures {
         let d_safe = self.limits.d_safe;
-        let mut figures = PieceFigures {
-            max_curvature: plan.max_curvature,
-            length: 0.0,
-            lift_extra: 0.0,
-            min_clearance: f64::INFINITY,
-            stretches: plan.stretches,
-            violations: 0,
-            shortfall_sum: 0.0,
-            shortfall_max: 0.0,
-            checks: stations.len(),
-        };
+        let mut figures = PieceFigures::before_stretches(plan, stations.len());
         for i in 0..plan.stretches {
             let (left, right) = stations.split_at_mut(i + 1);
             let lower = certify(
@@ -591,17 +605,56 @@ impl<'w> PathEvaluator<'w> {
                 target,
                 &mut figures.checks,
             );
-            figures.min_clearance = figures.min_clearance.min(lower);
-            // NaN (a degenerate stretch) counts as a violation too.
-            if lower.is_nan() || lower < d_safe {
-                figures.violations += 1;
-                let shortfall = (d_safe - lower.max(0.0)).min(d_safe);
-                figures.shortfall_sum += shortfall;
-                figures.shortfall_max = figures.shortfall_max.max(shortfall);
-            }
+            figures.add_stretch(lower, d_safe);
         }
         (figures.length, figures.lift_extra) = self.piece_objective(piece);
         figures
+    }
+
+    /// [`PathEvaluator::certify_piece`] of every piece of a full evaluation, its stretches
+    /// side by side on the current pool: there every station is exact from the start, so
+    /// certifying a stretch refines neither end and the stretches are independent. The
+    /// same figures bit for bit (each piece's stretches are folded in order), and a piece
+    /// that takes most of the time no longer holds the others up.
+    fn certify_stretches_side_by_side(
+        &self,
+        probe: &Probe,
+        curve: &BSplineCurve,
+        plans: &[PiecePlan],
+        target: &Target,
+        stations: &[Vec<Station>],
+    ) -> Vec<PieceFigures> {
+        debug_assert!(stations.iter().flatten().all(|s| s.exact));
+        let stretches: Vec<(usize, usize)> = (plans.iter().enumerate())
+            .flat_map(|(k, plan)| (0..plan.stretches).map(move |i| (k, i)))
+            .collect();
+        let certified: Vec<(f64, usize)> = stretches
+            .par_iter()
+            .map(|&(k, i)| {
+                let (mut a, mut b) = (stations[k][i], stations[k][i + 1]);
+                let mut checks = 0;
+                let piece = curve.quadratic_piece(k);
+                let lip = plans[k].lipschitz;
+                let lower = certify(probe, &piece, &mut a, &mut b, lip, target, &mut checks);
+                (lower, checks)
+            })
+            .collect();
+        let objectives: Vec<(f64, f64)> = (0..plans.len())
+            .into_par_iter()
+            .map(|k| self.piece_objective(&curve.quadratic_piece(k)))
+            .collect();
+        let mut next = certified.iter();
+        (plans.iter().zip(stations).zip(objectives))
+            .map(|((plan, piece_stations), (length, lift_extra))| {
+                let mut figures = PieceFigures::before_stretches(plan, piece_stations.len());
+                for &(lower, checks) in next.by_ref().take(plan.stretches) {
+                    figures.checks += checks;
+                    figures.add_stretch(lower, self.limits.d_safe);
+                }
+                (figures.length, figures.lift_extra) = (length, lift_extra);
+                figures
+            })
+            .collect()
     }
 
     /// A piece's arc length (Gauss-Legendre, 5 points) and what lifting it onto the
