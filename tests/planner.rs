@@ -1,8 +1,10 @@
 //! The global planner's promises: the example scenarios plan feasibly, an impossible
 //! world is reported as such, and a seed fixes the result whatever the thread count.
 
-use bumpsurf::planner::{plan, PlanStatus};
+use bumpsurf::path::PathEvaluator;
+use bumpsurf::planner::{plan, PlanRequest, PlanStatus};
 use bumpsurf::scenario::{InitKind, StaticObstacle};
+use bumpsurf::world::World;
 
 mod common;
 use common::example;
@@ -76,6 +78,27 @@ fn same_seed_same_result_with_one_or_two_threads() {
             plan(&s).unwrap().path.unwrap().control_points,
             p1.control_points
         );
+    }
+}
+
+#[test]
+fn a_full_evaluation_side_by_side_is_the_one_made_piece_by_piece() {
+    // the planned path, and the same path pushed against an obstacle (a violation)
+    for name in ["paper_like", "narrow_gap", "head_on"] {
+        let s = example(name);
+        let world = World::new(&s).unwrap();
+        let request = PlanRequest::from_scenario(&s);
+        let evaluator = PathEvaluator::new(&world, request.limits, request.samples);
+        let planned = plan(&s).unwrap().path.unwrap().control_points;
+        let mut pushed = planned.clone();
+        let middle = pushed.len() / 2;
+        pushed[middle].x += 1.5;
+        let pool = bumpsurf::ga::pool(2, "threads").unwrap();
+        for polygon in [planned, pushed] {
+            let alone = evaluator.evaluate_path(&polygon).unwrap();
+            let side_by_side = evaluator.evaluate_path_in(&polygon, &pool).unwrap();
+            assert_eq!(alone, side_by_side, "{name}");
+        }
     }
 }
 
