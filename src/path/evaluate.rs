@@ -449,7 +449,7 @@ impl<'w> PathEvaluator<'w> {
             sample_piece(&probe, &curve.quadratic_piece(k), plan.stretches, &mut out);
             out
         };
-        let mut stations: Vec<Vec<Station>> = if side_by_side {
+        let stations: Vec<Vec<Station>> = if side_by_side {
             plans.par_iter().enumerate().map(sample).collect()
         } else {
             plans.iter().enumerate().map(sample).collect()
@@ -475,17 +475,13 @@ impl<'w> PathEvaluator<'w> {
             depth: REPORT_DEPTH,
             stop_at_violation: false,
         };
-        let figures: Vec<PieceFigures> = if side_by_side {
-            self.certify_stretches_side_by_side(&probe, &curve, &plans, &target, &stations)
-        } else {
-            (plans.iter().zip(stations.iter_mut()))
-                .enumerate()
-                .map(|(k, (plan, piece_stations))| {
-                    let piece = curve.quadratic_piece(k);
-                    self.certify_piece(&probe, &piece, plan, &target, piece_stations)
-                })
-                .collect()
-        };
+        let figures = self.certify_exact_stretches(
+            &probe,
+            &curve,
+            (&plans, &stations),
+            &target,
+            side_by_side,
+        );
         let mut samples = PathSamples::default();
         let spans = curve.span_count() as f64;
         let normalization = self.world.normalization();
@@ -611,38 +607,44 @@ impl<'w> PathEvaluator<'w> {
         figures
     }
 
-    /// [`PathEvaluator::certify_piece`] of every piece of a full evaluation, its stretches
-    /// side by side on the current pool: there every station is exact from the start, so
-    /// certifying a stretch refines neither end and the stretches are independent. The
-    /// same figures bit for bit (each piece's stretches are folded in order), and a piece
-    /// that takes most of the time no longer holds the others up.
-    fn certify_stretches_side_by_side(
+    /// [`PathEvaluator::certify_piece`] of every piece of a full evaluation, stretch by
+    /// stretch, side by side on the current pool or one after the other: there every
+    /// station is exact from the start, so certifying a stretch refines neither end and
+    /// the stretches are independent. The same figures either way (each piece's stretches
+    /// are folded in order), and side by side a piece that takes most of the time no
+    /// longer holds the others up.
+    fn certify_exact_stretches(
         &self,
         probe: &Probe,
         curve: &BSplineCurve,
-        plans: &[PiecePlan],
+        (plans, stations): (&[PiecePlan], &[Vec<Station>]),
         target: &Target,
-        stations: &[Vec<Station>],
+        side_by_side: bool,
     ) -> Vec<PieceFigures> {
         debug_assert!(stations.iter().flatten().all(|s| s.exact));
         let stretches: Vec<(usize, usize)> = (plans.iter().enumerate())
             .flat_map(|(k, plan)| (0..plan.stretches).map(move |i| (k, i)))
             .collect();
-        let certified: Vec<(f64, usize)> = stretches
-            .par_iter()
-            .map(|&(k, i)| {
-                let (mut a, mut b) = (stations[k][i], stations[k][i + 1]);
-                let mut checks = 0;
-                let piece = curve.quadratic_piece(k);
-                let lip = plans[k].lipschitz;
-                let lower = certify(probe, &piece, &mut a, &mut b, lip, target, &mut checks);
-                (lower, checks)
-            })
-            .collect();
-        let objectives: Vec<(f64, f64)> = (0..plans.len())
-            .into_par_iter()
-            .map(|k| self.piece_objective(&curve.quadratic_piece(k)))
-            .collect();
+        let certify_one = |&(k, i): &(usize, usize)| {
+            let (mut a, mut b) = (stations[k][i], stations[k][i + 1]);
+            let mut checks = 0;
+            let piece = curve.quadratic_piece(k);
+            let lip = plans[k].lipschitz;
+            let lower = certify(probe, &piece, &mut a, &mut b, lip, target, &mut checks);
+            (lower, checks)
+        };
+        let objective = |k| self.piece_objective(&curve.quadratic_piece(k));
+        let (certified, objectives): (Vec<(f64, usize)>, Vec<(f64, f64)>) = if side_by_side {
+            (
+                stretches.par_iter().map(certify_one).collect(),
+                (0..plans.len()).into_par_iter().map(objective).collect(),
+            )
+        } else {
+            (
+                stretches.iter().map(certify_one).collect(),
+                (0..plans.len()).map(objective).collect(),
+            )
+        };
         let mut next = certified.iter();
         (plans.iter().zip(stations).zip(objectives))
             .map(|((plan, piece_stations), (length, lift_extra))| {
