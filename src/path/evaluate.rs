@@ -634,17 +634,16 @@ impl<'w> PathEvaluator<'w> {
             (lower, checks)
         };
         let objective = |k| self.piece_objective(&curve.quadratic_piece(k));
-        let (certified, objectives): (Vec<(f64, usize)>, Vec<(f64, f64)>) = if side_by_side {
-            (
-                stretches.par_iter().map(certify_one).collect(),
-                (0..plans.len()).into_par_iter().map(objective).collect(),
-            )
+        // each stretch's certified bound and halvings; each piece's length and lift
+        let certified: Vec<(f64, usize)>;
+        let objectives: Vec<(f64, f64)>;
+        if side_by_side {
+            certified = stretches.par_iter().map(certify_one).collect();
+            objectives = (0..plans.len()).into_par_iter().map(objective).collect();
         } else {
-            (
-                stretches.iter().map(certify_one).collect(),
-                (0..plans.len()).map(objective).collect(),
-            )
-        };
+            certified = stretches.iter().map(certify_one).collect();
+            objectives = (0..plans.len()).map(objective).collect();
+        }
         let mut next = certified.iter();
         (plans.iter().zip(stations).zip(objectives))
             .map(|((plan, piece_stations), (length, lift_extra))| {
