@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import math
 import multiprocessing as mp
 import re
 import statistics
@@ -41,7 +42,7 @@ from typing import Any
 
 import bumpsurf_rs as bs
 import numpy as np
-from bumpsurf_rs.study.contacts import fleet_least_gap
+from bumpsurf_rs.study.contacts import fleet_least_gap, rectangles
 from bumpsurf_rs.study.fleets import judge_fleet_run
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -107,13 +108,16 @@ def solve(path: Path, queue: Any, mode: str = "together") -> None:
     result = bs.plan_fleet(fleet)
     row["plan_s"] = time.perf_counter() - started
     row["reason"] = result.reason or ""
-    row["reversing"] = sum(
-        1 for r in result.robots if r.to_dict()["reverse_out"] or r.to_dict()["reverse_in"]
+    staged = [r.to_dict()["leave"] + r.to_dict()["arrive"] for r in result.robots]
+    row["reversing"] = sum(1 for moves in staged if moves)
+    row["turning"] = sum(
+        1 for moves in staged if any(m["curvature"] != 0.0 or not m["reverse"] for m in moves)
     )
     if result.solved:
         least = fleet_least_gap(fleet, result, 0.02)
         gap = least[0] if least is not None else float("inf")
         row["least_gap"] = gap
+        row["least_obstacle_gap"] = least_obstacle_gap(fleet, result, 0.02)
         d_safe = fleet.to_dict()["planner"]["d_safe"]
         row["solved"] = gap >= d_safe - 1e-9
         if not row["solved"]:
@@ -157,8 +161,9 @@ def median(values: list[float]) -> str:
 def report(rows: list[dict[str, Any]], cap: float, mode: str = "together") -> str:
     lines = [
         "| set | kind | instances | refused (a pose within d_safe of a disc) | solved | of all | "
-        "of accepted | makespan, median s | flowtime, median s | plan, median s | plan, max s |",
-        "|---|---|---|---|---|---|---|---|---|---|---|",
+        "of accepted | makespan, median s | flowtime, median s | plan, median s | plan, max s | "
+        "robots turning in several moves | least gap to an obstacle |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     keys = sorted({(r["set"], r["kind"]) for r in rows}, key=lambda k: (SETS.index(k[0]), k[1]))
     for s, kind in keys:
@@ -168,12 +173,15 @@ def report(rows: list[dict[str, Any]], cap: float, mode: str = "together") -> st
         accepted = len(part) - refused
         plan = [r["plan_s"] for r in part if "plan_s" in r]
         of_accepted = f"{100 * len(solved) / accepted:.0f}%" if accepted else "-"
+        turning = sum(int(r.get("turning") or 0) for r in part)
+        gaps = [float(r["least_obstacle_gap"]) for r in solved if r.get("least_obstacle_gap")]
+        least = f"{min(gaps):.4f}" if gaps else "-"
         lines.append(
             f"| {s} | {kind} | {len(part)} | {refused} | {len(solved)} | "
             f"{100 * len(solved) / len(part):.0f}% | {of_accepted} | "
             f"{median([r['makespan'] for r in solved])} | "
             f"{median([r['flowtime'] for r in solved])} | "
-            f"{median(plan)} | {max(plan, default=0.0):.1f} |"
+            f"{median(plan)} | {max(plan, default=0.0):.1f} | {turning} | {least} |"
         )
     lines.append("")
     if mode == "alone":
@@ -188,7 +196,8 @@ def report(rows: list[dict[str, Any]], cap: float, mode: str = "together") -> st
     lines.append(
         f"Solved: every robot scheduled to its goal pose within {cap:.0f} s of planning, no two"
     )
-    lines.append("robots closer than d_safe by shapely on their ways sampled every 0.02 s.")
+    lines.append("robots closer than d_safe by shapely on their ways sampled every 0.02 s; the")
+    lines.append("least gap to an obstacle or the border is shapely's too, over the solved ones.")
     return "\n".join(lines)
 
 
@@ -231,6 +240,29 @@ def figure(rows: list[dict[str, Any]], path: Path, cap: float) -> None:
     plt.close(fig)
 
 
+def least_obstacle_gap(fleet: bs.Fleet, result: bs.FleetPlan, dt: float) -> float:
+    """The least gap (shapely) between any robot's rectangle, its way sampled every
+    ``dt``, and the obstacles or the world's border."""
+    import shapely
+
+    d = fleet.to_dict()
+    w = d["world"]
+    border = shapely.box(w["xmin"], w["ymin"], w["xmax"], w["ymax"]).exterior
+    discs = [shapely.Polygon(o["polygon"]) for o in d["static_obstacles"]]
+    walls = shapely.union_all([*discs, border])
+    least = math.inf
+    for i, r in enumerate(result.robots):
+        way = r.trajectory(dt)
+        if way is None:
+            continue
+        robot = fleet.member(i).robot
+        x, y, th = (np.asarray(way[k], dtype=float) for k in ("x", "y", "theta"))
+        shape = (robot["length"], robot["width"], robot["rear_overhang"])
+        boxes = rectangles(x, y, np.cos(th), np.sin(th), shape)
+        least = min(least, float(shapely.distance(boxes, walls).min()))
+    return least
+
+
 def read_rows(csv_path: Path) -> list[dict[str, Any]]:
     """The rows of a ``fleet.csv``, typed as written."""
     rows: list[dict[str, Any]] = []
@@ -238,7 +270,8 @@ def read_rows(csv_path: Path) -> list[dict[str, Any]]:
         for r in csv.DictReader(f):
             row: dict[str, Any] = dict(r)
             row["solved"] = r["solved"] == "True"
-            for k in ("plan_s", "wall_s", "makespan", "flowtime", "least_gap"):
+            numbers = ("plan_s", "wall_s", "makespan", "flowtime", "least_gap")
+            for k in (*numbers, "least_obstacle_gap"):
                 if r.get(k):
                     row[k] = float(r[k])
                 else:
@@ -286,7 +319,9 @@ def main(argv: list[str] | None = None) -> int:
         "makespan",
         "flowtime",
         "least_gap",
+        "least_obstacle_gap",
         "reversing",
+        "turning",
     ]
     # each row written as it comes: a run stopped early keeps what it measured
     with (

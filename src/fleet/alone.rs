@@ -33,9 +33,9 @@
 use std::time::Instant;
 
 use super::order::{order_line, OnSchedule};
-use super::reversing::{forward_between, ReverseLeg};
+use super::reversing::{forward_between, StagingMove};
 use super::standoff::plan_from_here;
-use super::together::{plan_robots, RobotPlan};
+use super::together::{plan_robots, RobotPlan, StagingRule};
 use crate::cancel::Cancel;
 use crate::geometry::rect_distance;
 use crate::geometry::{Footprint, Pose2};
@@ -187,7 +187,7 @@ pub fn simulate_alone_cancellable(
     };
     // each robot's run drives its forward path between its staging poses
     let forward: Vec<Scenario> = (members.iter().zip(&plans))
-        .map(|(m, p)| forward_between(m, p.reverse_out.as_ref(), p.reverse_in.as_ref()))
+        .map(|(m, p)| forward_between(m, &p.leave, &p.arrive))
         .collect();
     for (i, (member, plan)) in forward.iter().zip(&plans).enumerate() {
         if let Some(path) = &plan.plan.path {
@@ -219,10 +219,14 @@ pub fn simulate_alone_cancellable(
         .collect();
     let n = fleet.moving_obstacles.len();
     let together = members.len() > 1;
-    let legs: Vec<Staging> = plans
-        .iter()
-        .map(|p| (p.reverse_out, p.reverse_in))
-        .collect();
+    let legs: Vec<Staging> = (plans.iter().enumerate())
+        .map(|(i, p)| {
+            Ok((
+                straight_back(i, "leave", &p.leave)?,
+                straight_back(i, "arrive", &p.arrive)?,
+            ))
+        })
+        .collect::<Result<_>>()?;
     let mut robots: Vec<Stepper> = (seen.iter().zip(&worlds).zip(plans).enumerate())
         .map(|(i, ((scenario, world), plan))| {
             let stepper = Stepper::new(scenario, world, cancel, plan.plan);
@@ -251,8 +255,26 @@ pub fn simulate_alone_cancellable(
     })
 }
 
-/// A robot's reversing legs out of its start and into its goal, where it has them.
-type Staging = (Option<ReverseLeg>, Option<ReverseLeg>);
+/// A robot's reversing legs out of its start and into its goal, where it has them: the
+/// ends of each.
+type Staging = (Option<(Pose2, Pose2)>, Option<(Pose2, Pose2)>);
+
+/// The ends of robot `i`'s straight reversing leg `moves` (its `field`), where it has
+/// one: a robot deciding alone drives no other staging (a turn in several moves is
+/// planned together only).
+fn straight_back(i: usize, field: &str, moves: &[StagingMove]) -> Result<Option<(Pose2, Pose2)>> {
+    match moves {
+        [] => Ok(None),
+        [leg] if leg.is_straight_back() => Ok(Some((leg.from, leg.to))),
+        _ => Err(Error::argument(
+            format!("plans[{i}].{field}"),
+            format!(
+                "a robot deciding alone drives one straight reversing leg at most, got {} moves",
+                moves.len()
+            ),
+        )),
+    }
+}
 
 /// Every robot's path by the method, for each to drive alone, as the fleet planned
 /// together has them: with the reversing legs out of a start and into a goal a robot
@@ -262,7 +284,11 @@ type Staging = (Option<ReverseLeg>, Option<ReverseLeg>);
 pub fn plan_each(fleet: &Fleet, cancel: &Cancel) -> Result<Vec<RobotPlan>> {
     let members = fleet.members()?;
     if members.len() > 1 {
-        return plan_robots(fleet, &members, cancel, false);
+        let rule = StagingRule {
+            back_off: false,
+            turns: false,
+        };
+        return plan_robots(fleet, &members, cancel, rule);
     }
     let plan = plan_with_observer(
         &members[0],
@@ -273,8 +299,8 @@ pub fn plan_each(fleet: &Fleet, cancel: &Cancel) -> Result<Vec<RobotPlan>> {
         name: fleet.robot_name(0),
         plan,
         around_others: false,
-        reverse_out: None,
-        reverse_in: None,
+        leave: Vec::new(),
+        arrive: Vec::new(),
         timed: None,
     }])
 }
@@ -385,9 +411,7 @@ impl Lockstep {
             let plan = robot.result.global_plan.clone();
             match robot.route_of(&plan)? {
                 Some(route) => {
-                    let ends = |leg: &ReverseLeg| (leg.from, leg.to);
-                    let legs =
-                        robot.legs_of(route, out.as_ref().map(ends), into.as_ref().map(ends))?;
+                    let legs = robot.legs_of(route, *out, *into)?;
                     let mut course = robot.course_of(legs)?;
                     if course.has_legs() {
                         robot.begin_leg(&course);
@@ -785,9 +809,9 @@ impl Lockstep {
                     "a solved fleet plan gives every robot a path in time",
                 ));
             };
-            let ends = |leg: &ReverseLeg| (leg.from, leg.to);
-            let (out, into) = (part.reverse_out.as_ref(), part.reverse_in.as_ref());
-            let legs = robot.legs_of(route, out.map(ends), into.map(ends))?;
+            let out = straight_back(*i, "leave", &part.leave)?;
+            let into = straight_back(*i, "arrive", &part.arrive)?;
+            let legs = robot.legs_of(route, out, into)?;
             // each leg's timetable, from now, over the leg's length as the run drives it
             let due = (legs.iter().zip(&timed.legs)).map(|(leg, theirs)| {
                 let (profile, scale) =

@@ -6,6 +6,7 @@
 //! alone.
 
 pub mod alone;
+pub mod manoeuvre;
 mod order;
 pub mod report;
 pub mod reversing;

@@ -8,7 +8,7 @@ use serde_json::{json, Value};
 use super::alone::{FleetRun, Party};
 use super::timed::TimedPath;
 use super::together::{FleetPlan, RobotPlan};
-use crate::fleet::reversing::ReverseLeg;
+use crate::fleet::reversing::StagingMove;
 
 impl TimedPath {
     /// Its pose and speed every `dt` from 0 to its arrival (the arrival last):
@@ -26,14 +26,18 @@ impl TimedPath {
     }
 }
 
-fn leg_value(leg: &Option<ReverseLeg>) -> Value {
-    match leg {
-        None => Value::Null,
-        Some(l) => json!({
-            "from": [l.from.x, l.from.y, l.from.theta],
-            "to": [l.to.x, l.to.y, l.to.theta],
-        }),
-    }
+fn moves_value(moves: &[StagingMove]) -> Value {
+    (moves.iter())
+        .map(|m| {
+            json!({
+                "from": [m.from.x, m.from.y, m.from.theta],
+                "to": [m.to.x, m.to.y, m.to.theta],
+                "reverse": m.reverse,
+                "curvature": m.curvature,
+                "length": m.length,
+            })
+        })
+        .collect()
 }
 
 impl RobotPlan {
@@ -63,8 +67,8 @@ impl RobotPlan {
             "name": self.name,
             "plan": self.plan.to_value(),
             "around_others": self.around_others,
-            "reverse_out": leg_value(&self.reverse_out),
-            "reverse_in": leg_value(&self.reverse_in),
+            "leave": moves_value(&self.leave),
+            "arrive": moves_value(&self.arrive),
             "timed": timed,
         })
     }
@@ -108,11 +112,23 @@ impl FleetPlan {
                 ),
                 None => "not scheduled".to_string(),
             };
-            let reversing = match (&r.reverse_out, &r.reverse_in) {
-                (None, None) => "",
-                (Some(_), None) => ", reversing out of its start",
-                (None, Some(_)) => ", reversing into its goal",
-                (Some(_), Some(_)) => ", reversing out of its start and into its goal",
+            let staging = |moves: &[StagingMove], way: &str| match moves {
+                [] => None,
+                [m] if m.is_straight_back() => Some(format!("reversing {way}")),
+                [_] => Some(format!("turning in one move {way}")),
+                _ => Some(format!("turning in {} moves {way}", moves.len())),
+            };
+            let staged: Vec<String> = [
+                staging(&r.leave, "out of its start"),
+                staging(&r.arrive, "into its goal"),
+            ]
+            .into_iter()
+            .flatten()
+            .collect();
+            let reversing = if staged.is_empty() {
+                String::new()
+            } else {
+                format!(", {}", staged.join(" and "))
             };
             let length = (r.plan.path.as_ref()).map_or(0.0, |p| p.evaluation.length);
             text.push_str(&format!(

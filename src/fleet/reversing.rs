@@ -22,6 +22,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::geometry::{Bounds, Clearance, Footprint, Pose2};
+use crate::path::Route;
 use crate::scenario::{Pose, Scenario};
 use crate::Result;
 
@@ -36,47 +37,130 @@ pub const WIDE_TURN: f64 = 1.15;
 /// The clearance the turn of [`can_turn`] keeps, in multiples of `d_safe`.
 pub const TURN_MARGIN: f64 = 2.0;
 
-/// A straight reversing leg: from `from` back to `to` (same heading).
+/// One move of a robot's staging out of its start or into its goal: its reference point
+/// drives `length` from `from`, forward or backing, along an arc whose heading turns by
+/// `curvature` per unit driven (0: a straight). The method's straight reversing leg is a
+/// move backing at curvature 0; a turn in several moves ([`super::manoeuvre`]) alternates
+/// forward and backing arcs.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReverseLeg {
+pub struct StagingMove {
     /// Where it starts.
     pub from: Pose2,
-    /// Where it ends, straight behind.
+    /// Where it ends.
     pub to: Pose2,
+    /// Whether the robot backs along it.
+    pub reverse: bool,
+    /// The signed turn of the heading per unit of arc driven.
+    pub curvature: f64,
+    /// The arc its reference point drives.
+    pub length: f64,
 }
+
+impl StagingMove {
+    /// The straight reversing leg from `from` back to `to` (the same heading).
+    pub fn straight_back(from: Pose2, to: Pose2) -> Self {
+        StagingMove {
+            from,
+            to,
+            reverse: true,
+            curvature: 0.0,
+            length: (to.position() - from.position()).norm(),
+        }
+    }
+
+    /// The move from `from` driving `length` (backing where `reverse`) at `curvature`.
+    pub fn driven(from: Pose2, reverse: bool, curvature: f64, length: f64) -> Self {
+        let to = pose_along(&from, reverse, curvature, length);
+        StagingMove {
+            from,
+            to,
+            reverse,
+            curvature,
+            length,
+        }
+    }
+
+    /// The robot's pose after driving `s` of it.
+    pub fn pose_at(&self, s: f64) -> Pose2 {
+        if self.curvature == 0.0 && s >= self.length {
+            return self.to;
+        }
+        pose_along(&self.from, self.reverse, self.curvature, s)
+    }
+
+    /// The route its reference point drives, in the direction it is driven: a straight
+    /// as the quadratic B-spline of its two ends sampled every `spacing`, an arc exactly
+    /// at its samples, a quarter of `spacing` apart (the chord between two strays from
+    /// the arc by `κ (spacing / 4)² / 8`).
+    pub fn route(&self, spacing: f64) -> Result<Route> {
+        let (a, b) = (self.from.position(), self.to.position());
+        if self.curvature == 0.0 {
+            return Route::from_control_points(&[a, a + (b - a) * 0.5, b], spacing);
+        }
+        let travel = if self.reverse {
+            Pose2::new(self.from.x, self.from.y, self.from.theta + PI)
+        } else {
+            self.from
+        };
+        Ok(Route::arc(
+            &travel,
+            self.curvature,
+            self.length,
+            0.25 * spacing,
+        ))
+    }
+
+    /// Whether it is a straight backing leg (what a robot deciding alone can drive).
+    pub fn is_straight_back(&self) -> bool {
+        self.reverse && self.curvature == 0.0
+    }
+}
+
+/// The pose after driving `s` from `from` at `curvature`, backing where `reverse`: a
+/// robot backing moves as the robot turned end for end drives forward, its heading
+/// turning at the same rate.
+pub(super) fn pose_along(from: &Pose2, reverse: bool, curvature: f64, s: f64) -> Pose2 {
+    if !reverse {
+        return from.driven(curvature, s);
+    }
+    let turned = Pose2::new(from.x, from.y, from.theta + PI);
+    let p = turned.driven(curvature, s);
+    Pose2::new(p.x, p.y, p.theta - PI)
+}
+
+/// A robot's staging: the moves out of its start, its forward problem between the
+/// staging poses, the moves into its goal (each list empty where none is needed).
+pub type Staged = (Vec<StagingMove>, Scenario, Vec<StagingMove>);
 
 /// How `member`'s robot leaves its start and reaches its goal: the straight reversing
 /// legs its start and goal need (see the module's note), and its forward problem between
 /// the staging poses. A leg that would not keep `d_safe` is left out (the forward path
-/// then fails honestly where the pose is boxed in).
-pub fn staged(member: &Scenario) -> Result<(Option<ReverseLeg>, Scenario, Option<ReverseLeg>)> {
-    staged_by(member, Staging::WhereBoxedIn)
+/// then fails honestly where the pose is boxed in), but where `turns` and no straight
+/// leg frees a boxed-in pose, a turn in several moves does where one is found
+/// ([`super::manoeuvre`]).
+pub fn staged(member: &Scenario, turns: bool) -> Result<Staged> {
+    staged_by(member, Staging::WhereBoxedIn { turns })
 }
 
 /// [`staged`] backing off both the start and the goal as far as the straight stays
 /// clear, up to `reach`, whether or not the robot could turn there: the fallback where
 /// no forward path joins the poses [`staged`] gives (a manoeuvre at full lock between
 /// close obstacles, which room to start from and to arrive in turns into an easy one).
-pub fn staged_far(
-    member: &Scenario,
-    reach: f64,
-) -> Result<(Option<ReverseLeg>, Scenario, Option<ReverseLeg>)> {
+pub fn staged_far(member: &Scenario, reach: f64) -> Result<Staged> {
     staged_by(member, Staging::AsFarAs(reach))
 }
 
 /// Where the staging poses go.
 #[derive(Debug, Clone, Copy)]
 enum Staging {
-    /// Only where the robot cannot turn forward ([`stage`]).
-    WhereBoxedIn,
+    /// Only where the robot cannot turn forward ([`stage`]); by a turn in several moves
+    /// where no straight leg does and `turns`.
+    WhereBoxedIn { turns: bool },
     /// As far back as the straight stays clear, up to this.
     AsFarAs(f64),
 }
 
-fn staged_by(
-    member: &Scenario,
-    staging: Staging,
-) -> Result<(Option<ReverseLeg>, Scenario, Option<ReverseLeg>)> {
+fn staged_by(member: &Scenario, staging: Staging) -> Result<Staged> {
     let obstacles = member.static_obstacle_set()?;
     let w = &member.world;
     let bounds = Bounds::new(w.xmin, w.ymin, w.xmax, w.ymax);
@@ -98,40 +182,69 @@ fn staged_by(
     let pose = |p: &Pose| Pose2::new(p.x, p.y, p.theta);
     let (start, goal) = (pose(&member.start), pose(&member.goal));
     let stage = |clearance: &Clearance, pose: &Pose2| match staging {
-        Staging::WhereBoxedIn => stage(clearance, pose, radius, d_safe),
+        Staging::WhereBoxedIn { .. } => stage(clearance, pose, radius, d_safe),
         Staging::AsFarAs(reach) => farthest_back(clearance, pose, reach, d_safe),
     };
-    let out = stage(&ahead, &start)
-        .map(|to| ReverseLeg { from: start, to })
-        .filter(|leg| straight_clear(&ahead, leg, d_safe));
+    // a turn in several moves, where the pose is boxed in and no straight leg frees it
+    let turn = |clearance: &Clearance, pose: &Pose2| match staging {
+        Staging::WhereBoxedIn { turns: true } if !can_turn(clearance, pose, radius, d_safe) => {
+            super::manoeuvre::turn_free(clearance, pose, radius, d_safe, &|p: &Pose2| {
+                can_turn(clearance, p, radius, d_safe)
+            })
+        }
+        _ => None,
+    };
+    let out: Vec<StagingMove> = match stage(&ahead, &start)
+        .map(|to| StagingMove::straight_back(start, to))
+        .filter(|leg| straight_clear(&ahead, leg, d_safe))
+    {
+        Some(leg) => vec![leg],
+        None => turn(&ahead, &start).unwrap_or_default(),
+    };
     let flipped = Pose2::new(goal.x, goal.y, goal.theta + PI);
-    let into = stage(&behind, &flipped)
-        .map(|p| ReverseLeg {
-            from: Pose2::new(p.x, p.y, goal.theta),
-            to: goal,
-        })
-        .filter(|leg| straight_clear(&ahead, leg, d_safe));
-    let forward = forward_between(member, out.as_ref(), into.as_ref());
+    let into: Vec<StagingMove> = match stage(&behind, &flipped)
+        .map(|p| StagingMove::straight_back(Pose2::new(p.x, p.y, goal.theta), goal))
+        .filter(|leg| straight_clear(&ahead, leg, d_safe))
+    {
+        Some(leg) => vec![leg],
+        // the turn out of the goal run backwards is the turn into it
+        None => (turn(&behind, &flipped).unwrap_or_default().iter().rev())
+            .map(run_backwards)
+            .collect(),
+    };
+    let forward = forward_between(member, &out, &into);
     Ok((out, forward, into))
 }
 
-/// `member`'s forward problem between the staging poses of legs `out` and `into`: from
-/// where the first ends to where the second begins (its own start and goal without).
-pub fn forward_between(
-    member: &Scenario,
-    out: Option<&ReverseLeg>,
-    into: Option<&ReverseLeg>,
-) -> Scenario {
+/// The move of the robot that the move `m` of the robot turned end for end (its heading
+/// and rectangle turned, as the goal's check has them) is the time reversal of: from
+/// where `m` ends to where it begins, forward where `m` is forward (driving forward
+/// turned round is backing, and backing run backwards is driving forward), its heading
+/// turning the other way.
+fn run_backwards(m: &StagingMove) -> StagingMove {
+    let unturned = |p: &Pose2| Pose2::new(p.x, p.y, p.theta - PI);
+    StagingMove {
+        from: unturned(&m.to),
+        to: unturned(&m.from),
+        reverse: m.reverse,
+        curvature: -m.curvature,
+        length: m.length,
+    }
+}
+
+/// `member`'s forward problem between the staging moves `out` and `into`: from where
+/// the first list ends to where the second begins (its own start and goal where empty).
+pub fn forward_between(member: &Scenario, out: &[StagingMove], into: &[StagingMove]) -> Scenario {
     let mut forward = member.clone();
     let as_pose = |p: &Pose2| Pose {
         x: p.x,
         y: p.y,
         theta: p.theta,
     };
-    if let Some(leg) = out {
+    if let Some(leg) = out.last() {
         forward.start = as_pose(&leg.to);
     }
-    if let Some(leg) = into {
+    if let Some(leg) = into.first() {
         forward.goal = as_pose(&leg.from);
     }
     forward
@@ -146,16 +259,7 @@ fn farthest_back(clearance: &Clearance, pose: &Pose2, reach: f64, d_safe: f64) -
             let back = pose.position() - pose.heading() * (k as f64 * BACK_STEP);
             Pose2::new(back.x, back.y, pose.theta)
         })
-        .take_while(|to| {
-            straight_clear(
-                clearance,
-                &ReverseLeg {
-                    from: *pose,
-                    to: *to,
-                },
-                d_safe,
-            )
-        })
+        .take_while(|to| straight_clear(clearance, &StagingMove::straight_back(*pose, *to), d_safe))
         .last()
 }
 
@@ -171,7 +275,7 @@ fn stage(clearance: &Clearance, pose: &Pose2, radius: f64, d_safe: f64) -> Optio
     for k in 1..=steps {
         let back = pose.position() - pose.heading() * (k as f64 * BACK_STEP);
         let to = Pose2::new(back.x, back.y, pose.theta);
-        if !straight_clear(clearance, &ReverseLeg { from: *pose, to }, d_safe) {
+        if !straight_clear(clearance, &StagingMove::straight_back(*pose, to), d_safe) {
             return None;
         }
         if can_turn(clearance, &to, radius, d_safe) {
@@ -182,14 +286,7 @@ fn stage(clearance: &Clearance, pose: &Pose2, radius: f64, d_safe: f64) -> Optio
                     Pose2::new(p.x, p.y, pose.theta)
                 })
                 .take_while(|p| {
-                    straight_clear(
-                        clearance,
-                        &ReverseLeg {
-                            from: *pose,
-                            to: *p,
-                        },
-                        d_safe,
-                    )
+                    straight_clear(clearance, &StagingMove::straight_back(*pose, *p), d_safe)
                 })
                 .last();
             return Some(room.unwrap_or(to));
@@ -220,7 +317,7 @@ fn can_turn(clearance: &Clearance, pose: &Pose2, radius: f64, d_safe: f64) -> bo
 }
 
 /// Whether the rectangle keeps `d_safe` along the whole straight leg.
-fn straight_clear(clearance: &Clearance, leg: &ReverseLeg, d_safe: f64) -> bool {
+fn straight_clear(clearance: &Clearance, leg: &StagingMove, d_safe: f64) -> bool {
     let (a, b) = (leg.from.position(), leg.to.position());
     let length = (b - a).norm();
     let h = 0.5 * d_safe;
@@ -236,6 +333,13 @@ fn straight_clear(clearance: &Clearance, leg: &ReverseLeg, d_safe: f64) -> bool 
 mod tests {
     use super::*;
     use crate::import::clcbs_car;
+
+    /// The one straight reversing leg of a staging.
+    fn one(moves: &[StagingMove]) -> StagingMove {
+        assert_eq!(moves.len(), 1, "{moves:?}");
+        assert!(moves[0].is_straight_back());
+        moves[0]
+    }
 
     fn member(start: (f64, f64, f64), goal: (f64, f64, f64)) -> Scenario {
         let mut s = Scenario::from_json(
@@ -266,12 +370,12 @@ mod tests {
         // backs straight down until one does; the goal 2 above the bottom facing away
         // from it is reached backing straight down into it
         let s = member((47.0, 47.0, up), (20.0, 2.0, up));
-        let (out, forward, into) = staged(&s).unwrap();
-        let out = out.unwrap();
+        let (out, forward, into) = staged(&s, false).unwrap();
+        let out = one(&out);
         assert!(out.to.y < 47.0 && out.to.y > 47.0 - 9.0 && out.to.x == 47.0);
         assert_eq!(out.to.theta, up);
         assert_eq!((forward.start.x, forward.start.y), (out.to.x, out.to.y));
-        let into = into.unwrap();
+        let into = one(&into);
         assert!(into.from.y > 2.0 && into.to.y == 2.0 && into.from.x == 20.0);
         assert_eq!((forward.goal.x, forward.goal.y), (into.from.x, into.from.y));
         // TURN_ROOM beyond the first pose back from which a turn is clear: one step
@@ -290,11 +394,12 @@ mod tests {
         let short = Pose2::new(out.to.x, out.to.y + TURN_ROOM + BACK_STEP, up);
         assert!(!can_turn(&clearance, &short, radius, 0.05));
         // room enough, or a turn away along the border: no leg
-        let (out, forward, into) = staged(&member((20.0, 40.0, up), (30.0, 30.0, 0.0))).unwrap();
-        assert_eq!((out, into), (None, None));
+        let (out, forward, into) =
+            staged(&member((20.0, 40.0, up), (30.0, 30.0, 0.0)), false).unwrap();
+        assert!(out.is_empty() && into.is_empty());
         assert_eq!(forward, member((20.0, 40.0, up), (30.0, 30.0, 0.0)));
-        let (out, ..) = staged(&member((20.0, 47.0, 0.0), (30.0, 30.0, 0.0))).unwrap();
-        assert_eq!(out, None);
+        let (out, ..) = staged(&member((20.0, 47.0, 0.0), (30.0, 30.0, 0.0)), false).unwrap();
+        assert!(out.is_empty());
     }
 
     #[test]
@@ -305,8 +410,8 @@ mod tests {
         s.static_obstacles.push(crate::scenario::StaticObstacle {
             polygon: vec![[15.0, 24.0], [35.0, 24.0], [35.0, 25.0], [15.0, 25.0]],
         });
-        let (out, ..) = staged(&s).unwrap();
-        let out = out.expect("boxed in by the wall");
+        let (out, ..) = staged(&s, false).unwrap();
+        let out = one(&out);
         assert!(out.to.y < 20.0 && out.to.x == 25.0);
     }
 
@@ -318,8 +423,8 @@ mod tests {
         s.static_obstacles.push(crate::scenario::StaticObstacle {
             polygon: vec![[45.0, 44.5], [49.0, 44.5], [49.0, 45.5], [45.0, 45.5]],
         });
-        let (out, forward, _) = staged(&s).unwrap();
-        assert_eq!(out, None);
+        let (out, forward, _) = staged(&s, false).unwrap();
+        assert!(out.is_empty());
         assert_eq!(forward.start, s.start);
     }
 
@@ -328,7 +433,7 @@ mod tests {
         // open all round: 6 back from the start, and in from 6 in front of the goal
         let s = member((25.0, 25.0, 0.0), (10.0, 40.0, 0.0));
         let (out, forward, into) = staged_far(&s, 6.0).unwrap();
-        let (out, into) = (out.unwrap(), into.unwrap());
+        let (out, into) = (one(&out), one(&into));
         assert!((out.to.x - 19.0).abs() < 1e-9 && out.to.y == 25.0);
         assert!((into.from.x - 16.0).abs() < 1e-9 && into.to.x == 10.0);
         assert_eq!((forward.start.x, forward.goal.x), (out.to.x, into.from.x));
@@ -336,7 +441,101 @@ mod tests {
         // off 2 at least and keeps d_safe
         let s = member((3.5, 25.0, 0.0), (40.0, 40.0, 0.0));
         let (out, _, _) = staged_far(&s, 6.0).unwrap();
-        let back = 3.5 - out.unwrap().to.x;
+        let back = 3.5 - one(&out).to.x;
         assert!(back >= 2.0 && back <= 2.5 - s.planner.d_safe, "{back}");
+    }
+
+    /// A start boxed in at both ends, as CL-CBS's `map_50by50_obst25_agents10_ex4` has
+    /// one, closer: the car 1 from the right border facing it, a block 1.2 behind its back and
+    /// one below it; and the goal in the same box turned round.
+    fn boxed_in() -> Scenario {
+        let mut s = member((47.0, 27.0, 0.0), (20.0, 20.0, 0.0));
+        let block = |x0: f64, y0: f64, x1: f64, y1: f64| crate::scenario::StaticObstacle {
+            polygon: vec![[x0, y0], [x1, y0], [x1, y1], [x0, y1]],
+        };
+        s.static_obstacles.push(block(43.8, 25.5, 44.8, 28.5));
+        s.static_obstacles.push(block(45.0, 22.5, 49.0, 23.9));
+        s
+    }
+
+    /// Checks a staging's moves: one after the other from `from` to `to`, forward and
+    /// backing in turn, none tighter than the robot turns, each ending where it says.
+    fn assert_chain(moves: &[StagingMove], from: &Pose2, to: &Pose2, radius: f64) {
+        let near = |a: &Pose2, b: &Pose2| {
+            (a.position() - b.position()).norm() < 1e-9 && a.turn_to(b).abs() < 1e-9
+        };
+        assert!(near(&moves[0].from, from), "{moves:?}");
+        assert!(near(&moves[moves.len() - 1].to, to), "{moves:?}");
+        for w in moves.windows(2) {
+            assert!(near(&w[0].to, &w[1].from));
+            assert_ne!(w[0].reverse, w[1].reverse);
+        }
+        for m in moves {
+            assert!(m.curvature.abs() <= 1.0 / radius && m.length > 0.0);
+            assert!(near(&m.pose_at(m.length), &m.to), "{m:?}");
+        }
+    }
+
+    #[test]
+    fn a_start_boxed_in_at_both_ends_is_left_turning_in_several_moves() {
+        let s = boxed_in();
+        let start = Pose2::new(47.0, 27.0, 0.0);
+        let radius = s.robot.turning_radius();
+        // no straight leg frees it: without turns it stays boxed in
+        let (out, forward, _) = staged(&s, false).unwrap();
+        assert!(out.is_empty() && forward.start == s.start);
+        let (out, forward, into) = staged(&s, true).unwrap();
+        assert!(into.is_empty());
+        assert!(out.len() >= 2, "{out:?}");
+        let end = out[out.len() - 1].to;
+        assert_chain(&out, &start, &end, radius);
+        assert_eq!((forward.start.x, forward.start.y), (end.x, end.y));
+        // from where it ends it can turn away, and it could not where it began
+        let obstacles = s.static_obstacle_set().unwrap();
+        let bounds = Bounds::new(0.0, 0.0, 50.0, 50.0);
+        let fp = s.robot.footprint();
+        let clearance = Clearance {
+            obstacles: &obstacles,
+            field: None,
+            bounds: &bounds,
+            footprint: &fp,
+        };
+        assert!(!can_turn(&clearance, &start, radius, 0.05));
+        assert!(can_turn(&clearance, &end, radius, 0.05));
+        // every move keeps d_safe, sampled every millimetre
+        for m in &out {
+            let n = (m.length / 1e-3).ceil() as usize;
+            for k in 0..=n {
+                let p = m.pose_at(m.length * k as f64 / n as f64);
+                assert!(clearance.at(&p, 1.0) >= s.planner.d_safe, "{m:?} at {k}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_goal_boxed_in_at_both_ends_is_reached_turning_in_several_moves() {
+        // the same box, the goal facing away from the border: arriving forward would
+        // need the car to come through the border, backing in it would need room in
+        // front that the block leaves not
+        let mut s = boxed_in();
+        s.start = Pose {
+            x: 20.0,
+            y: 20.0,
+            theta: 0.0,
+        };
+        s.goal = Pose {
+            x: 47.0 + 1.0,
+            y: 27.0,
+            theta: PI,
+        };
+        let goal = Pose2::new(48.0, 27.0, PI);
+        let (out, forward, into) = staged(&s, true).unwrap();
+        assert!(out.is_empty());
+        assert!(into.len() >= 2, "{into:?}");
+        let begin = into[0].from;
+        assert_chain(&into, &begin, &goal, s.robot.turning_radius());
+        assert_eq!((forward.goal.x, forward.goal.y), (begin.x, begin.y));
+        let (_, _, straight) = staged(&s, false).unwrap();
+        assert!(straight.is_empty());
     }
 }

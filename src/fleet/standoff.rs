@@ -14,7 +14,7 @@
 //! backing off straight first as far as it stays clear (up to two turning radii), room
 //! for the others to pass.
 
-use super::together::{plan_together_cancellable, plan_together_staged, FleetPlan};
+use super::together::{plan_together_staged, FleetPlan, StagingRule};
 use crate::cancel::Cancel;
 use crate::geometry::{rect_distance, Bounds, Clearance, Footprint, Pose2};
 use crate::scenario::{
@@ -108,11 +108,16 @@ pub(super) fn plan_from_here(
     }
     // from where they stand; then each backing off first, where that finds none
     let kept = here.planner.d_safe;
-    let plan = plan_together_cancellable(&here, cancel)?;
+    // straight reversing legs only: a run alone drives no turn in several moves
+    let rule = |back_off| StagingRule {
+        back_off,
+        turns: false,
+    };
+    let plan = plan_together_staged(&here, cancel, rule(false))?;
     let Some(why) = plan.reason.clone() else {
         return Ok(Ok((plan, kept)));
     };
-    let backed = plan_together_staged(&here, cancel, true)?;
+    let backed = plan_together_staged(&here, cancel, rule(true))?;
     Ok(match backed.reason {
         None => Ok((backed, kept)),
         Some(backing) => Err(format!(

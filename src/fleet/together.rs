@@ -10,12 +10,13 @@
 //!    no path runs over a robot that waits at its start or stands at its goal (Čáp et
 //!    al.'s well-formed infrastructure); where no such path is found, around the static
 //!    obstacles alone. A start that faces the border too close to turn is left, and a
-//!    goal backed against it reached, by a straight reversing leg ([`super::reversing`]);
-//!    the path runs between the staging poses. Where no forward path joins them, the
-//!    robot backs off its start and arrives in front of its goal as far as the straight
-//!    stays clear, up to [`FAR_BACK`] turning radii, and its path is planned again
-//!    between those poses (room to start from and to arrive in turns a manoeuvre at full
-//!    lock between close obstacles into one the method finds).
+//!    goal backed against it reached, by a straight reversing leg ([`super::reversing`]),
+//!    and one boxed in at both ends, that no straight leg frees, by a turn in several
+//!    moves ([`super::manoeuvre`]); the path runs between the staging poses. Where no
+//!    forward path joins them, the robot backs off its start and arrives in front of its
+//!    goal as far as the straight stays clear, up to [`FAR_BACK`] turning radii, and its
+//!    path is planned again between those poses (room to start from and to arrive in
+//!    turns a manoeuvre at full lock between close obstacles into one the method finds).
 //! 2. Robot by robot in priority order, the time-optimal speed profile along its path
 //!    that keeps `d_safe` from every earlier robot at every moment (certified between
 //!    samples, [`super::separation`]), from every later robot waiting at its start and
@@ -32,7 +33,7 @@
 
 use std::time::Instant;
 
-use super::reversing::{staged, staged_far, ReverseLeg};
+use super::reversing::{staged, staged_far, Staged, StagingMove};
 use super::separation::{first_conflict, KnownMover, Occupant};
 use super::timed::{Drive, TimedPath};
 use crate::cancel::Cancel;
@@ -50,10 +51,6 @@ pub const DEPART_STEP: f64 = 0.25;
 /// clear).
 pub const FAR_BACK: f64 = 2.0;
 
-/// A robot's staging: the leg out of its start, its forward problem, the leg into its
-/// goal.
-type Staged = (Option<ReverseLeg>, Scenario, Option<ReverseLeg>);
-
 /// One robot's part of a fleet's plan.
 #[derive(Debug, Clone)]
 pub struct RobotPlan {
@@ -64,10 +61,12 @@ pub struct RobotPlan {
     /// Whether its path keeps clear of the other robots' starts and goals (else it was
     /// planned around the static obstacles alone).
     pub around_others: bool,
-    /// The straight reversing leg out of its start, where it faces the border too close.
-    pub reverse_out: Option<ReverseLeg>,
-    /// The straight reversing leg into its goal, where its back is to the border.
-    pub reverse_in: Option<ReverseLeg>,
+    /// The moves out of its start before its path (a straight reversing leg where it
+    /// faces something too close to turn, a turn in several moves where that is not
+    /// enough, planned together); empty where it leaves driving forward.
+    pub leave: Vec<StagingMove>,
+    /// The moves into its goal after its path, likewise; empty where it arrives forward.
+    pub arrive: Vec<StagingMove>,
     /// Its path in time, once scheduled.
     pub timed: Option<TimedPath>,
 }
@@ -119,16 +118,31 @@ pub fn plan_together(fleet: &Fleet) -> Result<FleetPlan> {
 /// [`plan_together`] with a flag another thread may raise to stop it
 /// ([`crate::Error::Interrupted`]).
 pub fn plan_together_cancellable(fleet: &Fleet, cancel: &Cancel) -> Result<FleetPlan> {
-    plan_together_staged(fleet, cancel, false)
+    let rule = StagingRule {
+        back_off: false,
+        turns: true,
+    };
+    plan_together_staged(fleet, cancel, rule)
 }
 
-/// [`plan_together_cancellable`], every robot backing off its start first as far as the
-/// straight stays clear (up to [`FAR_BACK`] turning radii) where `back_off` and a path is
-/// found from there: room for the others to pass where it stands (`standoff.rs`).
+/// How a robot's start and goal are staged (`reversing.rs`).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct StagingRule {
+    /// Every robot backs off its start first as far as the straight stays clear (up to
+    /// [`FAR_BACK`] turning radii), where a path is found from there: room for the
+    /// others to pass where it stands (`standoff.rs`).
+    pub(super) back_off: bool,
+    /// A pose boxed in that no straight leg frees is left (or reached) by a turn in
+    /// several moves (`manoeuvre.rs`). Off for the robots deciding alone: their runs
+    /// drive straight reversing legs only (`sim/legs.rs`).
+    pub(super) turns: bool,
+}
+
+/// [`plan_together_cancellable`], the robots' starts and goals staged by `rule`.
 pub(super) fn plan_together_staged(
     fleet: &Fleet,
     cancel: &Cancel,
-    back_off: bool,
+    rule: StagingRule,
 ) -> Result<FleetPlan> {
     let started = Instant::now();
     if let Some((i, m)) =
@@ -144,7 +158,7 @@ pub(super) fn plan_together_staged(
         ));
     }
     let members = fleet.members()?;
-    let mut robots = plan_robots(fleet, &members, cancel, back_off)?;
+    let mut robots = plan_robots(fleet, &members, cancel, rule)?;
     let no_path: Vec<String> = (robots.iter())
         .filter(|r| !r.plan.feasible())
         .map(|r| {
@@ -219,14 +233,15 @@ pub(super) fn plan_together_staged(
 /// Every robot's path by the method, with the straight reversing legs its start and goal
 /// need (`reversing.rs`): planned around the other robots' start and goal rectangles
 /// where that finds one, else around the world alone; where no forward path joins the
-/// poses, staged further back (first, where `back_off`). Two robots at a time, each GA on
+/// poses, staged further back (first, where `rule.back_off`); a pose no straight leg
+/// frees is left by a turn in several moves where `rule.turns`. Two robots at a time, each GA on
 /// one thread (a fleet of one plans as the robot alone). What both ways of coordinating
 /// start from.
 pub(super) fn plan_robots(
     fleet: &Fleet,
     members: &[Scenario],
     cancel: &Cancel,
-    back_off: bool,
+    rule: StagingRule,
 ) -> Result<Vec<RobotPlan>> {
     let plan =
         |s: &Scenario| plan_with_observer(s, &mut |_| std::ops::ControlFlow::Continue(()), cancel);
@@ -252,25 +267,25 @@ pub(super) fn plan_robots(
                 name: fleet.robot_name(i),
                 plan,
                 around_others,
-                reverse_out: out,
-                reverse_in: into,
+                leave: out,
+                arrive: into,
                 timed: None,
             })
         };
         let far = || staged_far(&member, FAR_BACK * member.robot.turning_radius());
-        if back_off {
+        if rule.back_off {
             let backed = path_between(far()?)?;
             if backed.plan.feasible() {
                 return Ok(backed);
             }
         }
-        let first = path_between(staged(&member)?)?;
+        let first = path_between(staged(&member, rule.turns)?)?;
         if first.plan.feasible() || first.plan.status == PlanStatus::Timeout {
             return Ok(first);
         }
         // no forward path between the poses: room to start from and to arrive in
         let far = far()?;
-        if far.0 == first.reverse_out && far.2 == first.reverse_in {
+        if far.0 == first.leave && far.2 == first.arrive {
             return Ok(first);
         }
         let second = path_between(far)?;
@@ -291,26 +306,26 @@ pub(super) fn plan_robots(
 /// A robot's way: its legs `(route, reverse)` and the largest curvature of any.
 type Way = (Vec<(Route, bool)>, f64);
 
-/// The legs of a robot's plan: reversing out, its path, reversing in.
+/// The legs of a robot's plan: its moves out of its start, its path, its moves into its
+/// goal; the largest curvature is its path's or a move's.
 fn way_of(r: &RobotPlan, m: &Scenario) -> Result<Way> {
     let path = r.plan.path.as_ref().expect("a feasible plan has a path");
     let spacing = m.sim.route_spacing * m.robot.width.min(m.robot.length);
-    let straight = |leg: &ReverseLeg| {
-        let (a, b) = (leg.from.position(), leg.to.position());
-        Route::from_control_points(&[a, a + (b - a) * 0.5, b], spacing).map(|r| (r, true))
+    let moves = |list: &[StagingMove]| -> Result<Vec<(Route, bool)>> {
+        list.iter()
+            .map(|leg| Ok((leg.route(spacing)?, leg.reverse)))
+            .collect()
     };
-    let mut legs = Vec::new();
-    if let Some(leg) = &r.reverse_out {
-        legs.push(straight(leg)?);
-    }
+    let mut legs = moves(&r.leave)?;
     legs.push((
         Route::from_control_points(&path.control_points, spacing)?,
         false,
     ));
-    if let Some(leg) = &r.reverse_in {
-        legs.push(straight(leg)?);
-    }
-    Ok((legs, path.evaluation.max_curvature))
+    legs.extend(moves(&r.arrive)?);
+    let curvature = (r.leave.iter().chain(&r.arrive))
+        .map(|leg| leg.curvature.abs())
+        .fold(path.evaluation.max_curvature, f64::max);
+    Ok((legs, curvature))
 }
 
 /// The pool several robots' paths are planned in, two at a time at most

@@ -55,6 +55,21 @@ impl Route {
         })
     }
 
+    /// The arc of a circle (a straight at 0) driven forward from `start` at signed
+    /// `curvature` for `length`, sampled every `spacing` at most: exact points, headings
+    /// and curvature at every sample (a manoeuvre's move).
+    pub fn arc(start: &Pose2, curvature: f64, length: f64, spacing: f64) -> Self {
+        let n = ((length / spacing).ceil() as usize).max(1);
+        let s: Vec<f64> = (0..=n).map(|k| length * k as f64 / n as f64).collect();
+        let poses: Vec<Pose2> = s.iter().map(|&d| start.driven(curvature, d)).collect();
+        Route {
+            points: poses.iter().map(Pose2::position).collect(),
+            headings: poses.iter().map(Pose2::heading).collect(),
+            curvature: vec![curvature; s.len()],
+            s,
+        }
+    }
+
     /// A route through dense `points` in order (a manoeuvre built point by point):
     /// arc lengths from the chords, headings from central differences, the signed
     /// curvature from the turn between neighbouring chords over their mean length.

@@ -20,7 +20,7 @@ import pytest
 from bumpsurf_rs.study.contacts import fleet_least_gap, footprint_polygon
 from bumpsurf_rs.study.fleets import random_fleet
 from scipy.interpolate import BSpline
-from shapely.geometry import Polygon
+from shapely.geometry import Polygon, box
 from shapely.ops import unary_union
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -60,7 +60,9 @@ def judge(fleet: bs.Fleet, result: bs.FleetPlan) -> None:
         cps = np.asarray(r.plan.control_points)
         knots = np.concatenate([[0, 0], np.linspace(0, 1, len(cps) - 1), [1, 1]])
         curve = BSpline(knots, cps, 2)(np.linspace(0, 1, 4000))
-        forward = next(leg for leg in r.to_dict()["timed"]["legs"] if not leg["reverse"])
+        # the path's leg comes after the moves out of the start
+        forward = r.to_dict()["timed"]["legs"][len(r.to_dict()["leave"])]
+        assert not forward["reverse"]
         on = (t >= forward["depart"]) & (t <= forward["arrival"])
         off = [
             np.hypot(curve[:, 0] - px, curve[:, 1] - py).min()
@@ -234,8 +236,8 @@ def test_a_start_facing_the_border_is_left_reversing_and_the_way_backs_straight(
     result = bs.plan_fleet(fleet)
     assert result.solved, result.reason
     r = result.robots[0]
-    out = r.to_dict()["reverse_out"]
-    assert out is not None and out["to"][1] < 27
+    (out,) = r.to_dict()["leave"]
+    assert out["reverse"] and out["curvature"] == 0.0 and out["to"][1] < 27
     way = r.trajectory(DT)
     assert way is not None
     # backing: y falls while the heading stays north, then the forward leg
@@ -245,6 +247,44 @@ def test_a_start_facing_the_border_is_left_reversing_and_the_way_backs_straight(
     # its speed negative while it backs, as a run's trajectory gives it
     v = np.asarray(way["v"])
     assert v[backing].min() < 0.0 and np.all(v[backing] <= 0.0) and np.all(v[~backing] >= 0.0)
+    judge(fleet, result)
+
+
+def test_a_start_boxed_in_at_both_ends_is_left_by_a_turn() -> None:
+    # CL-CBS's instance: agent8 starts 1 from the right border facing it, a disc 1.8
+    # behind its back; no straight leg frees it (docs/fleet.md, "turning in several moves")
+    path = "map50by50/agents10/obstacle/map_50by50_obst25_agents10_ex4.yaml"
+    fleet = bs.io.from_clcbs(instance(path))
+    result = bs.plan_fleet(fleet)
+    assert result.solved, result.reason
+    r = result.robots[8]
+    moves = r.to_dict()["leave"]
+    assert moves and any(m["curvature"] != 0.0 for m in moves)
+    assert [m["reverse"] for m in moves[1:]] == [not m["reverse"] for m in moves[:-1]]
+    way = r.trajectory(DT)
+    assert way is not None
+    t, x, y, th, v = (np.asarray(way[k]) for k in ("t", "x", "y", "theta", "v"))
+    legs = r.to_dict()["timed"]["legs"]
+    # each move driven the way it says, backing with a negative speed
+    for move, leg in zip(moves, legs, strict=False):
+        on = (t > leg["depart"]) & (t < leg["arrival"])
+        assert leg["reverse"] == move["reverse"]
+        assert np.all(v[on] < 0.0) if move["reverse"] else np.all(v[on] > 0.0)
+    turning = t <= legs[len(moves) - 1]["arrival"]
+    # its heading turns on the way out
+    assert np.ptp(np.unwrap(th[turning])) > 0.3
+    # every sampled rectangle of the turn keeps d_safe from the discs and the border
+    d = fleet.to_dict()
+    d_safe = d["planner"]["d_safe"]
+    w = d["world"]
+    walls = unary_union(
+        [Polygon(o["polygon"]) for o in d["static_obstacles"]]
+        + [box(w["xmin"], w["ymin"], w["xmax"], w["ymax"]).exterior]
+    )
+    robot = fleet.member(8).robot
+    for j in np.flatnonzero(turning):
+        gap = footprint_polygon((x[j], y[j], th[j]), robot).distance(walls)
+        assert gap >= d_safe - 1e-4, (t[j], gap)
     judge(fleet, result)
 
 
