@@ -150,6 +150,18 @@ pub fn staged_far(member: &Scenario, reach: f64) -> Result<Staged> {
     staged_by(member, Staging::AsFarAs(reach))
 }
 
+/// [`staged`] turning both the start and the goal, in several moves where it takes them,
+/// until the robot faces the other pose (within [`FACING`]) where it can turn away: the
+/// last fallback where no forward path joins the poses [`staged`] and [`staged_far`]
+/// give (a goal behind a start that can turn, but not round in the room it has).
+pub fn staged_facing(member: &Scenario) -> Result<Staged> {
+    staged_by(member, Staging::Facing)
+}
+
+/// How far off the direction to the other pose a turn of [`staged_facing`] may leave the
+/// robot facing.
+pub const FACING: f64 = std::f64::consts::FRAC_PI_4;
+
 /// Where the staging poses go.
 #[derive(Debug, Clone, Copy)]
 enum Staging {
@@ -158,6 +170,8 @@ enum Staging {
     WhereBoxedIn { turns: bool },
     /// As far back as the straight stays clear, up to this.
     AsFarAs(f64),
+    /// Turned to face the other pose ([`staged_facing`]).
+    Facing,
 }
 
 fn staged_by(member: &Scenario, staging: Staging) -> Result<Staged> {
@@ -184,22 +198,32 @@ fn staged_by(member: &Scenario, staging: Staging) -> Result<Staged> {
     let stage = |clearance: &Clearance, pose: &Pose2| match staging {
         Staging::WhereBoxedIn { .. } => stage(clearance, pose, radius, d_safe),
         Staging::AsFarAs(reach) => farthest_back(clearance, pose, reach, d_safe),
+        Staging::Facing => None,
     };
-    // a turn in several moves, where the pose is boxed in and no straight leg frees it
-    let turn = |clearance: &Clearance, pose: &Pose2| match staging {
-        Staging::WhereBoxedIn { turns: true } if !can_turn(clearance, pose, radius, d_safe) => {
-            super::manoeuvre::turn_free(clearance, pose, radius, d_safe, &|p: &Pose2| {
-                can_turn(clearance, p, radius, d_safe)
-            })
+    // a turn in several moves: where the pose is boxed in and no straight leg frees it,
+    // or to face `other`
+    let turn = |clearance: &Clearance, pose: &Pose2, other: &Pose2| {
+        let free = |p: &Pose2| can_turn(clearance, p, radius, d_safe);
+        let facing = |p: &Pose2| {
+            let to = other.position() - p.position();
+            to.norm() > 0.0 && p.heading().dot(&to) >= FACING.cos() * to.norm() && free(p)
+        };
+        match staging {
+            Staging::WhereBoxedIn { turns: true } if !free(pose) => {
+                super::manoeuvre::turn_free(clearance, pose, radius, d_safe, &free)
+            }
+            Staging::Facing if !facing(pose) => {
+                super::manoeuvre::turn_free(clearance, pose, radius, d_safe, &facing)
+            }
+            _ => None,
         }
-        _ => None,
     };
     let out: Vec<StagingMove> = match stage(&ahead, &start)
         .map(|to| StagingMove::straight_back(start, to))
         .filter(|leg| straight_clear(&ahead, leg, d_safe))
     {
         Some(leg) => vec![leg],
-        None => turn(&ahead, &start).unwrap_or_default(),
+        None => turn(&ahead, &start, &goal).unwrap_or_default(),
     };
     let flipped = Pose2::new(goal.x, goal.y, goal.theta + PI);
     let into: Vec<StagingMove> = match stage(&behind, &flipped)
@@ -208,9 +232,12 @@ fn staged_by(member: &Scenario, staging: Staging) -> Result<Staged> {
     {
         Some(leg) => vec![leg],
         // the turn out of the goal run backwards is the turn into it
-        None => (turn(&behind, &flipped).unwrap_or_default().iter().rev())
-            .map(run_backwards)
-            .collect(),
+        None => (turn(&behind, &flipped, &start)
+            .unwrap_or_default()
+            .iter()
+            .rev())
+        .map(run_backwards)
+        .collect(),
     };
     let forward = forward_between(member, &out, &into);
     Ok((out, forward, into))
@@ -537,5 +564,31 @@ mod tests {
         assert_eq!((forward.goal.x, forward.goal.y), (begin.x, begin.y));
         let (_, _, straight) = staged(&s, false).unwrap();
         assert!(straight.is_empty());
+    }
+
+    #[test]
+    fn staged_facing_turns_the_start_round_to_face_a_goal_behind_it() {
+        // facing the left border 4 away, the goal 8 behind it, between two blocks 4
+        // above and below its sides: turned round in several moves it faces the goal
+        let mut s = member((10.0, 25.0, PI), (18.0, 25.0, 0.0));
+        let block = |y0: f64, y1: f64| crate::scenario::StaticObstacle {
+            polygon: vec![[2.0, y0], [16.0, y0], [16.0, y1], [2.0, y1]],
+        };
+        s.static_obstacles.push(block(19.0, 20.0));
+        s.static_obstacles.push(block(30.0, 31.0));
+        let (out, forward, into) = staged_facing(&s).unwrap();
+        assert!(
+            into.is_empty(),
+            "the goal faces away from the start already"
+        );
+        let start = Pose2::new(10.0, 25.0, PI);
+        let end = out[out.len() - 1].to;
+        assert_chain(&out, &start, &end, s.robot.turning_radius());
+        let to_goal = Pose2::new(18.0, 25.0, 0.0).position() - end.position();
+        assert!(
+            end.heading().dot(&to_goal) >= FACING.cos() * to_goal.norm(),
+            "{end:?}"
+        );
+        assert_eq!((forward.start.x, forward.start.y), (end.x, end.y));
     }
 }

@@ -16,7 +16,9 @@
 //!    forward path joins them, the robot backs off its start and arrives in front of its
 //!    goal as far as the straight stays clear, up to [`FAR_BACK`] turning radii, and its
 //!    path is planned again between those poses (room to start from and to arrive in
-//!    turns a manoeuvre at full lock between close obstacles into one the method finds).
+//!    turns a manoeuvre at full lock between close obstacles into one the method finds);
+//!    where not even that finds one, the start and goal are turned to face each other
+//!    (in several moves where need be) and the path planned between those.
 //! 2. Robot by robot in priority order, the time-optimal speed profile along its path
 //!    that keeps `d_safe` from every earlier robot at every moment (certified between
 //!    samples, [`super::separation`]), from every later robot waiting at its start and
@@ -33,7 +35,7 @@
 
 use std::time::Instant;
 
-use super::reversing::{staged, staged_far, Staged, StagingMove};
+use super::reversing::{staged, staged_facing, staged_far, Staged, StagingMove};
 use super::separation::{first_conflict, KnownMover, Occupant};
 use super::timed::{Drive, TimedPath};
 use crate::cancel::Cancel;
@@ -289,11 +291,20 @@ pub(super) fn plan_robots(
             return Ok(first);
         }
         let second = path_between(far)?;
-        Ok(if second.plan.feasible() {
-            second
-        } else {
-            first
-        })
+        if second.plan.feasible() || !rule.turns {
+            return Ok(if second.plan.feasible() {
+                second
+            } else {
+                first
+            });
+        }
+        // nor from there: turned to face the other pose, in several moves where need be
+        let facing = staged_facing(&member)?;
+        if facing.0.is_empty() && facing.2.is_empty() {
+            return Ok(first);
+        }
+        let third = path_between(facing)?;
+        Ok(if third.plan.feasible() { third } else { first })
     };
     let planned: Vec<Result<RobotPlan>> = pool.install(|| {
         use rayon::prelude::*;
