@@ -361,6 +361,19 @@ mod tests {
     use super::*;
     use crate::import::clcbs_car;
 
+    /// `check` run with the clearance of `s`'s robot in its 50 × 50 world.
+    fn with_clearance(s: &Scenario, check: impl FnOnce(&Clearance)) {
+        let obstacles = s.static_obstacle_set().unwrap();
+        let bounds = Bounds::new(0.0, 0.0, 50.0, 50.0);
+        let fp = s.robot.footprint();
+        check(&Clearance {
+            obstacles: &obstacles,
+            field: None,
+            bounds: &bounds,
+            footprint: &fp,
+        });
+    }
+
     /// The one straight reversing leg of a staging.
     fn one(moves: &[StagingMove]) -> StagingMove {
         assert_eq!(moves.len(), 1, "{moves:?}");
@@ -407,19 +420,12 @@ mod tests {
         assert_eq!((forward.goal.x, forward.goal.y), (into.from.x, into.from.y));
         // TURN_ROOM beyond the first pose back from which a turn is clear: one step
         // short of that first pose, none is
-        let obstacles = s.static_obstacle_set().unwrap();
-        let bounds = Bounds::new(0.0, 0.0, 50.0, 50.0);
-        let fp = s.robot.footprint();
-        let clearance = Clearance {
-            obstacles: &obstacles,
-            field: None,
-            bounds: &bounds,
-            footprint: &fp,
-        };
         let radius = s.robot.turning_radius();
-        assert!(can_turn(&clearance, &out.to, radius, 0.05));
-        let short = Pose2::new(out.to.x, out.to.y + TURN_ROOM + BACK_STEP, up);
-        assert!(!can_turn(&clearance, &short, radius, 0.05));
+        with_clearance(&s, |clearance| {
+            assert!(can_turn(clearance, &out.to, radius, 0.05));
+            let short = Pose2::new(out.to.x, out.to.y + TURN_ROOM + BACK_STEP, up);
+            assert!(!can_turn(clearance, &short, radius, 0.05));
+        });
         // room enough, or a turn away along the border: no leg
         let (out, forward, into) =
             staged(&member((20.0, 40.0, up), (30.0, 30.0, 0.0)), false).unwrap();
@@ -518,25 +524,18 @@ mod tests {
         assert_chain(&out, &start, &end, radius);
         assert_eq!((forward.start.x, forward.start.y), (end.x, end.y));
         // from where it ends it can turn away, and it could not where it began
-        let obstacles = s.static_obstacle_set().unwrap();
-        let bounds = Bounds::new(0.0, 0.0, 50.0, 50.0);
-        let fp = s.robot.footprint();
-        let clearance = Clearance {
-            obstacles: &obstacles,
-            field: None,
-            bounds: &bounds,
-            footprint: &fp,
-        };
-        assert!(!can_turn(&clearance, &start, radius, 0.05));
-        assert!(can_turn(&clearance, &end, radius, 0.05));
-        // every move keeps d_safe, sampled every millimetre
-        for m in &out {
-            let n = (m.length / 1e-3).ceil() as usize;
-            for k in 0..=n {
-                let p = m.pose_at(m.length * k as f64 / n as f64);
-                assert!(clearance.at(&p, 1.0) >= s.planner.d_safe, "{m:?} at {k}");
+        with_clearance(&s, |clearance| {
+            assert!(!can_turn(clearance, &start, radius, 0.05));
+            assert!(can_turn(clearance, &end, radius, 0.05));
+            // every move keeps d_safe, sampled every millimetre
+            for m in &out {
+                let n = (m.length / 1e-3).ceil() as usize;
+                for k in 0..=n {
+                    let p = m.pose_at(m.length * k as f64 / n as f64);
+                    assert!(clearance.at(&p, 1.0) >= s.planner.d_safe, "{m:?} at {k}");
+                }
             }
-        }
+        });
     }
 
     #[test]
