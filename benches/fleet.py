@@ -159,12 +159,15 @@ def median(values: list[float]) -> str:
 
 
 def report(rows: list[dict[str, Any]], cap: float, mode: str = "together") -> str:
-    lines = [
+    header = (
         "| set | kind | instances | refused (a pose within d_safe of a disc) | solved | of all | "
-        "of accepted | makespan, median s | flowtime, median s | plan, median s | plan, max s | "
-        "robots turning in several moves | least gap to an obstacle |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
-    ]
+        "of accepted | makespan, median s | flowtime, median s | plan, median s | plan, max s |"
+    )
+    rule = "|---|---|---|---|---|---|---|---|---|---|---|"
+    if mode == "together":
+        header += " robots turning in several moves | least gap to an obstacle |"
+        rule += "---|---|"
+    lines = [header, rule]
     keys = sorted({(r["set"], r["kind"]) for r in rows}, key=lambda k: (SETS.index(k[0]), k[1]))
     for s, kind in keys:
         part = [r for r in rows if (r["set"], r["kind"]) == (s, kind)]
@@ -176,12 +179,13 @@ def report(rows: list[dict[str, Any]], cap: float, mode: str = "together") -> st
         turning = sum(int(r.get("turning") or 0) for r in part)
         gaps = [float(r["least_obstacle_gap"]) for r in solved if r.get("least_obstacle_gap")]
         least = f"{min(gaps):.4f}" if gaps else "-"
+        together = f" {turning} | {least} |" if mode == "together" else ""
         lines.append(
             f"| {s} | {kind} | {len(part)} | {refused} | {len(solved)} | "
             f"{100 * len(solved) / len(part):.0f}% | {of_accepted} | "
             f"{median([r['makespan'] for r in solved])} | "
             f"{median([r['flowtime'] for r in solved])} | "
-            f"{median(plan)} | {max(plan, default=0.0):.1f} | {turning} | {least} |"
+            f"{median(plan)} | {max(plan, default=0.0):.1f} |{together}"
         )
     lines.append("")
     if mode == "alone":

@@ -35,7 +35,7 @@ use std::time::Instant;
 use super::order::{order_line, OnSchedule};
 use super::reversing::{forward_between, StagingMove};
 use super::standoff::plan_from_here;
-use super::together::{plan_robots, RobotPlan, StagingRule};
+use super::together::{plan_robots, RobotPlan};
 use crate::cancel::Cancel;
 use crate::geometry::rect_distance;
 use crate::geometry::{Footprint, Pose2};
@@ -219,14 +219,9 @@ pub fn simulate_alone_cancellable(
         .collect();
     let n = fleet.moving_obstacles.len();
     let together = members.len() > 1;
-    let legs: Vec<Staging> = (plans.iter().enumerate())
-        .map(|(i, p)| {
-            Ok((
-                straight_back(i, "leave", &p.leave)?,
-                straight_back(i, "arrive", &p.arrive)?,
-            ))
-        })
-        .collect::<Result<_>>()?;
+    let legs: Vec<Staging> = (plans.iter())
+        .map(|p| (p.leave.clone(), p.arrive.clone()))
+        .collect();
     let mut robots: Vec<Stepper> = (seen.iter().zip(&worlds).zip(plans).enumerate())
         .map(|(i, ((scenario, world), plan))| {
             let stepper = Stepper::new(scenario, world, cancel, plan.plan);
@@ -255,26 +250,8 @@ pub fn simulate_alone_cancellable(
     })
 }
 
-/// A robot's reversing legs out of its start and into its goal, where it has them: the
-/// ends of each.
-type Staging = (Option<(Pose2, Pose2)>, Option<(Pose2, Pose2)>);
-
-/// The ends of robot `i`'s straight reversing leg `moves` (its `field`), where it has
-/// one: a robot deciding alone drives no other staging (a turn in several moves is
-/// planned together only).
-fn straight_back(i: usize, field: &str, moves: &[StagingMove]) -> Result<Option<(Pose2, Pose2)>> {
-    match moves {
-        [] => Ok(None),
-        [leg] if leg.is_straight_back() => Ok(Some((leg.from, leg.to))),
-        _ => Err(Error::argument(
-            format!("plans[{i}].{field}"),
-            format!(
-                "a robot deciding alone drives one straight reversing leg at most, got {} moves",
-                moves.len()
-            ),
-        )),
-    }
-}
+/// A robot's staging moves out of its start and into its goal (empty where it has none).
+type Staging = (Vec<StagingMove>, Vec<StagingMove>);
 
 /// Every robot's path by the method, for each to drive alone, as the fleet planned
 /// together has them: with the reversing legs out of a start and into a goal a robot
@@ -284,11 +261,7 @@ fn straight_back(i: usize, field: &str, moves: &[StagingMove]) -> Result<Option<
 pub fn plan_each(fleet: &Fleet, cancel: &Cancel) -> Result<Vec<RobotPlan>> {
     let members = fleet.members()?;
     if members.len() > 1 {
-        let rule = StagingRule {
-            back_off: false,
-            turns: false,
-        };
-        return plan_robots(fleet, &members, cancel, rule);
+        return plan_robots(fleet, &members, cancel, false);
     }
     let plan = plan_with_observer(
         &members[0],
@@ -411,7 +384,7 @@ impl Lockstep {
             let plan = robot.result.global_plan.clone();
             match robot.route_of(&plan)? {
                 Some(route) => {
-                    let legs = robot.legs_of(route, *out, *into)?;
+                    let legs = robot.legs_of(route, out, into)?;
                     let mut course = robot.course_of(legs)?;
                     if course.has_legs() {
                         robot.begin_leg(&course);
@@ -809,9 +782,7 @@ impl Lockstep {
                     "a solved fleet plan gives every robot a path in time",
                 ));
             };
-            let out = straight_back(*i, "leave", &part.leave)?;
-            let into = straight_back(*i, "arrive", &part.arrive)?;
-            let legs = robot.legs_of(route, out, into)?;
+            let legs = robot.legs_of(route, &part.leave, &part.arrive)?;
             // each leg's timetable, from now, over the leg's length as the run drives it
             let due = (legs.iter().zip(&timed.legs)).map(|(leg, theirs)| {
                 let (profile, scale) =

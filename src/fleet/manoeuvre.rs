@@ -20,8 +20,9 @@ use std::f64::consts::{FRAC_PI_2, TAU};
 
 use rustc_hash::FxHashSet;
 
-use super::reversing::{pose_along, StagingMove};
 use crate::geometry::{Clearance, Pose2};
+use crate::path::moves::pose_along;
+use crate::path::StagingMove;
 
 /// The most moves a turn may take.
 pub const MAX_MOVES: usize = 8;

@@ -22,7 +22,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::geometry::{Bounds, Clearance, Footprint, Pose2};
-use crate::path::Route;
+pub use crate::path::StagingMove;
 use crate::scenario::{Pose, Scenario};
 use crate::Result;
 
@@ -37,97 +37,6 @@ pub const WIDE_TURN: f64 = 1.15;
 /// The clearance the turn of [`can_turn`] keeps, in multiples of `d_safe`.
 pub const TURN_MARGIN: f64 = 2.0;
 
-/// One move of a robot's staging out of its start or into its goal: its reference point
-/// drives `length` from `from`, forward or backing, along an arc whose heading turns by
-/// `curvature` per unit driven (0: a straight). The method's straight reversing leg is a
-/// move backing at curvature 0; a turn in several moves ([`super::manoeuvre`]) alternates
-/// forward and backing arcs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StagingMove {
-    /// Where it starts.
-    pub from: Pose2,
-    /// Where it ends.
-    pub to: Pose2,
-    /// Whether the robot backs along it.
-    pub reverse: bool,
-    /// The signed turn of the heading per unit of arc driven.
-    pub curvature: f64,
-    /// The arc its reference point drives.
-    pub length: f64,
-}
-
-impl StagingMove {
-    /// The straight reversing leg from `from` back to `to` (the same heading).
-    pub fn straight_back(from: Pose2, to: Pose2) -> Self {
-        StagingMove {
-            from,
-            to,
-            reverse: true,
-            curvature: 0.0,
-            length: (to.position() - from.position()).norm(),
-        }
-    }
-
-    /// The move from `from` driving `length` (backing where `reverse`) at `curvature`.
-    pub fn driven(from: Pose2, reverse: bool, curvature: f64, length: f64) -> Self {
-        let to = pose_along(&from, reverse, curvature, length);
-        StagingMove {
-            from,
-            to,
-            reverse,
-            curvature,
-            length,
-        }
-    }
-
-    /// The robot's pose after driving `s` of it.
-    pub fn pose_at(&self, s: f64) -> Pose2 {
-        if self.curvature == 0.0 && s >= self.length {
-            return self.to;
-        }
-        pose_along(&self.from, self.reverse, self.curvature, s)
-    }
-
-    /// The route its reference point drives, in the direction it is driven: a straight
-    /// as the quadratic B-spline of its two ends sampled every `spacing`, an arc exactly
-    /// at its samples, a quarter of `spacing` apart (the chord between two strays from
-    /// the arc by `κ (spacing / 4)² / 8`).
-    pub fn route(&self, spacing: f64) -> Result<Route> {
-        let (a, b) = (self.from.position(), self.to.position());
-        if self.curvature == 0.0 {
-            return Route::from_control_points(&[a, a + (b - a) * 0.5, b], spacing);
-        }
-        let travel = if self.reverse {
-            Pose2::new(self.from.x, self.from.y, self.from.theta + PI)
-        } else {
-            self.from
-        };
-        Ok(Route::arc(
-            &travel,
-            self.curvature,
-            self.length,
-            0.25 * spacing,
-        ))
-    }
-
-    /// Whether it is a straight backing leg (what a robot deciding alone can drive).
-    pub fn is_straight_back(&self) -> bool {
-        self.reverse && self.curvature == 0.0
-    }
-}
-
-/// The pose after driving `s` from `from` at `curvature`, backing where `reverse`: a
-/// robot backing moves as the robot turned end for end drives forward, its heading
-/// turning at the same rate.
-pub(super) fn pose_along(from: &Pose2, reverse: bool, curvature: f64, s: f64) -> Pose2 {
-    if !reverse {
-        return from.driven(curvature, s);
-    }
-    let turned = Pose2::new(from.x, from.y, from.theta + PI);
-    let p = turned.driven(curvature, s);
-    Pose2::new(p.x, p.y, p.theta - PI)
-}
-
 /// A robot's staging: the moves out of its start, its forward problem between the
 /// staging poses, the moves into its goal (each list empty where none is needed).
 pub type Staged = (Vec<StagingMove>, Scenario, Vec<StagingMove>);
@@ -135,11 +44,11 @@ pub type Staged = (Vec<StagingMove>, Scenario, Vec<StagingMove>);
 /// How `member`'s robot leaves its start and reaches its goal: the straight reversing
 /// legs its start and goal need (see the module's note), and its forward problem between
 /// the staging poses. A leg that would not keep `d_safe` is left out (the forward path
-/// then fails honestly where the pose is boxed in), but where `turns` and no straight
-/// leg frees a boxed-in pose, a turn in several moves does where one is found
+/// then fails honestly where the pose is boxed in), but where no straight leg frees a
+/// boxed-in pose, a turn in several moves does where one is found
 /// ([`super::manoeuvre`]).
-pub fn staged(member: &Scenario, turns: bool) -> Result<Staged> {
-    staged_by(member, Staging::WhereBoxedIn { turns })
+pub fn staged(member: &Scenario) -> Result<Staged> {
+    staged_by(member, Staging::WhereBoxedIn { turns: true })
 }
 
 /// [`staged`] backing off both the start and the goal as far as the straight stays
@@ -361,6 +270,9 @@ mod tests {
     use super::*;
     use crate::import::clcbs_car;
 
+    /// Staging by straight reversing legs only, as before turns in several moves.
+    const STRAIGHT_ONLY: Staging = Staging::WhereBoxedIn { turns: false };
+
     /// `check` run with the clearance of `s`'s robot in its 50 × 50 world.
     fn with_clearance(s: &Scenario, check: impl FnOnce(&Clearance)) {
         let obstacles = s.static_obstacle_set().unwrap();
@@ -410,7 +322,7 @@ mod tests {
         // backs straight down until one does; the goal 2 above the bottom facing away
         // from it is reached backing straight down into it
         let s = member((47.0, 47.0, up), (20.0, 2.0, up));
-        let (out, forward, into) = staged(&s, false).unwrap();
+        let (out, forward, into) = staged_by(&s, STRAIGHT_ONLY).unwrap();
         let out = one(&out);
         assert!(out.to.y < 47.0 && out.to.y > 47.0 - 9.0 && out.to.x == 47.0);
         assert_eq!(out.to.theta, up);
@@ -428,10 +340,11 @@ mod tests {
         });
         // room enough, or a turn away along the border: no leg
         let (out, forward, into) =
-            staged(&member((20.0, 40.0, up), (30.0, 30.0, 0.0)), false).unwrap();
+            staged_by(&member((20.0, 40.0, up), (30.0, 30.0, 0.0)), STRAIGHT_ONLY).unwrap();
         assert!(out.is_empty() && into.is_empty());
         assert_eq!(forward, member((20.0, 40.0, up), (30.0, 30.0, 0.0)));
-        let (out, ..) = staged(&member((20.0, 47.0, 0.0), (30.0, 30.0, 0.0)), false).unwrap();
+        let (out, ..) =
+            staged_by(&member((20.0, 47.0, 0.0), (30.0, 30.0, 0.0)), STRAIGHT_ONLY).unwrap();
         assert!(out.is_empty());
     }
 
@@ -443,7 +356,7 @@ mod tests {
         s.static_obstacles.push(crate::scenario::StaticObstacle {
             polygon: vec![[15.0, 24.0], [35.0, 24.0], [35.0, 25.0], [15.0, 25.0]],
         });
-        let (out, ..) = staged(&s, false).unwrap();
+        let (out, ..) = staged_by(&s, STRAIGHT_ONLY).unwrap();
         let out = one(&out);
         assert!(out.to.y < 20.0 && out.to.x == 25.0);
     }
@@ -456,7 +369,7 @@ mod tests {
         s.static_obstacles.push(crate::scenario::StaticObstacle {
             polygon: vec![[45.0, 44.5], [49.0, 44.5], [49.0, 45.5], [45.0, 45.5]],
         });
-        let (out, forward, _) = staged(&s, false).unwrap();
+        let (out, forward, _) = staged_by(&s, STRAIGHT_ONLY).unwrap();
         assert!(out.is_empty());
         assert_eq!(forward.start, s.start);
     }
@@ -515,9 +428,9 @@ mod tests {
         let start = Pose2::new(47.0, 27.0, 0.0);
         let radius = s.robot.turning_radius();
         // no straight leg frees it: without turns it stays boxed in
-        let (out, forward, _) = staged(&s, false).unwrap();
+        let (out, forward, _) = staged_by(&s, STRAIGHT_ONLY).unwrap();
         assert!(out.is_empty() && forward.start == s.start);
-        let (out, forward, into) = staged(&s, true).unwrap();
+        let (out, forward, into) = staged(&s).unwrap();
         assert!(into.is_empty());
         assert!(out.len() >= 2, "{out:?}");
         let end = out[out.len() - 1].to;
@@ -555,13 +468,13 @@ mod tests {
             theta: PI,
         };
         let goal = Pose2::new(48.0, 27.0, PI);
-        let (out, forward, into) = staged(&s, true).unwrap();
+        let (out, forward, into) = staged(&s).unwrap();
         assert!(out.is_empty());
         assert!(into.len() >= 2, "{into:?}");
         let begin = into[0].from;
         assert_chain(&into, &begin, &goal, s.robot.turning_radius());
         assert_eq!((forward.goal.x, forward.goal.y), (begin.x, begin.y));
-        let (_, _, straight) = staged(&s, false).unwrap();
+        let (_, _, straight) = staged_by(&s, STRAIGHT_ONLY).unwrap();
         assert!(straight.is_empty());
     }
 

@@ -14,7 +14,7 @@
 //! backing off straight first as far as it stays clear (up to two turning radii), room
 //! for the others to pass.
 
-use super::together::{plan_together_staged, FleetPlan, StagingRule};
+use super::together::{plan_together_staged, FleetPlan};
 use crate::cancel::Cancel;
 use crate::geometry::{rect_distance, Bounds, Clearance, Footprint, Pose2};
 use crate::scenario::{
@@ -108,16 +108,11 @@ pub(super) fn plan_from_here(
     }
     // from where they stand; then each backing off first, where that finds none
     let kept = here.planner.d_safe;
-    // straight reversing legs only: a run alone drives no turn in several moves
-    let rule = |back_off| StagingRule {
-        back_off,
-        turns: false,
-    };
-    let plan = plan_together_staged(&here, cancel, rule(false))?;
+    let plan = plan_together_staged(&here, cancel, false)?;
     let Some(why) = plan.reason.clone() else {
         return Ok(Ok((plan, kept)));
     };
-    let backed = plan_together_staged(&here, cancel, rule(true))?;
+    let backed = plan_together_staged(&here, cancel, true)?;
     Ok(match backed.reason {
         None => Ok((backed, kept)),
         Some(backing) => Err(format!(

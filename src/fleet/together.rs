@@ -120,31 +120,16 @@ pub fn plan_together(fleet: &Fleet) -> Result<FleetPlan> {
 /// [`plan_together`] with a flag another thread may raise to stop it
 /// ([`crate::Error::Interrupted`]).
 pub fn plan_together_cancellable(fleet: &Fleet, cancel: &Cancel) -> Result<FleetPlan> {
-    let rule = StagingRule {
-        back_off: false,
-        turns: true,
-    };
-    plan_together_staged(fleet, cancel, rule)
+    plan_together_staged(fleet, cancel, false)
 }
 
-/// How a robot's start and goal are staged (`reversing.rs`).
-#[derive(Debug, Clone, Copy)]
-pub(super) struct StagingRule {
-    /// Every robot backs off its start first as far as the straight stays clear (up to
-    /// [`FAR_BACK`] turning radii), where a path is found from there: room for the
-    /// others to pass where it stands (`standoff.rs`).
-    pub(super) back_off: bool,
-    /// A pose boxed in that no straight leg frees is left (or reached) by a turn in
-    /// several moves (`manoeuvre.rs`). Off for the robots deciding alone: their runs
-    /// drive straight reversing legs only (`sim/legs.rs`).
-    pub(super) turns: bool,
-}
-
-/// [`plan_together_cancellable`], the robots' starts and goals staged by `rule`.
+/// [`plan_together_cancellable`], every robot backing off its start first as far as the
+/// straight stays clear (up to [`FAR_BACK`] turning radii) where `back_off` and a path is
+/// found from there: room for the others to pass where it stands (`standoff.rs`).
 pub(super) fn plan_together_staged(
     fleet: &Fleet,
     cancel: &Cancel,
-    rule: StagingRule,
+    back_off: bool,
 ) -> Result<FleetPlan> {
     let started = Instant::now();
     if let Some((i, m)) =
@@ -160,7 +145,7 @@ pub(super) fn plan_together_staged(
         ));
     }
     let members = fleet.members()?;
-    let mut robots = plan_robots(fleet, &members, cancel, rule)?;
+    let mut robots = plan_robots(fleet, &members, cancel, back_off)?;
     let no_path: Vec<String> = (robots.iter())
         .filter(|r| !r.plan.feasible())
         .map(|r| {
@@ -235,15 +220,15 @@ pub(super) fn plan_together_staged(
 /// Every robot's path by the method, with the straight reversing legs its start and goal
 /// need (`reversing.rs`): planned around the other robots' start and goal rectangles
 /// where that finds one, else around the world alone; where no forward path joins the
-/// poses, staged further back (first, where `rule.back_off`); a pose no straight leg
-/// frees is left by a turn in several moves where `rule.turns`. Two robots at a time, each GA on
+/// poses, staged further back (first, where `back_off`), then turned to face each other.
+/// Two robots at a time, each GA on
 /// one thread (a fleet of one plans as the robot alone). What both ways of coordinating
 /// start from.
 pub(super) fn plan_robots(
     fleet: &Fleet,
     members: &[Scenario],
     cancel: &Cancel,
-    rule: StagingRule,
+    back_off: bool,
 ) -> Result<Vec<RobotPlan>> {
     let plan =
         |s: &Scenario| plan_with_observer(s, &mut |_| std::ops::ControlFlow::Continue(()), cancel);
@@ -275,13 +260,13 @@ pub(super) fn plan_robots(
             })
         };
         let far = || staged_far(&member, FAR_BACK * member.robot.turning_radius());
-        if rule.back_off {
+        if back_off {
             let backed = path_between(far()?)?;
             if backed.plan.feasible() {
                 return Ok(backed);
             }
         }
-        let first = path_between(staged(&member, rule.turns)?)?;
+        let first = path_between(staged(&member)?)?;
         if first.plan.feasible() || first.plan.status == PlanStatus::Timeout {
             return Ok(first);
         }
@@ -291,7 +276,7 @@ pub(super) fn plan_robots(
             return Ok(first);
         }
         let second = path_between(far)?;
-        if second.plan.feasible() || !rule.turns {
+        if second.plan.feasible() {
             return Ok(if second.plan.feasible() {
                 second
             } else {

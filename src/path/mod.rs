@@ -5,6 +5,7 @@
 pub mod certify;
 pub mod encoding;
 pub mod evaluate;
+pub mod moves;
 pub mod route;
 
 pub use encoding::PathEncoding;
@@ -12,4 +13,5 @@ pub use evaluate::{
     EvaluatedPath, Evaluation, PathEvaluator, PathLimits, PathRecord, PathSamples, PieceFigures,
     Scratch, Violations,
 };
+pub use moves::StagingMove;
 pub use route::Route;

@@ -70,6 +70,51 @@ impl Route {
         }
     }
 
+    /// A route through dense `poses` in order whose headings need not lie along it (the
+    /// forward drive that sweeps a backing robot's rectangles, `sim/legs.rs`): arc
+    /// lengths from the chords, the headings as given, the curvature as the turn of the
+    /// heading per unit of arc (what bounds how fast the rectangle's points move).
+    /// `None` with fewer than two distinct points.
+    pub fn from_poses(poses: &[Pose2]) -> Option<Self> {
+        let mut kept: Vec<Pose2> = Vec::with_capacity(poses.len());
+        for p in poses {
+            if kept
+                .last()
+                .is_none_or(|q| (p.position() - q.position()).norm() > 1e-12)
+            {
+                kept.push(*p);
+            }
+        }
+        let n = kept.len();
+        if n < 2 {
+            return None;
+        }
+        let mut s = vec![0.0];
+        for w in kept.windows(2) {
+            s.push(s[s.len() - 1] + (w[1].position() - w[0].position()).norm());
+        }
+        // the turn over each chord, per unit of it; each sample the larger of its two
+        let turn: Vec<f64> = (kept.windows(2).zip(s.windows(2)))
+            .map(|(p, d)| p[0].turn_to(&p[1]) / (d[1] - d[0]))
+            .collect();
+        let curvature = (0..n)
+            .map(|i| {
+                let (a, b) = (turn[i.saturating_sub(1)], turn[i.min(n - 2)]);
+                if a.abs() >= b.abs() {
+                    a
+                } else {
+                    b
+                }
+            })
+            .collect();
+        Some(Route {
+            s,
+            points: kept.iter().map(Pose2::position).collect(),
+            headings: kept.iter().map(Pose2::heading).collect(),
+            curvature,
+        })
+    }
+
     /// A route through dense `points` in order (a manoeuvre built point by point):
     /// arc lengths from the chords, headings from central differences, the signed
     /// curvature from the turn between neighbouring chords over their mean length.

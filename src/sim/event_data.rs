@@ -348,8 +348,8 @@ pub struct Unavoidable {
 pub enum UnavoidableCause {
     /// Braking at the hardest at once is still hit while moving.
     BrakingHitWhileMoving,
-    /// Backing along a straight leg, the robot has no escape: braking leaves it standing
-    /// where the mover would touch it.
+    /// On a staging move (a reversing leg, or a turn's forward move), the robot has no
+    /// escape: braking leaves it standing where the mover would touch it.
     Backing,
     /// Driving a schedule planned together, the robot has no escape: braking leaves it
     /// standing where the mover would touch it.

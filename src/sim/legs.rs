@@ -1,9 +1,11 @@
-//! The legs of a fleet robot's way (docs/fleet.md, "reversing"): a straight reversing leg
-//! out of a start it cannot leave driving forward, its path, and a straight reversing
-//! leg into a goal it cannot arrive at driving forward, each begun at rest where the one
-//! before it ends.
+//! The legs of a fleet robot's way (docs/fleet.md, "reversing" and "turning in several
+//! moves"): the staging moves out of a start it cannot leave driving forward (a straight
+//! reversing leg, or a turn in several moves), its path, and the staging moves into a
+//! goal it cannot arrive at driving forward, each begun at rest where the one before it
+//! ends. A staging move is driven under the passive-safety guard at the reversing speed,
+//! with no decision, detour or replan: it is certified clear.
 //!
-//! A reversing leg is driven as the forward drive that sweeps the same rectangles: a
+//! A backing leg is driven as the forward drive that sweeps the same rectangles: a
 //! rectangle of length `L` whose reference point lies `r` from its back, facing `θ` at
 //! `p`, is the same rectangle as one facing `θ + π` with its reference point at
 //! `p + (L − 2r) h` (`h` the unit vector of `θ`). So the robot backing from `A` to `B` is
@@ -11,15 +13,19 @@
 //! `B + (L − 2r) h`, and every stage that reads the route (the contact checks, the
 //! passive-safety guard, the others' prediction of it along the route it shares, the
 //! movers that see its velocity) reads the true motion, its velocity pointing the way
-//! it backs. Only the record turns it back into the body's pose, its speed negative.
+//! it backs. Only the record turns it back into the body's pose, its speed negative. On a
+//! backing arc the driven point runs on a wider circle than the reference point and its
+//! heading lies off its way by `atan((L − 2r) κ)` at most: the route holds the true
+//! rectangles, and a stage that reads the velocity as the heading times the speed reads
+//! it turned by that much (18° for the CL-CBS car at full lock).
 
 use super::contact::first_contact;
 use super::event_data::{Unavoidable, UnavoidableCause};
 use super::state::{Stepper, View};
 use crate::decision::Mover;
 use crate::geometry::{Footprint, Pose2};
-use crate::path::Route;
-use crate::Result;
+use crate::path::{Route, StagingMove};
+use crate::{Error, Result};
 
 /// The arc within which a leg that ends at rest has reached its end.
 const AT_END: f64 = 1e-6;
@@ -27,12 +33,15 @@ const AT_END: f64 = 1e-6;
 /// The fraction of the cruise speed a robot reverses at: slowly, as a driver parks.
 pub const REVERSE_SPEED: f64 = 0.5;
 
-/// One leg of a robot's way: the route it drives and whether it backs along it (then
-/// the route is the forward drive that sweeps the same rectangles, see the module's note).
+/// One leg of a robot's way: the route it drives, whether it backs along it (then the
+/// route is the forward drive that sweeps the same rectangles, see the module's note),
+/// and whether it is a staging move (driven under the guard at the reversing speed, no
+/// decision, detour or replan: it is certified clear) or the path.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Leg {
     pub(crate) route: Route,
     pub(crate) reversing: bool,
+    pub(crate) staging: bool,
 }
 
 impl Leg {
@@ -41,6 +50,7 @@ impl Leg {
         Leg {
             route,
             reversing: false,
+            staging: false,
         }
     }
 
@@ -58,6 +68,41 @@ impl Leg {
         Ok(Leg {
             route,
             reversing: true,
+            staging: true,
+        })
+    }
+
+    /// The leg of staging move `m` for a robot of `footprint`, its route sampled every
+    /// `spacing`: a straight backing move as [`Leg::reversing`]; a backing arc as the
+    /// forward drive that sweeps the same rectangles, through the driven poses of its
+    /// body's poses a quarter of `spacing` apart (the point it drives is not the one that
+    /// runs along the arc, so its heading lies off its way, and the route says so:
+    /// `Route::from_poses`); a forward move along its own route.
+    pub(crate) fn staging(m: &StagingMove, footprint: &Footprint, spacing: f64) -> Result<Self> {
+        if m.is_straight_back() {
+            return Leg::reversing(&m.from, &m.to, footprint, spacing);
+        }
+        if !m.reverse {
+            return Ok(Leg {
+                route: m.route(spacing)?,
+                reversing: false,
+                staging: true,
+            });
+        }
+        let n = ((m.length / (0.25 * spacing)).ceil() as usize).max(2);
+        let driven: Vec<Pose2> = (0..=n)
+            .map(|k| as_driven(&m.pose_at(m.length * k as f64 / n as f64), footprint))
+            .collect();
+        let route = Route::from_poses(&driven).ok_or_else(|| {
+            Error::argument(
+                "move",
+                format!("a move of length {} is too short", m.length),
+            )
+        })?;
+        Ok(Leg {
+            route,
+            reversing: true,
+            staging: true,
         })
     }
 }
@@ -122,23 +167,19 @@ impl View<'_, '_> {
 }
 
 impl Stepper<'_> {
-    /// A way's legs: backing straight along `out` (from, to) where given, `path`, and
-    /// backing along `into` where given.
+    /// A way's legs: the staging moves `out`, `path`, the staging moves `into`.
     pub(crate) fn legs_of(
         &self,
         path: Route,
-        out: Option<(Pose2, Pose2)>,
-        into: Option<(Pose2, Pose2)>,
+        out: &[StagingMove],
+        into: &[StagingMove],
     ) -> Result<Vec<Leg>> {
         let (footprint, spacing) = (&self.env.footprint, self.env.route_spacing());
-        let backing = |(from, to): (Pose2, Pose2)| Leg::reversing(&from, &to, footprint, spacing);
-        let mut legs = Vec::with_capacity(3);
-        if let Some(out) = out {
-            legs.push(backing(out)?);
-        }
+        let staging = |m: &StagingMove| Leg::staging(m, footprint, spacing);
+        let mut legs: Vec<Leg> = out.iter().map(staging).collect::<Result<_>>()?;
         legs.push(Leg::forward(path));
-        if let Some(into) = into {
-            legs.push(backing(into)?);
+        for m in into {
+            legs.push(staging(m)?);
         }
         Ok(legs)
     }
@@ -225,5 +266,47 @@ mod tests {
         assert!((start.position() - from.position()).norm() < 1e-9);
         assert!((end.position() - to.position()).norm() < 1e-9);
         assert!(leg.route.pose_at(1.0).heading().x < -0.999);
+    }
+
+    #[test]
+    fn a_backing_arc_sweeps_the_rectangles_the_body_backs_through() {
+        let footprint = Footprint::new(3.0, 2.0, 1.0);
+        let from = Pose2::new(10.0, 10.0, 0.3);
+        // backing a quarter of a radius-3 circle, the heading turning left
+        let m = StagingMove::driven(
+            from,
+            true,
+            1.0 / 3.0,
+            0.5 * std::f64::consts::PI * 3.0 / 2.0,
+        );
+        let leg = Leg::staging(&m, &footprint, 0.16).unwrap();
+        assert!(leg.reversing && leg.staging);
+        // every pose of the route is the driven pose of the body's pose on the move:
+        // the body backs along the arc
+        let n = 50;
+        for k in 0..=n {
+            let s = leg.route.length() * k as f64 / n as f64;
+            let body = body_pose(&leg.route.pose_at(s), &footprint);
+            let on = (0..=2000)
+                .map(|j| m.pose_at(m.length * j as f64 / 2000.0))
+                .map(|p| (p.position() - body.position()).norm() + p.turn_to(&body).abs())
+                .fold(f64::INFINITY, f64::min);
+            assert!(on < 5e-3, "{k}: {on}");
+        }
+        let end = body_pose(&leg.route.pose_at(leg.route.length()), &footprint);
+        assert!((end.position() - m.to.position()).norm() < 1e-9);
+        // the body backs: it moves against its heading
+        let a = body_pose(&leg.route.pose_at(0.0), &footprint);
+        let b = body_pose(&leg.route.pose_at(0.1), &footprint);
+        assert!((b.position() - a.position()).dot(&a.heading()) < 0.0);
+        // the route's curvature bounds the turn of the rectangle per unit of its arc
+        let turn = a.turn_to(&end).abs();
+        assert!(leg.route.max_curvature() * leg.route.length() >= turn - 1e-9);
+        // a forward move is driven along its own route, a staging leg too
+        let ahead = StagingMove::driven(from, false, -1.0 / 3.0, 1.0);
+        let leg = Leg::staging(&ahead, &footprint, 0.16).unwrap();
+        assert!(!leg.reversing && leg.staging);
+        let p = leg.route.pose_at(leg.route.length());
+        assert!((p.position() - ahead.to.position()).norm() < 1e-9);
     }
 }

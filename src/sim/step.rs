@@ -54,6 +54,9 @@ pub(crate) struct Course {
     pub(super) t_max: f64,
     /// Whether the route driven now is a reversing leg (`legs.rs`).
     pub(super) reversing: bool,
+    /// Whether the route driven now is a staging move (`legs.rs`): a reversing leg, or
+    /// a forward move of a turn in several moves.
+    pub(super) staging: bool,
     /// The legs still to drive after this one, each begun at rest where it ends.
     pub(super) then: VecDeque<Leg>,
     /// Where the robot is due along each leg (the one driven now first) on a schedule
@@ -122,7 +125,7 @@ impl Course {
     /// Whether the leg driven now ends at rest: a reversing leg, one another follows, or
     /// one on a schedule.
     fn stops_at_end(&self) -> bool {
-        self.reversing || !self.then.is_empty() || self.on_schedule()
+        self.staging || !self.then.is_empty() || self.on_schedule()
     }
 
     /// The next leg, where the one driven now is over (at its end, at rest): true where
@@ -135,12 +138,13 @@ impl Course {
             return false;
         };
         self.due.pop_front();
-        if !leg.reversing {
+        if !leg.staging {
             self.global = leg.route.clone();
             self.planned = leg.route.clone();
         }
         self.route = leg.route;
         self.reversing = leg.reversing;
+        self.staging = leg.staging;
         (self.s, self.v) = (0.0, 0.0);
         true
     }
@@ -177,7 +181,7 @@ impl Stepper<'_> {
     /// before its first step: at its start, at cruise speed.
     pub(crate) fn course_of(&self, legs: Vec<Leg>) -> Result<Course> {
         let mut then: VecDeque<Leg> = legs.into();
-        let reversed: f64 = (then.iter().filter(|l| l.reversing))
+        let reversed: f64 = (then.iter().filter(|l| l.staging))
             .map(|l| l.route.length())
             .sum();
         let Some(first) = then.pop_front() else {
@@ -185,7 +189,7 @@ impl Stepper<'_> {
         };
         let global = std::iter::once(&first)
             .chain(&then)
-            .find(|l| !l.reversing)
+            .find(|l| !l.staging)
             .unwrap_or(&first)
             .route
             .clone();
@@ -201,6 +205,7 @@ impl Stepper<'_> {
             t: 0.0,
             t_max,
             reversing: first.reversing,
+            staging: first.staging,
             then,
             due: VecDeque::new(),
             schedule: 0,
@@ -214,7 +219,7 @@ impl Stepper<'_> {
         if course.on_schedule() {
             return Ok(self.step_on_schedule(course, truth));
         }
-        if course.reversing {
+        if course.staging {
             let a = self.reversing_acceleration(course.v);
             return Ok(self.step_guarded(course, truth, a));
         }
@@ -229,7 +234,7 @@ impl Stepper<'_> {
     /// the robot once it stands is flagged, there being no escape.
     pub(super) fn step_guarded(&mut self, course: &mut Course, truth: &Observed, a: f64) -> f64 {
         let (t, s, v) = (course.t, course.s, course.v);
-        let cause = if course.reversing {
+        let cause = if course.staging {
             UnavoidableCause::Backing
         } else {
             UnavoidableCause::OnSchedule
@@ -405,7 +410,7 @@ impl Stepper<'_> {
         let movers = self.movers_at(traffic, t);
         self.record_pose(t, (route, s), v, course.reversing, &movers);
         let pose = route.pose_at(s);
-        if !course.reversing {
+        if !course.staging {
             let deviation = global.project(&pose.position()).1;
             self.result.max_path_deviation = self.result.max_path_deviation.max(deviation);
         }

@@ -17,9 +17,13 @@ from typing import Any
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
+from bumpsurf_rs.study.contacts import footprint_polygon
 from bumpsurf_rs.study.fleets import judge_fleet_run, random_fleet
+from shapely.geometry import Polygon, box
+from shapely.ops import unary_union
 
 ROOT = Path(__file__).resolve().parents[2]
+CLCBS = ROOT / "data" / "clcbs"
 
 
 def pose(x: float, y: float, theta: float) -> dict[str, float]:
@@ -180,6 +184,37 @@ def test_a_robot_boxed_in_at_both_ends_backs_out_and_in_among_crossing_robots() 
     for e in legs[1:]:
         k = int(np.searchsorted(tr["t"], e["t"] - 1e-9))
         assert tr["v"][k] == 0.0
+
+
+def test_a_robot_boxed_in_at_both_ends_deciding_alone_turns_out_backing_on_an_arc() -> None:
+    # CL-CBS's instance: agent8 starts 1 from the right border facing it, a disc 1.8
+    # behind its back; no straight leg frees it, a backing arc does (docs/fleet.md,
+    # "turning in several moves")
+    path = CLCBS / "map50by50/agents10/obstacle/map_50by50_obst25_agents10_ex4.yaml"
+    fleet = bs.io.from_clcbs(path)
+    run = bs.simulate_fleet(fleet)
+    assert run.all_at_goal, run.outcome_line()
+    assert_clear(fleet, run)
+    boxed = run.robots[8]
+    legs = [e for e in boxed.events if e["kind"] == "leg"]
+    assert legs[0]["reversing"] is True
+    tr = boxed.trajectory
+    first_leg = tr["t"] <= legs[1]["t"]
+    # it backs first, its heading turning as it does, and the rectangle it sweeps keeps
+    # d_safe from the discs and the border (shapely)
+    assert tr["v"][first_leg].min() < 0.0 and tr["v"][first_leg].max() <= 0.0
+    assert np.ptp(np.unwrap(tr["theta"][first_leg])) > 0.3
+    d = fleet.to_dict()
+    w = d["world"]
+    walls = unary_union(
+        [Polygon(o["polygon"]) for o in d["static_obstacles"]]
+        + [box(w["xmin"], w["ymin"], w["xmax"], w["ymax"]).exterior]
+    )
+    robot = fleet.member(8).robot
+    for j in np.flatnonzero(first_leg):
+        pose = (tr["x"][j], tr["y"][j], tr["theta"][j])
+        gap = footprint_polygon(pose, robot).distance(walls)
+        assert gap >= d["planner"]["d_safe"] - 1e-4, (tr["t"][j], gap)
 
 
 def test_a_standoff_is_broken_by_planning_together_from_where_the_robots_stand() -> None:
