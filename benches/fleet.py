@@ -42,7 +42,7 @@ from typing import Any
 
 import bumpsurf_rs as bs
 import numpy as np
-from bumpsurf_rs.study.contacts import fleet_least_gap, rectangles
+from bumpsurf_rs.study.contacts import fleet_least_gap, rectangles, walls
 from bumpsurf_rs.study.fleets import judge_fleet_run
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -249,11 +249,7 @@ def least_obstacle_gap(fleet: bs.Fleet, result: bs.FleetPlan, dt: float) -> floa
     ``dt``, and the obstacles or the world's border."""
     import shapely
 
-    d = fleet.to_dict()
-    w = d["world"]
-    border = shapely.box(w["xmin"], w["ymin"], w["xmax"], w["ymax"]).exterior
-    discs = [shapely.Polygon(o["polygon"]) for o in d["static_obstacles"]]
-    walls = shapely.union_all([*discs, border])
+    clear_of = walls(fleet.to_dict())
     least = math.inf
     for i, r in enumerate(result.robots):
         way = r.trajectory(dt)
@@ -263,7 +259,7 @@ def least_obstacle_gap(fleet: bs.Fleet, result: bs.FleetPlan, dt: float) -> floa
         x, y, th = (np.asarray(way[k], dtype=float) for k in ("x", "y", "theta"))
         shape = (robot["length"], robot["width"], robot["rear_overhang"])
         boxes = rectangles(x, y, np.cos(th), np.sin(th), shape)
-        least = min(least, float(shapely.distance(boxes, walls).min()))
+        least = min(least, float(shapely.distance(boxes, clear_of).min()))
     return least
 
 

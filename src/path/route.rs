@@ -76,23 +76,12 @@ impl Route {
     /// heading per unit of arc (what bounds how fast the rectangle's points move).
     /// `None` with fewer than two distinct points.
     pub fn from_poses(poses: &[Pose2]) -> Option<Self> {
-        let mut kept: Vec<Pose2> = Vec::with_capacity(poses.len());
-        for p in poses {
-            if kept
-                .last()
-                .is_none_or(|q| (p.position() - q.position()).norm() > 1e-12)
-            {
-                kept.push(*p);
-            }
-        }
+        let kept = distinct(poses, Pose2::position);
         let n = kept.len();
         if n < 2 {
             return None;
         }
-        let mut s = vec![0.0];
-        for w in kept.windows(2) {
-            s.push(s[s.len() - 1] + (w[1].position() - w[0].position()).norm());
-        }
+        let s = chord_lengths(kept.iter().map(Pose2::position));
         // the turn over each chord, per unit of it; each sample the larger of its two
         let turn: Vec<f64> = (kept.windows(2).zip(s.windows(2)))
             .map(|(p, d)| p[0].turn_to(&p[1]) / (d[1] - d[0]))
@@ -120,20 +109,12 @@ impl Route {
     /// curvature from the turn between neighbouring chords over their mean length.
     /// `None` with fewer than two distinct points.
     pub fn from_points(points: &[Point2<f64>]) -> Option<Self> {
-        let mut kept: Vec<Point2<f64>> = Vec::with_capacity(points.len());
-        for p in points {
-            if kept.last().is_none_or(|q| (p - q).norm() > 1e-12) {
-                kept.push(*p);
-            }
-        }
+        let kept = distinct(points, |p| *p);
         let n = kept.len();
         if n < 2 {
             return None;
         }
-        let mut s = vec![0.0];
-        for w in kept.windows(2) {
-            s.push(s.last().copied().unwrap_or(0.0) + (w[1] - w[0]).norm());
-        }
+        let s = chord_lengths(kept.iter().copied());
         let unit = |v: Vector2<f64>| v / v.norm();
         let headings: Vec<Vector2<f64>> = (0..n)
             .map(|i| unit(kept[(i + 1).min(n - 1)] - kept[i.saturating_sub(1)]))
@@ -258,6 +239,32 @@ impl Route {
     pub fn points(&self) -> &[Point2<f64>] {
         &self.points
     }
+}
+
+/// `items` less every one at the same point as the one kept before it.
+fn distinct<T: Copy>(items: &[T], at: impl Fn(&T) -> Point2<f64>) -> Vec<T> {
+    let mut kept: Vec<T> = Vec::with_capacity(items.len());
+    for p in items {
+        if kept.last().is_none_or(|q| (at(p) - at(q)).norm() > 1e-12) {
+            kept.push(*p);
+        }
+    }
+    kept
+}
+
+/// The arc length at each of `points` along the chords between them, from 0.
+fn chord_lengths(points: impl Iterator<Item = Point2<f64>>) -> Vec<f64> {
+    let mut s: Vec<f64> = Vec::new();
+    let mut last: Option<Point2<f64>> = None;
+    for p in points {
+        let arc = match (last, s.last()) {
+            (Some(q), Some(&before)) => before + (p - q).norm(),
+            _ => 0.0,
+        };
+        s.push(arc);
+        last = Some(p);
+    }
+    s
 }
 
 #[cfg(test)]

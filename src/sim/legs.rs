@@ -25,6 +25,7 @@ use super::state::{Stepper, View};
 use crate::decision::Mover;
 use crate::geometry::{Footprint, Pose2};
 use crate::path::{Route, StagingMove};
+use crate::scenario::MAX_SIM_STEPS;
 use crate::{Error, Result};
 
 /// The arc within which a leg that ends at rest has reached its end.
@@ -210,6 +211,34 @@ impl Stepper<'_> {
             }
         }
         Some(lo)
+    }
+
+    /// The time limit of a run along `global` and reversing legs `reversed` long: the
+    /// scenario's, or three times the time to drive them (at cruise speed, and at the
+    /// reversing speed) and half a minute; refused where the trajectory, a
+    /// pose a step, could not hold it.
+    pub(super) fn t_max(&self, global: &Route, reversed: f64) -> Result<f64> {
+        let dt = self.env.scenario.sim.dt;
+        let cruise = self.env.limits.cruise.max(1e-3);
+        let driven = global.length() + reversed / REVERSE_SPEED;
+        let t_max = self
+            .env
+            .scenario
+            .sim
+            .t_max
+            .unwrap_or(3.0 * driven / cruise + 30.0);
+        let steps = t_max / dt;
+        if steps > MAX_SIM_STEPS as f64 {
+            return Err(Error::argument(
+                "sim.dt",
+                format!(
+                    "a run of {t_max:.1} s at dt = {dt} takes {steps:.0} steps, over the cap of \
+                     {MAX_SIM_STEPS}: sim.dt must be at least {}",
+                    t_max / MAX_SIM_STEPS as f64
+                ),
+            ));
+        }
+        Ok(t_max)
     }
 
     /// The speed a robot reverses at.

@@ -16,7 +16,7 @@ use super::event::What;
 use super::event_data::UnavoidableCause;
 use super::handoff::event;
 use super::intent::Shared;
-use super::legs::{rests_at_end, Leg, REVERSE_SPEED};
+use super::legs::{rests_at_end, Leg};
 use super::profile::BrakingProfile;
 use super::result::Outcome;
 use super::sensing::Perception;
@@ -27,7 +27,6 @@ use crate::decision::Mover;
 use crate::geometry::Pose2;
 use crate::local::Command;
 use crate::path::Route;
-use crate::scenario::MAX_SIM_STEPS;
 use crate::traffic::{RoadUser, Role};
 use crate::{Error, Result};
 
@@ -361,34 +360,6 @@ impl Stepper<'_> {
             shapes: &self.env.shapes,
             own: self.env.own,
         }
-    }
-
-    /// The time limit of a run along `global` and reversing legs `reversed` long: the
-    /// scenario's, or three times the time to drive them (at cruise speed, and at the
-    /// reversing speed) and half a minute; refused where the trajectory, a
-    /// pose a step, could not hold it.
-    fn t_max(&self, global: &Route, reversed: f64) -> Result<f64> {
-        let dt = self.env.scenario.sim.dt;
-        let cruise = self.env.limits.cruise.max(1e-3);
-        let driven = global.length() + reversed / REVERSE_SPEED;
-        let t_max = self
-            .env
-            .scenario
-            .sim
-            .t_max
-            .unwrap_or(3.0 * driven / cruise + 30.0);
-        let steps = t_max / dt;
-        if steps > MAX_SIM_STEPS as f64 {
-            return Err(Error::argument(
-                "sim.dt",
-                format!(
-                    "a run of {t_max:.1} s at dt = {dt} takes {steps:.0} steps, over the cap of \
-                     {MAX_SIM_STEPS}: sim.dt must be at least {}",
-                    t_max / MAX_SIM_STEPS as f64
-                ),
-            ));
-        }
-        Ok(t_max)
     }
 
     /// Records the robot where the course stands, and how far it is from the global path;

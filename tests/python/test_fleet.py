@@ -17,10 +17,10 @@ from typing import Any
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
-from bumpsurf_rs.study.contacts import fleet_least_gap, footprint_polygon
+from bumpsurf_rs.study.contacts import fleet_least_gap, footprint_polygon, walls
 from bumpsurf_rs.study.fleets import random_fleet
 from scipy.interpolate import BSpline
-from shapely.geometry import Polygon, box
+from shapely.geometry import Polygon
 from shapely.ops import unary_union
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -276,14 +276,10 @@ def test_a_start_boxed_in_at_both_ends_is_left_by_a_turn() -> None:
     # every sampled rectangle of the turn keeps d_safe from the discs and the border
     d = fleet.to_dict()
     d_safe = d["planner"]["d_safe"]
-    w = d["world"]
-    walls = unary_union(
-        [Polygon(o["polygon"]) for o in d["static_obstacles"]]
-        + [box(w["xmin"], w["ymin"], w["xmax"], w["ymax"]).exterior]
-    )
+    clear_of = walls(d)
     robot = fleet.member(8).robot
     for j in np.flatnonzero(turning):
-        gap = footprint_polygon((x[j], y[j], th[j]), robot).distance(walls)
+        gap = footprint_polygon((x[j], y[j], th[j]), robot).distance(clear_of)
         assert gap >= d_safe - 1e-4, (t[j], gap)
     judge(fleet, result)
 

@@ -17,10 +17,8 @@ from typing import Any
 import bumpsurf_rs as bs
 import numpy as np
 import pytest
-from bumpsurf_rs.study.contacts import footprint_polygon
+from bumpsurf_rs.study.contacts import footprint_polygon, walls
 from bumpsurf_rs.study.fleets import judge_fleet_run, random_fleet
-from shapely.geometry import Polygon, box
-from shapely.ops import unary_union
 
 ROOT = Path(__file__).resolve().parents[2]
 CLCBS = ROOT / "data" / "clcbs"
@@ -205,15 +203,11 @@ def test_a_robot_boxed_in_at_both_ends_deciding_alone_turns_out_backing_on_an_ar
     assert tr["v"][first_leg].min() < 0.0 and tr["v"][first_leg].max() <= 0.0
     assert np.ptp(np.unwrap(tr["theta"][first_leg])) > 0.3
     d = fleet.to_dict()
-    w = d["world"]
-    walls = unary_union(
-        [Polygon(o["polygon"]) for o in d["static_obstacles"]]
-        + [box(w["xmin"], w["ymin"], w["xmax"], w["ymax"]).exterior]
-    )
+    clear_of = walls(d)
     robot = fleet.member(8).robot
     for j in np.flatnonzero(first_leg):
         pose = (tr["x"][j], tr["y"][j], tr["theta"][j])
-        gap = footprint_polygon(pose, robot).distance(walls)
+        gap = footprint_polygon(pose, robot).distance(clear_of)
         assert gap >= d["planner"]["d_safe"] - 1e-4, (tr["t"][j], gap)
 
 

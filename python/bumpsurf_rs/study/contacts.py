@@ -59,6 +59,17 @@ def footprint_polygon(pose: Any, robot: Mapping[str, Any]) -> Any:
     return rectangle(x, y, th, robot["length"], robot["width"], robot["rear_overhang"])
 
 
+def walls(scenario: Mapping[str, Any]) -> Any:
+    """The static obstacles of a scenario's or fleet's dict and its world's border, as
+    one shapely geometry: a rectangle's distance to it is its clearance."""
+    import shapely
+
+    w = scenario["world"]
+    border = shapely.box(w["xmin"], w["ymin"], w["xmax"], w["ymax"]).exterior
+    obstacles = [shapely.Polygon(o["polygon"]) for o in scenario["static_obstacles"]]
+    return shapely.union_all([*obstacles, border])
+
+
 def mover_pose(m: Mapping[str, Any], t: float) -> tuple[float, float, float] | None:
     """A moving obstacle's pose at time ``t`` from the file's own numbers, independent of
     the core: a constant-velocity mover (Assumption 5) from ``x, y, theta, speed, t0``; a
